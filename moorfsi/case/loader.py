@@ -1,0 +1,61 @@
+"""Read a TOML case file into the validated :class:`~moorfsi.case.models.Case`."""
+
+from __future__ import annotations
+
+import tomllib
+from pathlib import Path
+
+import pydantic
+
+
+class CaseError(ValueError):
+    """A case file that cannot be used; the message says which key, which value and why."""
+
+
+def format_validation_error(error: pydantic.ValidationError) -> str:
+    """One line per problem: ``key.path: value ...: message``."""
+    lines = []
+    for item in error.errors():
+        location = ".".join(str(part) for part in item["loc"]) or "(top level)"
+        value = item.get("input")
+        shown = repr(value)
+        if len(shown) > 80:
+            shown = shown[:77] + "..."
+        message = item["msg"]
+        if item["type"] == "extra_forbidden":
+            message = "unknown key (check its spelling; see the example cases in cases/)"
+            lines.append(f"{location}: {message}")
+            continue
+        if item["type"] == "missing":
+            lines.append(f"{location}: required key is missing")
+            continue
+        lines.append(f"{location} = {shown}: {message}")
+    return "\n".join(lines)
+
+
+def load_case_text(text: str, source: str = "<string>"):
+    """Parse and validate case-file text; raise :class:`CaseError` on any problem."""
+    from moorfsi.case.models import Case
+
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise CaseError(f"{source}: not valid TOML: {exc}") from None
+    try:
+        return Case.model_validate(data)
+    except pydantic.ValidationError as exc:
+        raise CaseError(f"{source}: invalid case file\n{format_validation_error(exc)}") from None
+    except (ValueError, TypeError, OverflowError) as exc:  # defensive: never a traceback
+        raise CaseError(f"{source}: invalid case file\n{exc}") from None
+
+
+def load_case(path: str | Path):
+    """Load and validate the case file at ``path``."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise CaseError(f"{path}: no such case file") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise CaseError(f"{path}: cannot read the case file: {exc}") from None
+    return load_case_text(text, source=str(path))

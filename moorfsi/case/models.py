@@ -1,0 +1,179 @@
+"""Pydantic models of the case file.  Every key is checked; unknown keys are errors.
+
+Units are SI throughout: m, kg, s, N.  z is up, still water at z = 0, seabed at -depth.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
+NonNegativeFloat = Annotated[float, Field(ge=0, allow_inf_nan=False)]
+FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
+Vector3 = Annotated[list[FiniteFloat], Field(min_length=3, max_length=3)]
+Vector6 = Annotated[list[FiniteFloat], Field(min_length=6, max_length=6)]
+
+
+class Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", validate_default=True)
+
+
+class Environment(Strict):
+    """Water depth (m), gravity (m/s^2) and water density (kg/m^3)."""
+
+    depth: PositiveFloat = 200.0
+    gravity: PositiveFloat = 9.81
+    water_density: PositiveFloat = 1025.0
+
+
+class LineType(Strict):
+    """A line material.  Give either ``submerged_weight`` (N/m, negative = buoyant) or
+    ``mass_per_length`` (kg/m in air) with the volume-equivalent ``diameter`` (m), from
+    which the submerged weight is (m - rho_w pi d^2/4) g."""
+
+    name: Annotated[str, Field(min_length=1)]
+    EA: PositiveFloat
+    submerged_weight: FiniteFloat | None = None
+    mass_per_length: PositiveFloat | None = None
+    diameter: PositiveFloat | None = None
+    max_strain: Annotated[float, Field(gt=0, le=1.0)] = 0.2
+
+    @model_validator(mode="after")
+    def _weight_given_once(self):
+        if self.submerged_weight is None and self.mass_per_length is None:
+            raise ValueError(f"line type {self.name!r}: give submerged_weight (N/m) or "
+                             "mass_per_length (kg/m) with diameter (m)")
+        if self.submerged_weight is not None and self.mass_per_length is not None:
+            raise ValueError(f"line type {self.name!r}: give submerged_weight or "
+                             "mass_per_length, not both")
+        if self.mass_per_length is not None and self.diameter is None:
+            raise ValueError(f"line type {self.name!r}: mass_per_length needs the "
+                             "volume-equivalent diameter (m) to compute buoyancy")
+        return self
+
+    def weight_in_water(self, environment: Environment) -> float:
+        """Submerged weight per unit length (N/m)."""
+        if self.submerged_weight is not None:
+            return self.submerged_weight
+        displaced = environment.water_density * math.pi * self.diameter**2 / 4.0
+        return (self.mass_per_length - displaced) * environment.gravity
+
+
+class SegmentSpec(Strict):
+    """A length (m) of one line type.  Segments are listed from anchor to fairlead."""
+
+    type: Annotated[str, Field(min_length=1)]
+    length: PositiveFloat
+
+
+class LineSpec(Strict):
+    """A mooring line: anchor in the global frame (m), fairlead in the body frame (m,
+    relative to the body reference point, at zero pose), segments anchor -> fairlead."""
+
+    name: Annotated[str, Field(min_length=1)]
+    anchor: Vector3
+    fairlead: Vector3
+    segments: Annotated[list[SegmentSpec], Field(min_length=1)]
+
+
+class Mooring(Strict):
+    seabed_friction: NonNegativeFloat = 0.0
+    line_types: Annotated[list[LineType], Field(min_length=1)]
+    lines: Annotated[list[LineSpec], Field(min_length=1)]
+
+
+class Sweep(Strict):
+    """A range of offsets (m): start, stop (inclusive) and step."""
+
+    start: FiniteFloat
+    stop: FiniteFloat
+    step: PositiveFloat
+
+    @model_validator(mode="after")
+    def _sane(self):
+        count = abs(self.stop - self.start) / self.step
+        if count > 1e6:
+            raise ValueError(f"sweep from {self.start} to {self.stop} by {self.step} has "
+                             f"{count:.0f} points; at most 1e6 allowed")
+        return self
+
+
+class Hydrostatics(Strict):
+    """Linear hydrostatics of the body: displaced volume (m^3) at zero pose, and either the
+    6x6 restoring matrix (N/m, N/rad, N m/rad; row-major, 36 values) or the waterplane
+    data from which heave/roll/pitch terms are built."""
+
+    displaced_volume: PositiveFloat
+    waterplane_area: PositiveFloat | None = None
+    metacentric_height_roll: FiniteFloat | None = None
+    metacentric_height_pitch: FiniteFloat | None = None
+    stiffness: Annotated[list[FiniteFloat], Field(min_length=36, max_length=36)] | None = None
+
+
+class Body(Strict):
+    """The floating body carrying the fairleads.  ``pose`` = surge, sway, heave (m),
+    roll, pitch, yaw (rad) of the reference point, where the statics are evaluated."""
+
+    pose: Vector6 = Field(default_factory=lambda: [0.0] * 6)
+    mass: PositiveFloat | None = None
+    hydrostatics: Hydrostatics | None = None
+    external_force: Vector6 = Field(default_factory=lambda: [0.0] * 6)
+
+
+class Statics(Strict):
+    """What ``moorfsi run`` computes for a mooring case."""
+
+    surge_sweep: Sweep | None = None
+    solve_equilibrium: bool = False
+    profile_points: Annotated[int, Field(ge=2, le=100000)] = 50
+
+
+class Case(Strict):
+    name: str = "case"
+    description: str = ""
+    environment: Environment = Field(default_factory=Environment)
+    mooring: Mooring | None = None
+    body: Body = Field(default_factory=Body)
+    statics: Statics = Field(default_factory=Statics)
+
+    @model_validator(mode="after")
+    def _consistent(self):
+        if self.mooring is None:
+            return self
+        problems = []
+        types = {t.name: t for t in self.mooring.line_types}
+        if len(types) != len(self.mooring.line_types):
+            problems.append("mooring.line_types: names must be unique")
+        depth = self.environment.depth
+        for i, line in enumerate(self.mooring.lines):
+            where = f"mooring.lines.{i}"
+            for j, seg in enumerate(line.segments):
+                if seg.type not in types:
+                    problems.append(f"{where}.segments.{j}.type = {seg.type!r}: unknown segment "
+                                    f"type; allowed: {', '.join(sorted(types))}")
+            if line.anchor[2] < -depth - 1e-9:
+                problems.append(f"{where}.anchor = {line.anchor}: below the seabed "
+                                f"(z = {-depth} m)")
+            fairlead_z = line.fairlead[2] + self.body.pose[2]
+            if fairlead_z < -depth:
+                problems.append(f"{where}.fairlead = {line.fairlead}: below the seabed "
+                                f"(z = {-depth} m) at the body pose")
+            if problems:
+                continue
+            # can the line reach the fairlead without straining beyond its limit?
+            reach = sum(seg.length * (1.0 + types[seg.type].max_strain) for seg in line.segments)
+            fx = line.fairlead[0] + self.body.pose[0] - line.anchor[0]
+            fy = line.fairlead[1] + self.body.pose[1] - line.anchor[1]
+            fz = fairlead_z - line.anchor[2]
+            distance = math.sqrt(fx * fx + fy * fy + fz * fz)
+            if distance > reach:
+                length = sum(seg.length for seg in line.segments)
+                problems.append(f"{where}.segments: total length {length:.6g} m cannot reach "
+                                f"the fairlead {distance:.6g} m away even stretched to its "
+                                "line types' max_strain")
+        if problems:
+            raise ValueError("\n".join(problems))
+        return self
