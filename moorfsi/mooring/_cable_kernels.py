@@ -1,0 +1,391 @@
+"""Numba kernels of the gradient-deficient ANCF cable (METHODS.md section 10.3).
+
+Global ordering of the unknowns: node-major, 6 per node,
+``[x, y, z, dx/ds, dy/ds, dz/ds]`` (position, then slope with respect to the unstretched
+arc length s).  Element ``e`` joins nodes ``e`` and ``e + 1``; its 12 unknowns are the
+contiguous global entries ``6 e .. 6 e + 11`` in the order of the cubic Hermite shape
+functions ``s1 (r0), s2 (r0'), s3 (r1), s4 (r1')``.  Every element matrix therefore lies in
+a band of half-width 11; matrices are accumulated in LAPACK band storage
+``ab[BAND + i - j, j] = A[i, j]`` with ``BAND = 11`` (``scipy.linalg.solve_banded((11, 11), ab, b)``).
+
+All loads are per unit unstretched length and integrated by Gauss quadrature on
+``xi_bar = s / l`` in [0, 1].
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+BAND = 11
+NGAUSS = 5
+
+_gauss_x, _gauss_w = np.polynomial.legendre.leggauss(NGAUSS)
+GAUSS_XI = 0.5 * (_gauss_x + 1.0)  # on [0, 1]
+GAUSS_W = 0.5 * _gauss_w  # sums to 1
+
+STRAIN_ENGINEERING = 0
+STRAIN_GREEN_LAGRANGE = 1
+
+
+@njit(cache=True)
+def hermite(x, length, s, ds, dds):
+    """Cubic Hermite shapes at xi_bar = x: values s, d/ds (1/m), d2/ds2 (1/m^2)."""
+    x2 = x * x
+    x3 = x2 * x
+    s[0] = 1.0 - 3.0 * x2 + 2.0 * x3
+    s[1] = length * (x - 2.0 * x2 + x3)
+    s[2] = 3.0 * x2 - 2.0 * x3
+    s[3] = length * (x3 - x2)
+    ds[0] = (-6.0 * x + 6.0 * x2) / length
+    ds[1] = 1.0 - 4.0 * x + 3.0 * x2
+    ds[2] = (6.0 * x - 6.0 * x2) / length
+    ds[3] = 3.0 * x2 - 2.0 * x
+    dds[0] = (-6.0 + 12.0 * x) / (length * length)
+    dds[1] = (-4.0 + 6.0 * x) / length
+    dds[2] = (6.0 - 12.0 * x) / (length * length)
+    dds[3] = (6.0 * x - 2.0) / length
+
+
+@njit(cache=True)
+def _add_band(ab, i, j, value):
+    ab[BAND + i - j, j] += value
+
+
+@njit(cache=True)
+def axial_law(stretch, EA, no_compression, strain_measure):
+    """Return (a, b): axial force vector n = a r' and b = (da/d lambda) / lambda.
+
+    Engineering strain: tension T = EA (lambda - 1), a = T / lambda.
+    Green-Lagrange (thesis III.125): a = EA (lambda^2 - 1) / 2 (second Piola-Kirchhoff).
+    """
+    if strain_measure == STRAIN_GREEN_LAGRANGE:
+        strain = 0.5 * (stretch * stretch - 1.0)
+        if no_compression and strain < 0.0:
+            return 0.0, 0.0
+        return EA * strain, EA
+    if no_compression and stretch < 1.0:
+        return 0.0, 0.0
+    return EA * (1.0 - 1.0 / stretch), EA / (stretch * stretch * stretch)
+
+
+@njit(cache=True)
+def assemble_cable(q, v, acc, length, EA, EI, damping, no_compression, strain_measure,
+                   weight, mass_per_length, point_mass, point_force,
+                   diameter, cd_normal, cd_tangential, ca_normal, ca_tangential, rho_fluid,
+                   fluid_velocity, fluid_acceleration,
+                   seabed_on, seabed_point, seabed_normal, seabed_stiffness, seabed_damping,
+                   mu_axial, mu_transverse, friction_velocity,
+                   gauss_xi, gauss_w, c_mass, c_damp, c_stiff, want_jacobian, residual, ab):
+    """Residual R = M a + f_int(q, v) - f_ext(q, v, a) and Jacobian
+    c_mass dR/da + c_damp dR/dv + c_stiff dR/dq (band storage, added to ``ab``).
+
+    Units: lengths m, EA N, EI N m^2, damping N s (tension per unit strain rate), weight
+    N/m (submerged, acting along -z), mass_per_length kg/m, point_mass kg (per node),
+    point_force N (per node, 3), diameter m, rho_fluid kg/m^3, fluid kinematics at nodes
+    (n_nodes, 3), seabed stiffness Pa/m and damping Pa s/m (per unit length and diameter).
+    """
+    n_elem = length.shape[0]
+    residual[:] = 0.0
+    s = np.zeros(4)
+    ds = np.zeros(4)
+    dds = np.zeros(4)
+    rp = np.zeros(3)
+    rpp = np.zeros(3)
+    vp = np.zeros(3)
+    r = np.zeros(3)
+    rv = np.zeros(3)
+    ra = np.zeros(3)
+    dn_dr = np.zeros((3, 3))
+    dn_dv = np.zeros((3, 3))
+    kc = np.zeros((3, 3))
+    dc = np.zeros((3, 3))
+    nvec = np.zeros(3)
+    fvec = np.zeros(3)
+    ta = np.zeros(3)
+    tb = np.zeros(3)
+    t = np.zeros(3)
+    u = np.zeros(3)
+    du = np.zeros(3)
+    un = np.zeros(3)
+    f_node = np.zeros(3)
+    ng = gauss_xi.shape[0]
+    for e in range(n_elem):
+        base = 6 * e
+        le = length[e]
+        for g in range(ng):
+            x = gauss_xi[g]
+            wq = gauss_w[g] * le
+            hermite(x, le, s, ds, dds)
+            for c in range(3):
+                rp[c] = 0.0
+                rpp[c] = 0.0
+                vp[c] = 0.0
+                r[c] = 0.0
+                rv[c] = 0.0
+                ra[c] = 0.0
+            for k in range(4):
+                for c in range(3):
+                    idx = base + 3 * k + c
+                    rp[c] += ds[k] * q[idx]
+                    rpp[c] += dds[k] * q[idx]
+                    vp[c] += ds[k] * v[idx]
+                    r[c] += s[k] * q[idx]
+                    rv[c] += s[k] * v[idx]
+                    ra[c] += s[k] * acc[idx]
+            # --- consistent structural mass: M a
+            mu = mass_per_length[e]
+            for k in range(4):
+                for c in range(3):
+                    residual[base + 3 * k + c] += wq * mu * s[k] * ra[c]
+            # --- axial force (elastic + material damping) and its tangents
+            stretch = math.sqrt(rp[0] * rp[0] + rp[1] * rp[1] + rp[2] * rp[2])
+            a_el, b_el = axial_law(stretch, EA[e], no_compression[e], strain_measure)
+            rate = rp[0] * vp[0] + rp[1] * vp[1] + rp[2] * vp[2]  # = lambda * dlambda/dt
+            inv_l2 = 1.0 / (stretch * stretch)
+            a_d = damping[e] * rate * inv_l2
+            a_tot = a_el + a_d
+            for c in range(3):
+                nvec[c] = a_tot * rp[c]
+            for k in range(4):
+                for c in range(3):
+                    residual[base + 3 * k + c] += wq * (ds[k] * nvec[c] + EI[e] * dds[k] * rpp[c])
+            # --- submerged weight (consistent load)
+            for k in range(4):
+                residual[base + 3 * k + 2] += wq * s[k] * weight[e]
+            # --- seabed contact and friction at the Gauss points
+            fn = 0.0
+            if seabed_on:
+                pen = 0.0
+                vn = 0.0
+                for c in range(3):
+                    pen -= (r[c] - seabed_point[c]) * seabed_normal[c]
+                    vn += rv[c] * seabed_normal[c]
+                if pen > 0.0:
+                    fn = diameter[e] * (seabed_stiffness * pen - seabed_damping * vn)
+                    if fn > 0.0:
+                        for c in range(3):
+                            fvec[c] = fn * seabed_normal[c]
+                        # friction: axial direction = cable tangent projected on the plane
+                        tdotn = 0.0
+                        for c in range(3):
+                            tdotn += rp[c] * seabed_normal[c]
+                        for c in range(3):
+                            ta[c] = rp[c] - tdotn * seabed_normal[c]
+                        tan_norm = math.sqrt(ta[0] ** 2 + ta[1] ** 2 + ta[2] ** 2)
+                        for c in range(3):
+                            ta[c] /= tan_norm
+                        tb[0] = seabed_normal[1] * ta[2] - seabed_normal[2] * ta[1]
+                        tb[1] = seabed_normal[2] * ta[0] - seabed_normal[0] * ta[2]
+                        tb[2] = seabed_normal[0] * ta[1] - seabed_normal[1] * ta[0]
+                        va = rv[0] * ta[0] + rv[1] * ta[1] + rv[2] * ta[2]
+                        vb = rv[0] * tb[0] + rv[1] * tb[1] + rv[2] * tb[2]
+                        sa = va / friction_velocity
+                        lin_a = 1.0
+                        if sa > 1.0:
+                            sa = 1.0
+                            lin_a = 0.0
+                        elif sa < -1.0:
+                            sa = -1.0
+                            lin_a = 0.0
+                        sb = vb / friction_velocity
+                        lin_b = 1.0
+                        if sb > 1.0:
+                            sb = 1.0
+                            lin_b = 0.0
+                        elif sb < -1.0:
+                            sb = -1.0
+                            lin_b = 0.0
+                        for c in range(3):
+                            fvec[c] -= fn * (mu_axial * sa * ta[c] + mu_transverse * sb * tb[c])
+                        for k in range(4):
+                            for c in range(3):
+                                residual[base + 3 * k + c] -= wq * s[k] * fvec[c]
+                        if want_jacobian:
+                            kn = diameter[e] * seabed_stiffness
+                            cn = diameter[e] * seabed_damping
+                            for c in range(3):
+                                for d in range(3):
+                                    nn = seabed_normal[c] * seabed_normal[d]
+                                    fr = mu_axial * sa * ta[c] + mu_transverse * sb * tb[c]
+                                    # dF/dr = -kn n n^T (normal), friction scales with fn
+                                    kc[c, d] = kn * nn - fr * kn * seabed_normal[d]
+                                    dc[c, d] = cn * nn - fr * cn * seabed_normal[d] + fn / friction_velocity * (
+                                        mu_axial * lin_a * ta[c] * ta[d] + mu_transverse * lin_b * tb[c] * tb[d])
+                            for k in range(4):
+                                for m in range(4):
+                                    fac = wq * s[k] * s[m]
+                                    for c in range(3):
+                                        for d in range(3):
+                                            _add_band(ab, base + 3 * k + c, base + 3 * m + d,
+                                                      fac * (c_stiff * kc[c, d] + c_damp * dc[c, d]))
+            if want_jacobian:
+                # mass
+                for k in range(4):
+                    for m in range(4):
+                        fac = c_mass * wq * mu * s[k] * s[m]
+                        for c in range(3):
+                            _add_band(ab, base + 3 * k + c, base + 3 * m + c, fac)
+                # axial tangents: dn/dr' and dn/dv'
+                for c in range(3):
+                    for d in range(3):
+                        dn_dr[c, d] = b_el * rp[c] * rp[d] + rp[c] * damping[e] * inv_l2 * (
+                            vp[d] - 2.0 * rate * inv_l2 * rp[d])
+                        dn_dv[c, d] = damping[e] * inv_l2 * rp[c] * rp[d]
+                    dn_dr[c, c] += a_tot
+                for k in range(4):
+                    for m in range(4):
+                        fac = wq * ds[k] * ds[m]
+                        fb = wq * EI[e] * dds[k] * dds[m]
+                        for c in range(3):
+                            for d in range(3):
+                                val = fac * (c_stiff * dn_dr[c, d] + c_damp * dn_dv[c, d])
+                                if c == d:
+                                    val += c_stiff * fb
+                                _add_band(ab, base + 3 * k + c, base + 3 * m + d, val)
+        # --- Morison loads: nodal values, distributed linearly along the element (IV.73-74)
+        if rho_fluid > 0.0:
+            area = 0.25 * math.pi * diameter[e] ** 2
+            for j in range(2):
+                node = e + j
+                nb = 6 * node
+                tx = q[nb + 3]
+                ty = q[nb + 4]
+                tz = q[nb + 5]
+                tn = math.sqrt(tx * tx + ty * ty + tz * tz)
+                t[0] = tx / tn
+                t[1] = ty / tn
+                t[2] = tz / tn
+                for c in range(3):
+                    u[c] = fluid_velocity[node, c] - v[nb + c]
+                    du[c] = fluid_acceleration[node, c] - acc[nb + c]
+                ut_s = u[0] * t[0] + u[1] * t[1] + u[2] * t[2]
+                for c in range(3):
+                    un[c] = u[c] - ut_s * t[c]
+                un_mag = math.sqrt(un[0] ** 2 + un[1] ** 2 + un[2] ** 2)
+                cn_ = 0.5 * rho_fluid * cd_normal[e] * diameter[e]
+                ct_ = 0.5 * rho_fluid * cd_tangential[e] * math.pi * diameter[e]
+                dut_s = du[0] * t[0] + du[1] * t[1] + du[2] * t[2]
+                for c in range(3):
+                    f_node[c] = (cn_ * un_mag * un[c] + ct_ * abs(ut_s) * ut_s * t[c]
+                                 + rho_fluid * area * (ca_normal[e] * (du[c] - dut_s * t[c])
+                                                       + ca_tangential[e] * dut_s * t[c]
+                                                       + fluid_acceleration[node, c]))
+                # weights P[k] = int_0^1 s_k phi_j d xi_bar * l, phi_0 = 1 - x, phi_1 = x
+                for g in range(ng):
+                    x = gauss_xi[g]
+                    wq = gauss_w[g] * le
+                    hermite(x, le, s, ds, dds)
+                    phi = 1.0 - x if j == 0 else x
+                    for k in range(4):
+                        for c in range(3):
+                            residual[base + 3 * k + c] -= wq * s[k] * phi * f_node[c]
+                if want_jacobian:
+                    # dR/dv_node = + df/du ; dR/da_node = + rho A (Can Pn + Cat t t^T)
+                    for c in range(3):
+                        for d in range(3):
+                            pn = (1.0 if c == d else 0.0) - t[c] * t[d]
+                            dfdu = 2.0 * ct_ * abs(ut_s) * t[c] * t[d] + cn_ * un_mag * pn
+                            if un_mag > 0.0:
+                                dfdu += cn_ * un[c] * un[d] / un_mag
+                            dc[c, d] = dfdu
+                            kc[c, d] = rho_fluid * area * (ca_normal[e] * pn + ca_tangential[e] * t[c] * t[d])
+                    for g in range(ng):
+                        x = gauss_xi[g]
+                        wq = gauss_w[g] * le
+                        hermite(x, le, s, ds, dds)
+                        phi = 1.0 - x if j == 0 else x
+                        for k in range(4):
+                            fac = wq * s[k] * phi
+                            for c in range(3):
+                                for d in range(3):
+                                    _add_band(ab, base + 3 * k + c, nb + d,
+                                              fac * (c_damp * dc[c, d] + c_mass * kc[c, d]))
+    # --- point masses / buoys at nodes
+    n_nodes = n_elem + 1
+    for node in range(n_nodes):
+        nb = 6 * node
+        for c in range(3):
+            residual[nb + c] += point_mass[node] * acc[nb + c] - point_force[node, c]
+            if want_jacobian:
+                _add_band(ab, nb + c, nb + c, c_mass * point_mass[node])
+
+
+@njit(cache=True)
+def node_tension(q, length, EA, strain_measure, no_compression):
+    """Tension (N) at every node from its slope (stretch = |r'|); interior nodes take the
+    mean of the two adjacent elements' laws (they differ only at segment junctions)."""
+    n_elem = length.shape[0]
+    out = np.zeros(n_elem + 1)
+    count = np.zeros(n_elem + 1)
+    for e in range(n_elem):
+        for j in range(2):
+            nb = 6 * (e + j)
+            lam = math.sqrt(q[nb + 3] ** 2 + q[nb + 4] ** 2 + q[nb + 5] ** 2)
+            a, b = axial_law(lam, EA[e], no_compression[e], strain_measure)
+            out[e + j] += a * lam
+            count[e + j] += 1.0
+    return out / count
+
+
+@njit(cache=True)
+def cable_energy(q, v, length, EA, EI, strain_measure, no_compression, weight, mass_per_length,
+                 point_mass, point_force, gauss_xi, gauss_w):
+    """Kinetic energy, elastic strain energy and potential of the weights (J)."""
+    n_elem = length.shape[0]
+    s = np.zeros(4)
+    ds = np.zeros(4)
+    dds = np.zeros(4)
+    kinetic = 0.0
+    elastic = 0.0
+    potential = 0.0
+    for e in range(n_elem):
+        base = 6 * e
+        le = length[e]
+        for g in range(gauss_xi.shape[0]):
+            hermite(gauss_xi[g], le, s, ds, dds)
+            wq = gauss_w[g] * le
+            rp = np.zeros(3)
+            rpp = np.zeros(3)
+            rv = np.zeros(3)
+            z = 0.0
+            for k in range(4):
+                for c in range(3):
+                    rp[c] += ds[k] * q[base + 3 * k + c]
+                    rpp[c] += dds[k] * q[base + 3 * k + c]
+                    rv[c] += s[k] * v[base + 3 * k + c]
+                z += s[k] * q[base + 3 * k + 2]
+            lam = math.sqrt(rp[0] ** 2 + rp[1] ** 2 + rp[2] ** 2)
+            if strain_measure == STRAIN_GREEN_LAGRANGE:
+                eps = 0.5 * (lam * lam - 1.0)
+            else:
+                eps = lam - 1.0
+            if not (no_compression[e] and eps < 0.0):
+                elastic += wq * 0.5 * EA[e] * eps * eps
+            elastic += wq * 0.5 * EI[e] * (rpp[0] ** 2 + rpp[1] ** 2 + rpp[2] ** 2)
+            kinetic += wq * 0.5 * mass_per_length[e] * (rv[0] ** 2 + rv[1] ** 2 + rv[2] ** 2)
+            potential += wq * weight[e] * z
+    for node in range(n_elem + 1):
+        nb = 6 * node
+        kinetic += 0.5 * point_mass[node] * (v[nb] ** 2 + v[nb + 1] ** 2 + v[nb + 2] ** 2)
+        for c in range(3):
+            potential -= point_force[node, c] * q[nb + c]
+    return kinetic, elastic, potential
+
+
+@njit(cache=True)
+def evaluate_points(q, length, element, xi_bar):
+    """Positions (m) on the cable at local coordinates xi_bar of the given elements."""
+    out = np.zeros((element.shape[0], 3))
+    s = np.zeros(4)
+    ds = np.zeros(4)
+    dds = np.zeros(4)
+    for p in range(element.shape[0]):
+        e = element[p]
+        hermite(xi_bar[p], length[e], s, ds, dds)
+        for k in range(4):
+            for c in range(3):
+                out[p, c] += s[k] * q[6 * e + 3 * k + c]
+    return out

@@ -1,0 +1,348 @@
+"""Static equilibrium and implicit time integration of ANCF cables.
+
+Time integration: the generalised-alpha method in the form of Arnold & Bruls (2007), in
+which the equations of motion hold exactly at t_{n+1} and a pseudo-acceleration ``a``
+carries the numerical dissipation (rho_inf = 1: no dissipation; second order for any
+rho_inf):
+
+    (1 - alpha_m) a_{n+1} + alpha_m a_n = (1 - alpha_f) acc_{n+1} + alpha_f acc_n
+    q_{n+1} = q_n + h v_n + h^2 (1/2 - beta) a_n + h^2 beta a_{n+1}
+    v_{n+1} = v_n + h (1 - gamma) a_n + h gamma a_{n+1}
+    R(q_{n+1}, v_{n+1}, acc_{n+1}, t_{n+1}) = 0       (Newton on acc_{n+1})
+
+with the band Jacobian  dR/dacc = M + gamma' D + beta' K,  beta' = h^2 beta (1-alpha_f)/(1-alpha_m),
+gamma' = h gamma (1-alpha_f)/(1-alpha_m).  Nodes with prescribed motion are eliminated
+(their rows replaced by identities); their reaction is the residual of their rows.
+
+The step is chosen for accuracy; a step whose Newton iteration fails is retried with half
+the step (down to ``min_step``), and a run that still fails, or meets a NaN, raises
+``CableDivergenceError`` carrying the last good state.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from scipy.linalg import solve_banded
+
+from moorfsi.mooring import _cable_kernels as kern
+from moorfsi.mooring.cable import Cable
+
+
+class CableDivergenceError(RuntimeError):
+    """Raised when a cable solve diverges; ``state`` is the last good (t, q, v, acc)."""
+
+    def __init__(self, message, state=None):
+        super().__init__(message)
+        self.state = state
+
+
+def _eliminate(ab, rhs, dofs):
+    """Replace rows and columns ``dofs`` of a band matrix by the identity, rhs by 0."""
+    n = ab.shape[1]
+    band = kern.BAND
+    for i in dofs:
+        ab[:, i] = 0.0  # column i
+        lo, hi = max(0, i - band), min(n, i + band + 1)
+        for j in range(lo, hi):  # row i
+            ab[band + i - j, j] = 0.0
+        ab[band, i] = 1.0
+        rhs[i] = 0.0
+
+
+def force_scale(cable: Cable) -> float:
+    """A force (N) used to scale the Newton tolerances: the line's total weight."""
+    weight = float(np.sum(np.abs(cable.weight) * cable.length)) + float(np.abs(cable.point_force).sum())
+    return max(weight, 1e-6 * float(np.max(cable.EA)))
+
+
+def apply_constraints(cable: Cable, q, v, acc, t):
+    for node, motion in cable.constraints.items():
+        sl = slice(6 * node, 6 * node + 3)
+        q[sl] = motion.position(t)
+        if v is not None:
+            v[sl] = motion.velocity(t)
+        if acc is not None:
+            acc[sl] = motion.acceleration(t)
+
+
+def solve_static(cable: Cable, q0, t: float = 0.0, tol: float = 1e-10, max_iterations: int = 100,
+                 raise_on_failure: bool = True):
+    """Static equilibrium (Newton with backtracking line search) from the guess ``q0``.
+
+    Returns (q, info) with info = {"iterations", "residual_N", "converged"}.  The guess must
+    be in tension (e.g. the catenary, or a straight line between the ends); for a
+    compressed start use ``relax`` first.  tol is relative to ``force_scale``.
+    """
+    q = np.array(q0, dtype=float)
+    zero = np.zeros_like(q)
+    apply_constraints(cable, q, None, None, t)
+    fixed = cable.constrained_dofs()
+    scale = force_scale(cable)
+    free = cable.free_dofs()
+
+    def residual_norm(x):
+        r, _ = cable.assemble(x, zero, zero, t, jacobian=False)
+        return float(np.max(np.abs(r[free]))), r
+
+    norm, _ = residual_norm(q)
+    for it in range(max_iterations):
+        r, ab = cable.assemble(q, zero, zero, t, c_mass=0.0, c_damp=0.0, c_stiff=1.0)
+        norm = float(np.max(np.abs(r[free])))
+        if norm < tol * scale:
+            return q, {"iterations": it, "residual_N": norm, "converged": True}
+        rhs = -r
+        _eliminate(ab, rhs, fixed)
+        try:
+            dq = solve_banded((kern.BAND, kern.BAND), ab, rhs, check_finite=False)
+        except (np.linalg.LinAlgError, ValueError):
+            break
+        if not np.all(np.isfinite(dq)):
+            break
+        step = 1.0
+        for _ in range(30):
+            trial = q + step * dq
+            trial_norm, _ = residual_norm(trial)
+            if np.isfinite(trial_norm) and trial_norm < norm * (1 - 1e-4 * step) + 1e-300:
+                break
+            step *= 0.5
+        q = trial
+    if raise_on_failure:
+        raise CableDivergenceError(
+            f"solve_static: Newton did not converge after {max_iterations} iterations "
+            f"(max residual {norm:.3e} N, tolerance {tol * scale:.3e} N); start from a state in "
+            f"tension or call relax() first", state=(t, q, zero, zero))
+    return q, {"iterations": max_iterations, "residual_N": norm, "converged": False}
+
+
+@dataclass
+class GeneralizedAlpha:
+    """Generalised-alpha parameters from the spectral radius at infinite frequency."""
+
+    rho_inf: float = 0.8
+
+    def __post_init__(self):
+        if not 0.0 <= self.rho_inf <= 1.0:
+            raise ValueError(f"rho_inf must be in [0, 1], got {self.rho_inf}")
+        r = self.rho_inf
+        self.alpha_m = (2 * r - 1) / (r + 1)
+        self.alpha_f = r / (r + 1)
+        self.gamma = 0.5 + self.alpha_f - self.alpha_m
+        self.beta = 0.25 * (self.gamma + 0.5) ** 2
+
+
+@dataclass
+class CableState:
+    t: float
+    q: np.ndarray
+    v: np.ndarray
+    acc: np.ndarray  # true accelerations
+    a: np.ndarray  # generalised-alpha pseudo-accelerations
+
+
+@dataclass
+class TimeHistory:
+    """Recorded outputs: times (s), end forces (N, the force the cable applies on the
+    support; 3 components), energies (J), node positions (m) at the output times."""
+
+    time: list = field(default_factory=list)
+    fairlead_force: list = field(default_factory=list)
+    anchor_force: list = field(default_factory=list)
+    energy: list = field(default_factory=list)
+    external_work: list = field(default_factory=list)
+    positions: list = field(default_factory=list)
+    tension: list = field(default_factory=list)
+    newton_iterations: list = field(default_factory=list)
+
+    def arrays(self) -> dict:
+        return {k: np.asarray(v) for k, v in self.__dict__.items()}
+
+    @property
+    def fairlead_tension(self) -> np.ndarray:
+        return np.linalg.norm(np.asarray(self.fairlead_force), axis=1)
+
+    @property
+    def anchor_tension(self) -> np.ndarray:
+        return np.linalg.norm(np.asarray(self.anchor_force), axis=1)
+
+
+class CableSimulation:
+    """Implicit dynamics of one cable.
+
+    Parameters: cable; q0 (initial unknowns; velocities zero unless v0); step (s);
+    rho_inf; tol (Newton residual tolerance relative to the line weight); max_iterations;
+    min_step (s); output_every (steps between recorded samples); record_positions.
+    """
+
+    def __init__(self, cable: Cable, q0, step: float, v0=None, t0: float = 0.0, rho_inf: float = 0.8,
+                 tol: float = 1e-7, max_iterations: int = 25, min_step: float | None = None,
+                 output_every: int = 1, record_positions: bool = False, fairlead_node: int = -1,
+                 anchor_node: int = 0):
+        if not step > 0:
+            raise ValueError(f"step must be > 0 s, got {step!r}")
+        self.cable = cable
+        self.step = float(step)
+        self.min_step = float(min_step) if min_step is not None else self.step / 64
+        self.scheme = GeneralizedAlpha(rho_inf)
+        self.tol = tol * force_scale(cable)
+        self.max_iterations = max_iterations
+        self.output_every = max(1, int(output_every))
+        self.record_positions = record_positions
+        self.fairlead_node = cable._node_index(fairlead_node)
+        self.anchor_node = cable._node_index(anchor_node)
+        q = np.array(q0, dtype=float)
+        v = np.zeros_like(q) if v0 is None else np.array(v0, dtype=float)
+        acc = np.zeros_like(q)
+        apply_constraints(cable, q, v, acc, t0)
+        self.fixed = cable.constrained_dofs()
+        self.free = cable.free_dofs()
+        # consistent initial acceleration: M acc = f(q, v) on the free unknowns
+        r, ab = cable.assemble(q, v, acc, t0, c_mass=1.0)
+        rhs = -r
+        _eliminate(ab, rhs, self.fixed)
+        acc = acc + solve_banded((kern.BAND, kern.BAND), ab, rhs, check_finite=False)
+        self.state = CableState(t0, q, v, acc, acc.copy())
+        self.history = TimeHistory()
+        self._residual = cable.assemble(q, v, acc, t0, jacobian=False)[0]
+        self._work = 0.0
+        self._steps = 0
+        self._record()
+
+    # -------------------------------------------------------------- one step
+    def _try_step(self, h):
+        s, p, cable = self.state, self.scheme, self.cable
+        t1 = s.t + h
+        beta_p = h * h * p.beta * (1 - p.alpha_f) / (1 - p.alpha_m)
+        gamma_p = h * p.gamma * (1 - p.alpha_f) / (1 - p.alpha_m)
+        q_base = s.q + h * s.v + h * h * (0.5 - p.beta) * s.a
+        v_base = s.v + h * (1 - p.gamma) * s.a
+        acc = s.acc.copy()
+        prescribed_q = np.empty(self.fixed.size)
+        prescribed_v = np.empty(self.fixed.size)
+        prescribed_acc = np.empty(self.fixed.size)
+        tmp_q, tmp_v, tmp_a = np.zeros_like(s.q), np.zeros_like(s.q), np.zeros_like(s.q)
+        apply_constraints(cable, tmp_q, tmp_v, tmp_a, t1)
+        prescribed_q[:], prescribed_v[:], prescribed_acc[:] = tmp_q[self.fixed], tmp_v[self.fixed], tmp_a[self.fixed]
+        acc[self.fixed] = prescribed_acc
+        for it in range(self.max_iterations):
+            a_new = ((1 - p.alpha_f) * acc + p.alpha_f * s.acc - p.alpha_m * s.a) / (1 - p.alpha_m)
+            q = q_base + h * h * p.beta * a_new
+            v = v_base + h * p.gamma * a_new
+            q[self.fixed] = prescribed_q
+            v[self.fixed] = prescribed_v
+            r, ab = cable.assemble(q, v, acc, t1, c_mass=1.0, c_damp=gamma_p, c_stiff=beta_p)
+            norm = float(np.max(np.abs(r[self.free])))
+            if not math.isfinite(norm):
+                return None
+            if norm < self.tol:
+                a_new[self.fixed] = prescribed_acc
+                return CableState(t1, q, v, acc, a_new), r, it
+            rhs = -r
+            _eliminate(ab, rhs, self.fixed)
+            try:
+                dacc = solve_banded((kern.BAND, kern.BAND), ab, rhs, check_finite=False)
+            except (np.linalg.LinAlgError, ValueError):
+                return None
+            acc = acc + dacc
+        return None
+
+    def advance(self, t_end: float, callback=None):
+        """Integrate to ``t_end`` (s).  callback(sim) after every step, if given."""
+        while self.state.t < t_end - 1e-12:
+            h = min(self.step, t_end - self.state.t)
+            result = None
+            while result is None:
+                result = self._try_step(h)
+                if result is None:
+                    h *= 0.5
+                    if h < self.min_step:
+                        s = self.state
+                        raise CableDivergenceError(
+                            f"cable dynamics diverged at t = {s.t:.6g} s: Newton failed (or met a NaN) "
+                            f"with steps down to {h * 2:.3e} s (min_step {self.min_step:.3e} s); "
+                            f"the last good state (t = {s.t:.6g} s) is kept in .state",
+                            state=(s.t, s.q.copy(), s.v.copy(), s.acc.copy()))
+            new_state, residual, iterations = result
+            self._accumulate_work(new_state, residual)
+            self.state, self._residual = new_state, residual
+            self._steps += 1
+            self._last_iterations = iterations
+            if self._steps % self.output_every == 0:
+                self._record(iterations)
+            if callback is not None:
+                callback(self)
+        return self.history
+
+    def _accumulate_work(self, new_state, residual):
+        """Work done on the cable by the prescribed ends (trapezoidal rule), J."""
+        old_state, old_r = self.state, self._residual
+        for node in self.cable.constraints:
+            sl = slice(6 * node, 6 * node + 3)
+            dx = new_state.q[sl] - old_state.q[sl]
+            self._work += 0.5 * float(np.dot(old_r[sl] + residual[sl], dx))
+
+    def _record(self, iterations=0):
+        s, c, h = self.state, self.cable, self.history
+        h.time.append(s.t)
+        h.fairlead_force.append(c.end_force(self._residual, self.fairlead_node))
+        h.anchor_force.append(c.end_force(self._residual, self.anchor_node))
+        h.energy.append(c.energy(s.q, s.v)["total"])
+        h.external_work.append(self._work)
+        h.newton_iterations.append(iterations)
+        if self.record_positions:
+            h.positions.append(c.positions(s.q).copy())
+            h.tension.append(c.tension(s.q))
+
+    def energy_report(self) -> dict:
+        """Energy balance (J): change of mechanical energy, work of the prescribed ends,
+        and their difference (dissipated by damping, drag, friction and the scheme)."""
+        e = np.asarray(self.history.energy)
+        w = np.asarray(self.history.external_work)
+        return {"energy_change_J": float(e[-1] - e[0]), "end_work_J": float(w[-1] - w[0]),
+                "dissipated_J": float((w[-1] - w[0]) - (e[-1] - e[0])),
+                "constraint_drift_m": self.constraint_drift()}
+
+    def constraint_drift(self) -> float:
+        """Largest distance (m) between a constrained node and its prescribed position."""
+        drift = 0.0
+        for node, motion in self.cable.constraints.items():
+            drift = max(drift, float(np.linalg.norm(self.state.q[6 * node:6 * node + 3] - motion.position(self.state.t))))
+        return drift
+
+    def save_state(self, path):
+        s = self.state
+        np.savez(path, t=s.t, q=s.q, v=s.v, acc=s.acc, a=s.a)
+
+
+def relax(cable: Cable, q0, duration: float, step: float, damping_time: float | None = None,
+          t0: float = 0.0, rho_inf: float = 0.0):
+    """Dynamic relaxation: integrate with strong numerical dissipation (rho_inf = 0) and,
+    optionally, extra mass-proportional damping, then return the final q.  Used to reach
+    equilibrium from a compressed or straight start before ``solve_static``."""
+    sim = CableSimulation(cable, q0, step=step, t0=t0, rho_inf=rho_inf, tol=1e-6)
+    sim.advance(t0 + duration)
+    return sim.state.q.copy()
+
+
+def write_vtk_series(cable: Cable, history: TimeHistory, out_dir, name="cable"):
+    """Write a legacy-VTK polyline per recorded sample plus a ParaView ``.vtk.series`` file."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    files = []
+    for k, (t, pts) in enumerate(zip(history.time, history.positions)):
+        fname = f"{name}_{k:05d}.vtk"
+        tension = history.tension[k] if history.tension else np.zeros(len(pts))
+        lines = ["# vtk DataFile Version 3.0", f"{name} t={t:.6f}", "ASCII", "DATASET POLYDATA",
+                 f"POINTS {len(pts)} double"]
+        lines += [f"{p[0]:.9g} {p[1]:.9g} {p[2]:.9g}" for p in pts]
+        lines += [f"LINES 1 {len(pts) + 1}", " ".join([str(len(pts))] + [str(i) for i in range(len(pts))]),
+                  f"POINT_DATA {len(pts)}", "SCALARS tension_N double 1", "LOOKUP_TABLE default"]
+        lines += [f"{x:.9g}" for x in tension]
+        (out / fname).write_text("\n".join(lines) + "\n")
+        files.append({"name": fname, "time": float(t)})
+    (out / f"{name}.vtk.series").write_text(json.dumps({"file-series-version": "1.0", "files": files}))
+    return out / f"{name}.vtk.series"
