@@ -70,7 +70,7 @@ def apply_constraints(cable: Cable, q, v, acc, t):
             acc[sl] = motion.acceleration(t)
 
 
-def solve_static(cable: Cable, q0, t: float = 0.0, tol: float = 1e-10, max_iterations: int = 100,
+def solve_static(cable: Cable, q0, t: float = 0.0, tol: float = 1e-8, max_iterations: int = 100,
                  raise_on_failure: bool = True):
     """Static equilibrium (Newton with backtracking line search) from the guess ``q0``.
 
@@ -228,6 +228,7 @@ class CableSimulation:
         apply_constraints(cable, tmp_q, tmp_v, tmp_a, t1)
         prescribed_q[:], prescribed_v[:], prescribed_acc[:] = tmp_q[self.fixed], tmp_v[self.fixed], tmp_a[self.fixed]
         acc[self.fixed] = prescribed_acc
+        previous_norm, previous_acc, direction, damping = math.inf, None, None, 1.0
         for it in range(self.max_iterations):
             a_new = ((1 - p.alpha_f) * acc + p.alpha_f * s.acc - p.alpha_m * s.a) / (1 - p.alpha_m)
             q = q_base + h * h * p.beta * a_new
@@ -237,16 +238,24 @@ class CableSimulation:
             r, ab = cable.assemble(q, v, acc, t1, c_mass=1.0, c_damp=gamma_p, c_stiff=beta_p)
             norm = float(np.max(np.abs(r[self.free])))
             if not math.isfinite(norm):
-                return None
+                norm = math.inf
             if norm < self.tol:
                 a_new[self.fixed] = prescribed_acc
                 return CableState(t1, q, v, acc, a_new), r, it
+            if norm > previous_norm and damping > 1.0 / 16:
+                # backtrack along the last Newton direction
+                damping *= 0.5
+                acc = previous_acc + damping * direction
+                continue
             rhs = -r
             _eliminate(ab, rhs, self.fixed)
             try:
                 dacc = solve_banded((kern.BAND, kern.BAND), ab, rhs, check_finite=False)
             except (np.linalg.LinAlgError, ValueError):
                 return None
+            if not np.all(np.isfinite(dacc)):
+                return None
+            previous_norm, previous_acc, direction, damping = norm, acc, dacc, 1.0
             acc = acc + dacc
         return None
 
