@@ -41,6 +41,13 @@ def load_case_text(text: str, source: str = "<string>"):
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise CaseError(f"{source}: not valid TOML: {exc}") from None
+    return load_case_data(data, source)
+
+
+def load_case_data(data: dict, source: str = "<data>"):
+    """Validate already-parsed case data (a dict as from TOML)."""
+    from moorfsi.case.models import Case
+
     try:
         return Case.model_validate(data)
     except pydantic.ValidationError as exc:

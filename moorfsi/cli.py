@@ -1,0 +1,146 @@
+"""The ``moorfsi`` command: run, check and validate cases.
+
+    moorfsi run [CASE.toml] [--out DIR]   run a case (the built-in default without CASE)
+    moorfsi check CASE.toml               validate a case file only
+    moorfsi validate NAME [--quick]       run a thesis validation case (``--list`` names them)
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from importlib import resources
+from pathlib import Path
+
+DEFAULT_CASE = "mooring_statics_oc4.toml"
+
+
+def default_case_path() -> Path:
+    """The built-in default case (a three-line mooring statics case)."""
+    return Path(str(resources.files("moorfsi") / "cases" / DEFAULT_CASE))
+
+
+def _console():
+    from rich.console import Console
+
+    return Console(highlight=False)
+
+
+def _load(path: str | None):
+    from moorfsi.case import load_case
+
+    case_path = Path(path) if path else default_case_path()
+    return case_path, load_case(case_path)
+
+
+def command_check(args) -> int:
+    from moorfsi.case import CaseError
+
+    try:
+        case_path, case = _load(args.case)
+    except CaseError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    _console().print(f"[green]ok[/green]: {case_path} ({case.name}) is a valid case file")
+    return 0
+
+
+def command_run(args) -> int:
+    from moorfsi.case import CaseError
+
+    try:
+        case_path, case = _load(args.case)
+    except CaseError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    out_dir = Path(args.out) if args.out else Path("results") / case.name
+    if case.mooring is None:
+        print(f"error: {case_path}: nothing to run: the case has no [mooring] section",
+              file=sys.stderr)
+        return 2
+    from moorfsi.io.statics_run import run_mooring_statics
+
+    try:
+        run_mooring_statics(case, case_path, out_dir, console=_console())
+    except (ValueError, RuntimeError) as exc:
+        print(f"error: {case_path}: {exc}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def command_validate(args) -> int:
+    from moorfsi.validation.registry import available_cases, run_validation
+
+    cases = available_cases()
+    console = _console()
+    if args.list or not args.names:
+        for name, description in cases.items():
+            console.print(f"[bold]{name}[/bold]  {description}")
+        return 0
+    names = list(cases) if args.names == ["all"] else args.names
+    unknown = [n for n in names if n not in cases]
+    if unknown:
+        print(f"error: unknown validation case(s) {', '.join(unknown)}; "
+              f"known: {', '.join(cases)}", file=sys.stderr)
+        return 2
+    failed = 0
+    for name in names:
+        console.print(f"[bold]{name}[/bold]: running{' (quick)' if args.quick else ''} ...")
+        result = run_validation(name, args.out, quick=args.quick)
+        for key, metric in result["metrics"].items():
+            mark = {True: "[green]met[/green]", False: "[red]NOT met[/red]", None: ""}[
+                metric["met"]]
+            value = metric["value"]
+            shown = f"{value:.6g}" if isinstance(value, float) else str(value)
+            ref = metric["reference"]
+            ref_shown = f"{ref:.6g}" if isinstance(ref, float) else str(ref)
+            console.print(f"  {key} = {shown} (reference {ref_shown}; {metric['goal']}) {mark}")
+            if metric["met"] is False:
+                failed += 1
+        console.print(f"  wrote {Path(args.out) / name / 'report.md'} "
+                      f"({result['wall_time_s']:.1f} s)")
+    return 1 if failed else 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="moorfsi",
+        description="Moored floating structures in waves: mooring statics and dynamics, "
+                    "waves, bodies, two-phase flow.")
+    parser.add_argument("--version", action="store_true", help="print the version and exit")
+    sub = parser.add_subparsers(dest="command")
+
+    run = sub.add_parser("run", help="run a case file (default: the built-in mooring case)")
+    run.add_argument("case", nargs="?", help="case file (TOML); omitted: the default case")
+    run.add_argument("--out", help="output folder (default results/<case name>)")
+    run.set_defaults(func=command_run)
+
+    check = sub.add_parser("check", help="validate a case file without running it")
+    check.add_argument("case", nargs="?", help="case file (TOML); omitted: the default case")
+    check.set_defaults(func=command_check)
+
+    validate = sub.add_parser("validate", help="run thesis validation cases")
+    validate.add_argument("names", nargs="*", help="case names, or 'all'")
+    validate.add_argument("--list", action="store_true", help="list the validation cases")
+    validate.add_argument("--quick", action="store_true", help="coarse, fast version")
+    validate.add_argument("--out", default="validation", help="output folder (default validation/)")
+    validate.set_defaults(func=command_validate)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if args.version:
+        import moorfsi
+
+        print(moorfsi.__version__)
+        return 0
+    if args.command is None:
+        parser.print_help()
+        return 0
+    return args.func(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,2 @@
+"""Mooring lines: elastic catenary statics (``catenary``), quasi-static systems
+(``system``)."""

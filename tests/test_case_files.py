@@ -1,0 +1,143 @@
+"""Case-file validation: clear errors naming key, value and what is allowed; the CLI
+exits non-zero and writes nothing; random and malformed files never give a traceback."""
+
+import string
+import subprocess
+import sys
+import tomllib
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from moorfsi.case import CaseError, load_case, load_case_text
+from moorfsi.case.loader import load_case_data
+from moorfsi.cli import default_case_path, main
+
+BASE = default_case_path().read_text()
+
+
+def mutate(old: str, new: str) -> str:
+    assert old in BASE, old
+    return BASE.replace(old, new, 1)
+
+
+def test_default_case_loads():
+    case = load_case(default_case_path())
+    assert len(case.mooring.lines) == 3
+    assert case.mooring.line_types[0].weight_in_water(case.environment) == pytest.approx(
+        (0.0466 - 998.2 * 3.141592653589793 * 0.002675**2 / 4) * 9.81)
+
+
+@pytest.mark.parametrize("old, new, expected", [
+    ("EA = 6029.0", "EA = -6029.0", ["mooring.line_types.0.EA", "-6029.0", "greater than 0"]),
+    ("EA = 6029.0", "EA = 0.0", ["mooring.line_types.0.EA", "0.0", "greater than 0"]),
+    ("mass_per_length = 0.0466", "mass_per_length = 0.0",
+     ["mooring.line_types.0.mass_per_length", "greater than 0"]),
+    ("length = 16.71 }]\n\n[[mooring.lines]]\nname = \"2\"",
+     "length = -3.0 }]\n\n[[mooring.lines]]\nname = \"2\"",
+     ["mooring.lines.0.segments.0.length", "-3.0", "greater than 0"]),
+    ("seabed_friction = 0.0", "seabed_fricton = 0.0", ["mooring.seabed_fricton", "unknown key"]),
+    ("fairlead = [-0.817, 0.0, -0.28]", "fairlead = [-0.817, 0.0, -4.5]",
+     ["mooring.lines.0.fairlead", "below the seabed"]),
+    ("anchor = [-16.752, 0.0, -4.0]", "anchor = [-40.0, 0.0, -4.0]",
+     ["mooring.lines.0.segments", "cannot reach", "max_strain"]),
+    ('segments = [{ type = "chain", length = 16.71 }]\n\n[[mooring.lines]]\nname = "2"',
+     'segments = [{ type = "chian", length = 16.71 }]\n\n[[mooring.lines]]\nname = "2"',
+     ["mooring.lines.0.segments.0.type", "'chian'", "unknown segment type", "allowed: chain"]),
+    ("depth = 4.0", "depth = \"deep\"", ["environment.depth", "'deep'"]),
+    ("surge_sweep = { start = -0.5, stop = 0.5, step = 0.01 }",
+     "surge_sweep = { start = -0.5, stop = 0.5, step = 0.0 }",
+     ["statics.surge_sweep.step", "greater than 0"]),
+])
+def test_bad_input_names_key_value_and_rule(old, new, expected):
+    with pytest.raises(CaseError) as info:
+        load_case_text(mutate(old, new), source="case.toml")
+    message = str(info.value)
+    for fragment in expected:
+        assert fragment in message, message
+
+
+def test_not_toml_is_a_clear_error():
+    with pytest.raises(CaseError, match="not valid TOML"):
+        load_case_text("name = [unclosed", source="x.toml")
+
+
+def test_missing_file_is_a_clear_error(tmp_path):
+    with pytest.raises(CaseError, match="no such case file"):
+        load_case(tmp_path / "nope.toml")
+
+
+def test_cli_bad_case_exits_nonzero_and_writes_nothing(tmp_path, capsys):
+    bad = tmp_path / "bad.toml"
+    bad.write_text(mutate("EA = 6029.0", "EA = -1.0"))
+    out = tmp_path / "out"
+    assert main(["run", str(bad), "--out", str(out)]) == 2
+    assert not out.exists()
+    err = capsys.readouterr().err
+    assert "mooring.line_types.0.EA" in err and "-1.0" in err
+    assert main(["check", str(bad)]) == 2
+
+
+def test_cli_default_run_writes_results(tmp_path):
+    out = tmp_path / "run"
+    assert main(["run", "--out", str(out)]) == 0
+    for name in ("statics.json", "mooring_statics.png", "surge_sweep.csv", "case.toml"):
+        assert (out / name).is_file()
+
+
+def test_console_script_help():
+    result = subprocess.run([sys.executable, "-m", "moorfsi.cli", "--help"],
+                            capture_output=True, text=True, check=True)
+    for word in ("run", "check", "validate"):
+        assert word in result.stdout
+
+
+def test_validate_list_names_the_contract_cases(capsys):
+    assert main(["validate", "--list"]) == 0
+    listing = capsys.readouterr().out
+    for name in ("swmtf-statics", "pretension-tableV8", "oc4-pretension"):
+        assert name in listing
+
+
+# --- property-based: the loader either loads or raises CaseError, never anything else ---
+toml_scalars = st.one_of(st.integers(-10**6, 10**6), st.floats(allow_nan=True),
+                         st.text(string.printable, max_size=8), st.booleans())
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.text(max_size=300))
+def test_random_text_never_crashes(text):
+    try:
+        load_case_text(text)
+    except CaseError:
+        pass
+
+
+def _set_path(data, path, value):
+    node = data
+    for key in path[:-1]:
+        node = node[key]
+    node[path[-1]] = value
+
+
+PATHS = [("environment", "depth"), ("mooring", "seabed_friction"),
+         ("mooring", "line_types", 0, "EA"), ("mooring", "line_types", 0, "diameter"),
+         ("mooring", "lines", 0, "anchor"), ("mooring", "lines", 1, "segments"),
+         ("mooring", "lines", 2, "segments", 0, "length"), ("body", "pose"),
+         ("body", "hydrostatics", "displaced_volume"), ("statics", "surge_sweep"),
+         ("name",), ("mooring", "lines", 0, "name")]
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.sampled_from(PATHS), st.one_of(toml_scalars, st.lists(toml_scalars, max_size=7),
+                                         st.dictionaries(st.text(string.ascii_lowercase,
+                                                                 min_size=1, max_size=5),
+                                                         toml_scalars, max_size=3)))
+def test_malformed_values_load_or_say_why(path, value):
+    data = tomllib.loads(BASE)
+    _set_path(data, path, value)
+    try:
+        load_case_data(data)
+    except CaseError as exc:
+        assert str(exc).strip()
