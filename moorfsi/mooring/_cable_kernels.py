@@ -78,7 +78,7 @@ def assemble_cable(q, v, acc, length, EA, EI, damping, no_compression, strain_me
                    fluid_velocity, fluid_acceleration,
                    seabed_on, seabed_point, seabed_normal, seabed_stiffness, seabed_damping,
                    mu_axial, mu_transverse, friction_velocity,
-                   gauss_xi, gauss_w, c_mass, c_damp, c_stiff, want_jacobian, residual, ab):
+                   mass_damping, gauss_xi, gauss_w, c_mass, c_damp, c_stiff, want_jacobian, residual, ab):
     """Residual R = M a + f_int(q, v) - f_ext(q, v, a) and Jacobian
     c_mass dR/da + c_damp dR/dv + c_stiff dR/dq (band storage, added to ``ab``).
 
@@ -139,7 +139,7 @@ def assemble_cable(q, v, acc, length, EA, EI, damping, no_compression, strain_me
             mu = mass_per_length[e]
             for k in range(4):
                 for c in range(3):
-                    residual[base + 3 * k + c] += wq * mu * s[k] * ra[c]
+                    residual[base + 3 * k + c] += wq * mu * s[k] * (ra[c] + mass_damping * rv[c])
             # --- axial force (elastic + material damping) and its tangents
             stretch = math.sqrt(rp[0] * rp[0] + rp[1] * rp[1] + rp[2] * rp[2])
             a_el, b_el = axial_law(stretch, EA[e], no_compression[e], strain_measure)
@@ -225,7 +225,7 @@ def assemble_cable(q, v, acc, length, EA, EI, damping, no_compression, strain_me
                 # mass
                 for k in range(4):
                     for m in range(4):
-                        fac = c_mass * wq * mu * s[k] * s[m]
+                        fac = (c_mass + c_damp * mass_damping) * wq * mu * s[k] * s[m]
                         for c in range(3):
                             _add_band(ab, base + 3 * k + c, base + 3 * m + c, fac)
                 # axial tangents: dn/dr' and dn/dv'

@@ -175,12 +175,14 @@ class Cable:
     point_loads: clump weights / buoys.
     strain_measure: "engineering" (tension EA (|r'| - 1), as the catenary statics and
         MoorDyn) or "green-lagrange" (thesis III.125: EA (|r'|^2 - 1)/2 on r').
+    mass_damping: mass-proportional damping (1/s), a force -mass_damping m v per unit
+        length; not physical, meant for dynamic relaxation towards equilibrium.
     """
 
     def __init__(self, segments: Sequence[CableSegment], seabed: Seabed | None = None,
                  fluid_density: float = WATER_DENSITY, gravity: float = GRAVITY,
                  kinematics: FluidKinematics | None = None, point_loads: Sequence[PointLoad] = (),
-                 strain_measure: str = "engineering"):
+                 strain_measure: str = "engineering", mass_damping: float = 0.0):
         if not segments:
             raise ValueError("Cable needs at least one CableSegment")
         if strain_measure not in ("engineering", "green-lagrange"):
@@ -191,6 +193,9 @@ class Cable:
         self.gravity = float(gravity)
         self.kinematics = kinematics or still_water
         self.strain_measure = strain_measure
+        if not mass_damping >= 0:
+            raise ValueError(f"mass_damping must be >= 0 (1/s), got {mass_damping!r}")
+        self.mass_damping = float(mass_damping)
         self._strain_code = (kern.STRAIN_ENGINEERING if strain_measure == "engineering"
                              else kern.STRAIN_GREEN_LAGRANGE)
         props = []
@@ -343,7 +348,7 @@ class Cable:
             sb.stiffness if sb else 0.0, sb.damping if sb else 0.0,
             sb.friction_axial if sb else 0.0, sb.friction_transverse if sb else 0.0,
             sb.friction_velocity if sb else 1.0,
-            kern.GAUSS_XI, kern.GAUSS_W, c_mass, c_damp, c_stiff, jacobian, residual, ab)
+            self.mass_damping, kern.GAUSS_XI, kern.GAUSS_W, c_mass, c_damp, c_stiff, jacobian, residual, ab)
         if not jacobian:
             return residual, None
         if sparse:
@@ -367,3 +372,36 @@ def band_to_sparse(ab: np.ndarray) -> scipy.sparse.csr_matrix:
         else:
             diagonals.append(ab[row, : n + off])
     return scipy.sparse.diags(diagonals, offsets, shape=(n, n), format="csr")
+
+
+def catenary_state(cable: Cable, anchor, fairlead, seabed_friction: float = 0.0, n_profile: int = 4001):
+    """Unknowns q on the elastic catenary between ``anchor`` and ``fairlead`` (m, 3D),
+    from ``moorfsi.mooring.catenary.solve_line`` (thesis V.5.2 initialisation 3).
+
+    The line lies in the vertical plane through both points, node 0 at the anchor.  The
+    seabed is taken into account when the cable has one and the anchor lies on it.
+    Positions and slopes (dr/ds, stretch included) are interpolated from a profile of
+    ``n_profile`` points.  Returns (q, solution).
+    """
+    from moorfsi.mooring.catenary import Segment, solve_line
+
+    anchor = np.asarray(anchor, float)
+    fairlead = np.asarray(fairlead, float)
+    delta = fairlead - anchor
+    span_x = float(np.hypot(delta[0], delta[1]))
+    span_z = float(delta[2])
+    segments = [Segment(seg.length, seg.line_type.weight_in(cable.fluid_density, cable.gravity), seg.line_type.EA)
+                for seg in cable.segments]
+    on_seabed = cable.seabed is not None and abs(cable.seabed.height_at(anchor[0], anchor[1]) - anchor[2]) < 1e-6
+    solution = solve_line(span_x, span_z, segments, seabed_friction=seabed_friction, seabed=on_seabed)
+    profile = solution.profile(n_profile)
+    direction = delta[:2] / span_x if span_x > 0 else np.array([1.0, 0.0])
+    dx = np.gradient(profile.x, profile.arc_length)
+    dz = np.gradient(profile.z, profile.arc_length)
+    s = cable.arc_length
+    x = np.interp(s, profile.arc_length, profile.x)
+    z = np.interp(s, profile.arc_length, profile.z)
+    points = np.stack([anchor[0] + direction[0] * x, anchor[1] + direction[1] * x, anchor[2] + z], axis=1)
+    sx = np.interp(s, profile.arc_length, dx)
+    slopes = np.stack([direction[0] * sx, direction[1] * sx, np.interp(s, profile.arc_length, dz)], axis=1)
+    return cable.state_from_points(points, slopes), solution

@@ -87,13 +87,13 @@ def solve_static(cable: Cable, q0, t: float = 0.0, tol: float = 1e-8, max_iterat
 
     def residual_norm(x):
         r, _ = cable.assemble(x, zero, zero, t, jacobian=False)
-        return float(np.max(np.abs(r[free]))), r
+        return float(np.linalg.norm(r[free])), r
 
     norm, _ = residual_norm(q)
     for it in range(max_iterations):
         r, ab = cable.assemble(q, zero, zero, t, c_mass=0.0, c_damp=0.0, c_stiff=1.0)
-        norm = float(np.max(np.abs(r[free])))
-        if norm < tol * scale:
+        norm = float(np.linalg.norm(r[free]))
+        if float(np.max(np.abs(r[free]))) < tol * scale:
             return q, {"iterations": it, "residual_N": norm, "converged": True}
         rhs = -r
         _eliminate(ab, rhs, fixed)
