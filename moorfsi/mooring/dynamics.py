@@ -337,12 +337,15 @@ def relax(cable: Cable, q0, duration: float, step: float, damping_time: float | 
     return sim.state.q.copy()
 
 
-def write_vtk_series(cable: Cable, history: TimeHistory, out_dir, name="cable"):
-    """Write a legacy-VTK polyline per recorded sample plus a ParaView ``.vtk.series`` file."""
+def write_vtk_series(cable: Cable, history: TimeHistory, out_dir, name="cable", every: int = 1):
+    """Write a legacy-VTK polyline per ``every``-th recorded sample (needs
+    ``record_positions=True``) plus a ParaView ``.vtk.series`` file."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     files = []
     for k, (t, pts) in enumerate(zip(history.time, history.positions)):
+        if k % every:
+            continue
         fname = f"{name}_{k:05d}.vtk"
         tension = history.tension[k] if history.tension else np.zeros(len(pts))
         lines = ["# vtk DataFile Version 3.0", f"{name} t={t:.6f}", "ASCII", "DATASET POLYDATA",
