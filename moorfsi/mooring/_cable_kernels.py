@@ -76,7 +76,7 @@ def assemble_cable(q, v, acc, length, EA, EI, damping, no_compression, strain_me
                    weight, mass_per_length, point_mass, point_force,
                    diameter, cd_normal, cd_tangential, ca_normal, ca_tangential, rho_fluid,
                    fluid_velocity, fluid_acceleration,
-                   seabed_on, seabed_point, seabed_normal, seabed_stiffness, seabed_damping,
+                   seabed_on, seabed_point, seabed_normal, seabed_stiffness, seabed_damping, seabed_smoothing,
                    mu_axial, mu_transverse, friction_velocity,
                    mass_damping, gauss_xi, gauss_w, c_mass, c_damp, c_stiff, want_jacobian, residual, ab):
     """Residual R = M a + f_int(q, v) - f_ext(q, v, a) and Jacobian
@@ -164,7 +164,18 @@ def assemble_cable(q, v, acc, length, EA, EI, damping, no_compression, strain_me
                     pen -= (r[c] - seabed_point[c]) * seabed_normal[c]
                     vn += rv[c] * seabed_normal[c]
                 if pen > 0.0:
-                    fn = diameter[e] * (seabed_stiffness * pen - seabed_damping * vn)
+                    # penalty smoothed over the first seabed_smoothing metres (C1 onset)
+                    if pen < seabed_smoothing:
+                        gap = 0.5 * pen * pen / seabed_smoothing
+                        dgap = pen / seabed_smoothing
+                        ramp = dgap
+                        dramp = 1.0 / seabed_smoothing
+                    else:
+                        gap = pen - 0.5 * seabed_smoothing
+                        dgap = 1.0
+                        ramp = 1.0
+                        dramp = 0.0
+                    fn = diameter[e] * (seabed_stiffness * gap - seabed_damping * vn * ramp)
                     if fn > 0.0:
                         for c in range(3):
                             fvec[c] = fn * seabed_normal[c]
@@ -204,8 +215,8 @@ def assemble_cable(q, v, acc, length, EA, EI, damping, no_compression, strain_me
                             for c in range(3):
                                 residual[base + 3 * k + c] -= wq * s[k] * fvec[c]
                         if want_jacobian:
-                            kn = diameter[e] * seabed_stiffness
-                            cn = diameter[e] * seabed_damping
+                            kn = diameter[e] * (seabed_stiffness * dgap - seabed_damping * vn * dramp)
+                            cn = diameter[e] * seabed_damping * ramp
                             for c in range(3):
                                 for d in range(3):
                                     nn = seabed_normal[c] * seabed_normal[d]
@@ -389,3 +400,18 @@ def evaluate_points(q, length, element, xi_bar):
             for c in range(3):
                 out[p, c] += s[k] * q[6 * e + 3 * k + c]
     return out
+
+
+@njit(cache=True)
+def eliminate(ab, rhs, dofs):
+    """Replace rows and columns ``dofs`` of a band matrix by the identity, rhs by 0."""
+    n = ab.shape[1]
+    for i in dofs:
+        for r in range(ab.shape[0]):
+            ab[r, i] = 0.0
+        lo = max(0, i - BAND)
+        hi = min(n, i + BAND + 1)
+        for j in range(lo, hi):
+            ab[BAND + i - j, j] = 0.0
+        ab[BAND, i] = 1.0
+        rhs[i] = 0.0

@@ -223,6 +223,13 @@ class Cable:
                 raise ValueError(f"PointLoad.node must be in 0..{self.n_nodes - 1}, got {pl.node}")
             self.point_mass[pl.node] += pl.mass
             self.point_force[pl.node, 2] += (self.fluid_density * pl.volume - pl.mass) * self.gravity
+        self.contact_smoothing = 1.0
+        if seabed is not None:
+            if seabed.contact_smoothing is not None:
+                self.contact_smoothing = float(seabed.contact_smoothing)
+            else:  # a quarter of the typical static penetration w / (d k)
+                pen = np.abs(self.weight) / (self.diameter * seabed.stiffness)
+                self.contact_smoothing = max(0.25 * float(np.median(pen)), 1e-9)
         self.constraints: dict[int, PrescribedMotion] = {}
         self._fluid_zero = np.zeros((self.n_nodes, 3))
 
@@ -345,7 +352,7 @@ class Cable:
             self.diameter, self.cd_normal, self.cd_tangential, self.ca_normal, self.ca_tangential,
             self.fluid_density, u, du,
             sb is not None, sb.point if sb else np.zeros(3), sb.normal if sb else np.array([0.0, 0, 1]),
-            sb.stiffness if sb else 0.0, sb.damping if sb else 0.0,
+            sb.stiffness if sb else 0.0, sb.damping if sb else 0.0, self.contact_smoothing,
             sb.friction_axial if sb else 0.0, sb.friction_transverse if sb else 0.0,
             sb.friction_velocity if sb else 1.0,
             self.mass_damping, kern.GAUSS_XI, kern.GAUSS_W, c_mass, c_damp, c_stiff, jacobian, residual, ab)

@@ -27,7 +27,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from scipy.linalg import solve_banded
+from scipy.linalg import solve_banded  # noqa: F401  (re-exported for users)
+from scipy.linalg.lapack import dgbsv as _dgbsv
 
 from moorfsi.mooring import _cable_kernels as kern
 from moorfsi.mooring.cable import Cable
@@ -43,15 +44,25 @@ class CableDivergenceError(RuntimeError):
 
 def _eliminate(ab, rhs, dofs):
     """Replace rows and columns ``dofs`` of a band matrix by the identity, rhs by 0."""
-    n = ab.shape[1]
+    kern.eliminate(ab, rhs, np.asarray(dofs, dtype=np.int64))
+
+
+def _slopes_flipped(q_old, q_new) -> bool:
+    """True if any nodal slope turned by more than 90 degrees in one step."""
+    old = q_old.reshape(-1, 6)[:, 3:]
+    new = q_new.reshape(-1, 6)[:, 3:]
+    return bool(np.any(np.einsum("ij,ij->i", old, new) <= 0.0))
+
+
+def band_solve(ab, rhs):
+    """Solve the band system (LAPACK gbsv, partial pivoting) with little overhead."""
     band = kern.BAND
-    for i in dofs:
-        ab[:, i] = 0.0  # column i
-        lo, hi = max(0, i - band), min(n, i + band + 1)
-        for j in range(lo, hi):  # row i
-            ab[band + i - j, j] = 0.0
-        ab[band, i] = 1.0
-        rhs[i] = 0.0
+    work = np.zeros((3 * band + 1, ab.shape[1]), order="F")
+    work[band:] = ab
+    _, _, x, info = _dgbsv(band, band, work, rhs, overwrite_ab=True, overwrite_b=False)
+    if info != 0:
+        raise np.linalg.LinAlgError(f"singular band matrix (LAPACK dgbsv info = {info})")
+    return x
 
 
 def force_scale(cable: Cable) -> float:
@@ -98,7 +109,7 @@ def solve_static(cable: Cable, q0, t: float = 0.0, tol: float = 1e-8, max_iterat
         rhs = -r
         _eliminate(ab, rhs, fixed)
         try:
-            dq = solve_banded((kern.BAND, kern.BAND), ab, rhs, check_finite=False)
+            dq = band_solve(ab, rhs)
         except (np.linalg.LinAlgError, ValueError):
             break
         if not np.all(np.isfinite(dq)):
@@ -190,6 +201,7 @@ class CableSimulation:
         self.scheme = GeneralizedAlpha(rho_inf)
         self.tol = tol * force_scale(cable)
         self.max_iterations = max_iterations
+        self.backtrack_ratio = 1.0  # backtrack when a Newton iterate raises the residual by this factor
         self.output_every = max(1, int(output_every))
         self.record_positions = record_positions
         self.fairlead_node = cable._node_index(fairlead_node)
@@ -204,7 +216,7 @@ class CableSimulation:
         r, ab = cable.assemble(q, v, acc, t0, c_mass=1.0)
         rhs = -r
         _eliminate(ab, rhs, self.fixed)
-        acc = acc + solve_banded((kern.BAND, kern.BAND), ab, rhs, check_finite=False)
+        acc = acc + band_solve(ab, rhs)
         self.state = CableState(t0, q, v, acc, acc.copy())
         self.history = TimeHistory()
         self._residual = cable.assemble(q, v, acc, t0, jacobian=False)[0]
@@ -240,9 +252,11 @@ class CableSimulation:
             if not math.isfinite(norm):
                 norm = math.inf
             if norm < self.tol:
+                if _slopes_flipped(s.q, q):
+                    return None  # a folded ANCF branch: retry with a smaller step
                 a_new[self.fixed] = prescribed_acc
                 return CableState(t1, q, v, acc, a_new), r, it
-            if norm > previous_norm and damping > 1.0 / 16:
+            if norm > self.backtrack_ratio * previous_norm and damping > 1.0 / 16:
                 # backtrack along the last Newton direction
                 damping *= 0.5
                 acc = previous_acc + damping * direction
@@ -250,7 +264,7 @@ class CableSimulation:
             rhs = -r
             _eliminate(ab, rhs, self.fixed)
             try:
-                dacc = solve_banded((kern.BAND, kern.BAND), ab, rhs, check_finite=False)
+                dacc = band_solve(ab, rhs)
             except (np.linalg.LinAlgError, ValueError):
                 return None
             if not np.all(np.isfinite(dacc)):

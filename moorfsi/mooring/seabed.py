@@ -4,7 +4,8 @@ friction with separate axial and transverse coefficients (METHODS.md section 19)
 Per unit length of cable of diameter d, at a point of penetration p > 0 below the plane
 and normal velocity v_n:
 
-    f_n = d (k p - c v_n)   (clipped at 0: the seabed only pushes),  k in Pa/m, c in Pa s/m
+    f_n = d (k g(p) - c v_n r(p))   (clipped at 0: the seabed only pushes), k in Pa/m, c in Pa s/m
+    g(p) = p^2/(2 delta), r(p) = p/delta for p < delta; g = p - delta/2, r = 1 beyond
     f_friction = - f_n (mu_a sat(v_a / v_c) t_a + mu_t sat(v_t / v_c) t_t)
 
 with t_a the cable tangent projected on the seabed, t_t = n x t_a, and sat(x) = clip(x, -1, 1)
@@ -27,6 +28,9 @@ class Seabed:
     plane passing through (0, 0, -depth).  stiffness: Pa/m.  damping: Pa s/m.
     friction_axial, friction_transverse: Coulomb coefficients (-).  friction_velocity: the
     creep velocity (m/s) below which friction grows linearly with slip.
+    contact_smoothing: penetration (m) over which the penalty force is blended in
+    quadratically (C1 contact onset, which keeps Newton from cycling at the touchdown);
+    default a quarter of the line's static penetration w / (d k).
     """
 
     depth: float
@@ -37,6 +41,7 @@ class Seabed:
     friction_velocity: float = 0.01
     slope_x: float = 0.0
     slope_y: float = 0.0
+    contact_smoothing: float | None = None
     point: np.ndarray = field(init=False, repr=False)
     normal: np.ndarray = field(init=False, repr=False)
 
