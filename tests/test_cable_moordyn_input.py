@@ -7,7 +7,7 @@ import pytest
 
 from moorfsi.mooring.catenary import Segment, solve_line
 from moorfsi.mooring.moordyn_input import line_type_from, read_moordyn, run_moordyn_file
-from moorfsi.validation.oc4_moordyn import oc4_input
+from moorfsi.validation.oc4_moordyn import INTERNAL_DAMPING, oc4_input
 
 
 def test_read_oc4_file(tmp_path):
@@ -18,7 +18,11 @@ def test_read_oc4_file(tmp_path):
     line = model.lines["2"]
     assert line.length == 835.5 and line.n_segments == 20
     lt = line_type_from(model, line)
-    # BA = -zeta: zeta * (L / N) * sqrt(EA m)
+    assert lt.damping == pytest.approx(INTERNAL_DAMPING, rel=1e-5)
+    # BA = -zeta: zeta * (L / N) * sqrt(EA m) with MoorDyn's segment length
+    path.write_text(path.read_text().replace(f"{INTERNAL_DAMPING:.6g}", "-0.8"))
+    model = read_moordyn(path)
+    lt = line_type_from(model, model.lines["2"])
     assert lt.damping == pytest.approx(0.8 * 835.5 / 20 * np.sqrt(753.6e6 * 116.6))
     assert lt.cd_tangential == 0.213 and lt.ca_normal == 0.865
 

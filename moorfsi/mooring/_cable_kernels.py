@@ -415,3 +415,102 @@ def eliminate(ab, rhs, dofs):
             ab[BAND + i - j, j] = 0.0
         ab[BAND, i] = 1.0
         rhs[i] = 0.0
+
+
+@njit(cache=True)
+def band_lu_solve(ab, rhs):
+    """Solve A x = rhs in place for A in band storage (half-width BAND), LU without
+    pivoting (the generalised-alpha matrix M + gamma' D + beta' K is mass-dominated).
+    Returns False when a pivot vanishes."""
+    n = ab.shape[1]
+    scale = 0.0
+    for j in range(n):
+        scale = max(scale, abs(ab[BAND, j]))
+    for k in range(n):
+        pivot = ab[BAND, k]
+        if abs(pivot) <= 1e-13 * scale:
+            return False
+        hi = min(n - 1, k + BAND)
+        for i in range(k + 1, hi + 1):
+            factor = ab[BAND + i - k, k] / pivot
+            if factor == 0.0:
+                continue
+            ab[BAND + i - k, k] = factor
+            for j in range(k + 1, hi + 1):
+                ab[BAND + i - j, j] -= factor * ab[BAND + k - j, j]
+            rhs[i] -= factor * rhs[k]
+    for k in range(n - 1, -1, -1):
+        acc = rhs[k]
+        hi = min(n - 1, k + BAND)
+        for j in range(k + 1, hi + 1):
+            acc -= ab[BAND + k - j, j] * rhs[j]
+        rhs[k] = acc / ab[BAND, k]
+    return True
+
+
+@njit(cache=True)
+def generalized_alpha_newton(q_base, v_base, acc_guess, acc_old, a_old, alpha_m, alpha_f, beta, gamma, h,
+                             fixed, free_mask, prescribed_q, prescribed_v, tol, max_iterations,
+                             length, EA, EI, damping, no_compression, strain_measure, weight, mass_per_length,
+                             point_mass, point_force, diameter, cd_normal, cd_tangential, ca_normal,
+                             ca_tangential, rho_fluid, fluid_velocity, fluid_acceleration, seabed_on,
+                             seabed_point, seabed_normal, seabed_stiffness, seabed_damping, seabed_smoothing,
+                             mu_axial, mu_transverse, friction_velocity, mass_damping, gauss_xi, gauss_w):
+    """Newton iteration of one generalised-alpha step on the accelerations (see
+    ``moorfsi.mooring.dynamics``).  Returns (status, q, v, acc, a_new, residual, iterations)
+    with status 0 converged, 1 not converged / NaN, 2 zero pivot."""
+    n = q_base.shape[0]
+    scale = (1 - alpha_f) / (1 - alpha_m)
+    beta_p = h * h * beta * scale
+    gamma_p = h * gamma * scale
+    acc = acc_guess.copy()
+    residual = np.zeros(n)
+    ab = np.zeros((2 * BAND + 1, n))
+    q = np.zeros(n)
+    v = np.zeros(n)
+    a_new = np.zeros(n)
+    previous_norm = np.inf
+    previous_acc = acc.copy()
+    direction = np.zeros(n)
+    relax = 1.0
+    for it in range(max_iterations):
+        for i in range(n):
+            a_new[i] = ((1 - alpha_f) * acc[i] + alpha_f * acc_old[i] - alpha_m * a_old[i]) / (1 - alpha_m)
+            q[i] = q_base[i] + h * h * beta * a_new[i]
+            v[i] = v_base[i] + h * gamma * a_new[i]
+        for k in range(fixed.shape[0]):
+            q[fixed[k]] = prescribed_q[k]
+            v[fixed[k]] = prescribed_v[k]
+        ab[:, :] = 0.0
+        assemble_cable(q, v, acc, length, EA, EI, damping, no_compression, strain_measure, weight,
+                       mass_per_length, point_mass, point_force, diameter, cd_normal, cd_tangential, ca_normal,
+                       ca_tangential, rho_fluid, fluid_velocity, fluid_acceleration, seabed_on, seabed_point,
+                       seabed_normal, seabed_stiffness, seabed_damping, seabed_smoothing, mu_axial,
+                       mu_transverse, friction_velocity, mass_damping, gauss_xi, gauss_w, 1.0, gamma_p, beta_p,
+                       True, residual, ab)
+        norm = 0.0
+        for i in range(n):
+            if free_mask[i]:
+                x = abs(residual[i])
+                if not (x <= 1e300):  # NaN or inf
+                    return 1, q, v, acc, a_new, residual, it
+                if x > norm:
+                    norm = x
+        if norm < tol:
+            return 0, q, v, acc, a_new, residual, it
+        if norm > previous_norm and relax > 1.0 / 16:
+            relax *= 0.5
+            for i in range(n):
+                acc[i] = previous_acc[i] + relax * direction[i]
+            continue
+        rhs = -residual
+        eliminate(ab, rhs, fixed)
+        if not band_lu_solve(ab, rhs):
+            return 2, q, v, acc, a_new, residual, it
+        previous_norm = norm
+        relax = 1.0
+        for i in range(n):
+            previous_acc[i] = acc[i]
+            direction[i] = rhs[i]
+            acc[i] += rhs[i]
+    return 1, q, v, acc, a_new, residual, max_iterations

@@ -212,6 +212,8 @@ class CableSimulation:
         apply_constraints(cable, q, v, acc, t0)
         self.fixed = cable.constrained_dofs()
         self.free = cable.free_dofs()
+        self._free_mask = np.zeros(cable.n_dofs, dtype=np.bool_)
+        self._free_mask[self.free] = True
         # consistent initial acceleration: M acc = f(q, v) on the free unknowns
         r, ab = cable.assemble(q, v, acc, t0, c_mass=1.0)
         rhs = -r
@@ -226,52 +228,34 @@ class CableSimulation:
 
     # -------------------------------------------------------------- one step
     def _try_step(self, h):
+        """One step of size h; returns (state, residual, iterations) or None on failure."""
         s, p, cable = self.state, self.scheme, self.cable
         t1 = s.t + h
-        beta_p = h * h * p.beta * (1 - p.alpha_f) / (1 - p.alpha_m)
-        gamma_p = h * p.gamma * (1 - p.alpha_f) / (1 - p.alpha_m)
         q_base = s.q + h * s.v + h * h * (0.5 - p.beta) * s.a
         v_base = s.v + h * (1 - p.gamma) * s.a
-        acc = s.acc.copy()
-        prescribed_q = np.empty(self.fixed.size)
-        prescribed_v = np.empty(self.fixed.size)
-        prescribed_acc = np.empty(self.fixed.size)
         tmp_q, tmp_v, tmp_a = np.zeros_like(s.q), np.zeros_like(s.q), np.zeros_like(s.q)
         apply_constraints(cable, tmp_q, tmp_v, tmp_a, t1)
-        prescribed_q[:], prescribed_v[:], prescribed_acc[:] = tmp_q[self.fixed], tmp_v[self.fixed], tmp_a[self.fixed]
-        acc[self.fixed] = prescribed_acc
-        previous_norm, previous_acc, direction, damping = math.inf, None, None, 1.0
-        for it in range(self.max_iterations):
-            a_new = ((1 - p.alpha_f) * acc + p.alpha_f * s.acc - p.alpha_m * s.a) / (1 - p.alpha_m)
-            q = q_base + h * h * p.beta * a_new
-            v = v_base + h * p.gamma * a_new
-            q[self.fixed] = prescribed_q
-            v[self.fixed] = prescribed_v
-            r, ab = cable.assemble(q, v, acc, t1, c_mass=1.0, c_damp=gamma_p, c_stiff=beta_p)
-            norm = float(np.max(np.abs(r[self.free])))
-            if not math.isfinite(norm):
-                norm = math.inf
-            if norm < self.tol:
-                if _slopes_flipped(s.q, q):
-                    return None  # a folded ANCF branch: retry with a smaller step
-                a_new[self.fixed] = prescribed_acc
-                return CableState(t1, q, v, acc, a_new), r, it
-            if norm > self.backtrack_ratio * previous_norm and damping > 1.0 / 16:
-                # backtrack along the last Newton direction
-                damping *= 0.5
-                acc = previous_acc + damping * direction
-                continue
-            rhs = -r
-            _eliminate(ab, rhs, self.fixed)
-            try:
-                dacc = band_solve(ab, rhs)
-            except (np.linalg.LinAlgError, ValueError):
-                return None
-            if not np.all(np.isfinite(dacc)):
-                return None
-            previous_norm, previous_acc, direction, damping = norm, acc, dacc, 1.0
-            acc = acc + dacc
-        return None
+        prescribed_q, prescribed_v = tmp_q[self.fixed], tmp_v[self.fixed]
+        acc = s.acc.copy()
+        acc[self.fixed] = tmp_a[self.fixed]
+        # fluid kinematics once per step, at the predicted node positions
+        predicted = q_base + h * h * p.beta * s.a
+        u, du = cable.fluid_at_nodes(predicted, t1)
+        sb = cable.seabed
+        status, q, v, acc, a_new, r, it = kern.generalized_alpha_newton(
+            q_base, v_base, acc, s.acc, s.a, p.alpha_m, p.alpha_f, p.beta, p.gamma, h, self.fixed,
+            self._free_mask, prescribed_q, prescribed_v, self.tol, self.max_iterations,
+            cable.length, cable.EA, cable.EI, cable.damping, cable.no_compression, cable._strain_code,
+            cable.weight, cable.mass_per_length, cable.point_mass, cable.point_force, cable.diameter,
+            cable.cd_normal, cable.cd_tangential, cable.ca_normal, cable.ca_tangential, cable.fluid_density,
+            u, du, sb is not None, sb.point if sb else np.zeros(3), sb.normal if sb else np.array([0.0, 0, 1]),
+            sb.stiffness if sb else 0.0, sb.damping if sb else 0.0, cable.contact_smoothing,
+            sb.friction_axial if sb else 0.0, sb.friction_transverse if sb else 0.0,
+            sb.friction_velocity if sb else 1.0, cable.mass_damping, kern.GAUSS_XI, kern.GAUSS_W)
+        if status != 0 or _slopes_flipped(s.q, q):
+            return None  # not converged, NaN, zero pivot, or a folded ANCF branch
+        a_new[self.fixed] = tmp_a[self.fixed]
+        return CableState(t1, q, v, acc, a_new), r, it
 
     def advance(self, t_end: float, callback=None):
         """Integrate to ``t_end`` (s).  callback(sim) after every step, if given."""

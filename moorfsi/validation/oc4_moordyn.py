@@ -4,8 +4,8 @@ Line 1 (prototype scale): L = 835.5 m, 116.6 kg/m, d = 0.13376 m (volume-equival
 EA = 753.6e6 N, C_dn = 1.08, C_dt = 0.213, C_an = 0.865, C_at = 0.269 (MoorDyn's convention
 for the axial drag, on pi d, is also ours), depth 200 m, anchor at radius 837.6 m on the
 seabed, fairlead at radius 40.868 m and 14 m depth.  Seabed 3e6 Pa/m, 3e5 Pa s/m, no
-friction.  Internal damping BA = -0.8 (MoorDyn segment damping ratio at its own segment
-length) converted to N s for both codes.  The same MoorDyn v2 input file feeds both:
+friction.  Internal damping BA = 2.48e6 N s (zeta = 0.8 of MoorDyn's segment mode at 80
+segments), the same physical value for every discretisation of both codes.  The same MoorDyn v2 input file feeds both:
 MoorDyn through its Python package, moorfsi through ``moorfsi.mooring.moordyn_input``.
 
 The fairlead moves in surge x(t) = x0 + A r(t) sin(2 pi t / T), A = 8 m, with r(t) =
@@ -32,13 +32,16 @@ FAIRLEAD_RADIUS = 40.868
 FAIRLEAD_DEPTH = 14.0
 DEPTH = 200.0
 AMPLITUDE = 8.0
+# internal damping BA (N s): zeta = 0.8 of MoorDyn's segment mode at 80 segments; a fixed
+# physical value so that every discretisation of either code models the same line
+INTERNAL_DAMPING = 0.8 * (835.5 / 80) * float(np.sqrt(753.6e6 * 116.6))
 
 TEMPLATE = """--------------------- MoorDyn Input File ------------------------------------
 OC4-DeepCwind mooring (prototype, thesis Table V.10), written by moorfsi
 ----------------------- LINE TYPES ------------------------------------------
 TypeName   Diam    Mass/m     EA     BA/-zeta    EI    Cd     Ca    CdAx   CaAx
 (name)     (m)     (kg/m)     (N)    (N-s/-)    (N-m^2) (-)   (-)   (-)    (-)
-chain     0.13376  116.6    753.6E6   -0.8       0     1.08   0.865  0.213  0.269
+chain     0.13376  116.6    753.6E6   {ba:.6g}       0     1.08   0.865  0.213  0.269
 ---------------------- POINTS --------------------------------
 ID     Attachment  X        Y         Z       M      V      CdA   CA
 (-)    (-)         (m)      (m)       (m)     (kg)   (m^3)  (m^2) (-)
@@ -74,7 +77,7 @@ def oc4_input(path, n_segments: int, dtm: float, n_lines: int = 1) -> Path:
                       f"{-FAIRLEAD_DEPTH}  0 0 0 0")
         lines.append(f"{i + 1}  chain  {2 * i + 1}  {2 * i + 2}  835.5  {n_segments}  -")
     path = Path(path)
-    path.write_text(TEMPLATE.format(points="\n".join(points), lines="\n".join(lines), dtm=dtm))
+    path.write_text(TEMPLATE.format(points="\n".join(points), lines="\n".join(lines), dtm=dtm, ba=INTERNAL_DAMPING))
     return path
 
 
@@ -158,8 +161,16 @@ def run_moorfsi(path, period, duration, step, elements=None, n_lines=1):
     return times, np.array(series).T, static, wall
 
 
+def first_harmonic(t, y, period, t_from, t_to):
+    """Amplitude (N) of the component at the forcing period over [t_from, t_to] (a whole
+    number of periods): 2 |mean(y exp(-i omega t))|."""
+    grid = np.linspace(t_from, t_to, 4001)[:-1]
+    values = np.interp(grid, t, y)
+    return float(2 * abs(np.mean(values * np.exp(-2j * np.pi * grid / period))))
+
+
 def compare(t_a, y_a, t_b, y_b, t_from, t_to):
-    """Pearson correlation and amplitude ((max-min)/2) difference of two series over [t_from, t_to]."""
+    """Pearson correlation and amplitudes ((max-min)/2) of two series over [t_from, t_to]."""
     grid = np.linspace(t_from, t_to, 2001)
     a = np.interp(grid, t_a, y_a)
     b = np.interp(grid, t_b, y_b)
@@ -194,7 +205,12 @@ def oc4_line_moordyn(ctx: ValidationContext) -> dict[str, Metric]:
         metrics[f"amplitude_rel_diff_{tag}"] = Metric(value=float(rel), reference=float(amp_m),
                                                       source="MoorDyn tension amplitude (N)", goal="< 0.05",
                                                       met=bool(rel < 0.05))
-        metrics[f"amplitude_N_{tag}"] = Metric(value=float(amp_o), reference=float(amp_m), source="MoorDyn", unit="N")
+        metrics[f"amplitude_N_{tag}"] = Metric(value=float(amp_o), reference=float(amp_m), source="MoorDyn",
+                                               unit="N")
+        h_o = first_harmonic(to, yo[:, 0], period, 3 * period, 5 * period)
+        h_m = first_harmonic(tm, ym[:, 0], period, 3 * period, 5 * period)
+        metrics[f"first_harmonic_rel_diff_{tag}"] = Metric(
+            value=abs(h_o - h_m) / h_m, reference=h_m, source="MoorDyn first-harmonic tension amplitude (N)")
         ax.plot(tm, ym[:, 0] / 1e6, label=f"MoorDyn ({md_segments} segments, dtM {md_dtm} s)")
         ax.plot(to, yo[:, 0] / 1e6, "--", label=f"moorfsi ANCF ({our_elements} elements, dt {period / 200} s)")
         ax.set_title(f"surge 8 m, period {period} s: correlation {corr:.4f}, amplitude {amp_o / 1e3:.1f} vs "
