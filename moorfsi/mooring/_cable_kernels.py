@@ -111,6 +111,7 @@ def assemble_cable(q, v, acc, length, EA, EI, damping, no_compression, strain_me
     du = np.zeros(3)
     un = np.zeros(3)
     f_node = np.zeros(3)
+    pw = np.zeros(4)
     ng = gauss_xi.shape[0]
     for e in range(n_elem):
         base = 6 * e
@@ -284,15 +285,20 @@ def assemble_cable(q, v, acc, length, EA, EI, damping, no_compression, strain_me
                                  + rho_fluid * area * (ca_normal[e] * (du[c] - dut_s * t[c])
                                                        + ca_tangential[e] * dut_s * t[c]
                                                        + fluid_acceleration[node, c]))
-                # weights P[k] = int_0^1 s_k phi_j d xi_bar * l, phi_0 = 1 - x, phi_1 = x
-                for g in range(ng):
-                    x = gauss_xi[g]
-                    wq = gauss_w[g] * le
-                    hermite(x, le, s, ds, dds)
-                    phi = 1.0 - x if j == 0 else x
-                    for k in range(4):
-                        for c in range(3):
-                            residual[base + 3 * k + c] -= wq * s[k] * phi * f_node[c]
+                # exact weights P[k] = int_0^l s_k phi_j ds, phi_0 = 1 - s/l, phi_1 = s/l
+                if j == 0:
+                    pw[0] = 0.35 * le
+                    pw[1] = le * le / 20.0
+                    pw[2] = 0.15 * le
+                    pw[3] = -le * le / 30.0
+                else:
+                    pw[0] = 0.15 * le
+                    pw[1] = le * le / 30.0
+                    pw[2] = 0.35 * le
+                    pw[3] = -le * le / 20.0
+                for k in range(4):
+                    for c in range(3):
+                        residual[base + 3 * k + c] -= pw[k] * f_node[c]
                 if want_jacobian:
                     # dR/dv_node = + df/du ; dR/da_node = + rho A (Can Pn + Cat t t^T)
                     for c in range(3):
@@ -303,17 +309,12 @@ def assemble_cable(q, v, acc, length, EA, EI, damping, no_compression, strain_me
                                 dfdu += cn_ * un[c] * un[d] / un_mag
                             dc[c, d] = dfdu
                             kc[c, d] = rho_fluid * area * (ca_normal[e] * pn + ca_tangential[e] * t[c] * t[d])
-                    for g in range(ng):
-                        x = gauss_xi[g]
-                        wq = gauss_w[g] * le
-                        hermite(x, le, s, ds, dds)
-                        phi = 1.0 - x if j == 0 else x
-                        for k in range(4):
-                            fac = wq * s[k] * phi
-                            for c in range(3):
-                                for d in range(3):
-                                    _add_band(ab, base + 3 * k + c, nb + d,
-                                              fac * (c_damp * dc[c, d] + c_mass * kc[c, d]))
+                    for k in range(4):
+                        fac = pw[k]
+                        for c in range(3):
+                            for d in range(3):
+                                _add_band(ab, base + 3 * k + c, nb + d,
+                                          fac * (c_damp * dc[c, d] + c_mass * kc[c, d]))
     # --- point masses / buoys at nodes
     n_nodes = n_elem + 1
     for node in range(n_nodes):
