@@ -50,6 +50,7 @@ def test_dynamics_when_file_asks(tmp_path):
     # held still at its static equilibrium: the tension stays put
     assert np.ptp(series[:, 1]) / series[0, 1] < 1e-3
     assert (tmp_path / "out" / "vtk" / "line_1.vtk.series").exists()
+    assert (tmp_path / "out" / "line_1_tension.png").exists()
     assert "energy" in result["lines"]["1"]
 
 

@@ -265,6 +265,24 @@ def static_lines(model: MoorDynModel, cables: dict):
     return out
 
 
+def _plot_tension(path, history, lid):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 3.5))
+    ax.plot(history.time, np.asarray(history.fairlead_tension) / 1e3, label="fairlead")
+    ax.plot(history.time, np.asarray(history.anchor_tension) / 1e3, label="anchor")
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("tension (kN)")
+    ax.set_title(f"line {lid}")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
 def run_moordyn_file(path, out_dir, motion: dict | None = None, t_end: float | None = None,
                      step: float | None = None, elements: int | None = None) -> dict:
     """Statics (and dynamics if asked) of a MoorDyn v2 input file.
@@ -274,8 +292,10 @@ def run_moordyn_file(path, out_dir, motion: dict | None = None, t_end: float | N
     [0, t_end] (default: the file's ``TMax`` option; none if absent) with the implicit
     step ``step`` (default ``moorfsi_dt`` or 0.05 s); ``motion`` maps point IDs to
     ``PrescribedMotion`` for Vessel/Coupled points (held still otherwise).  The
-    dynamics write ``out_dir/line_<id>_tension.csv`` (t, fairlead and anchor tension, N)
-    and a VTK polyline series per line.  Returns the static.json dictionary.
+    dynamics write ``out_dir/line_<id>_tension.csv`` (t, fairlead and anchor tension, N),
+    ``line_<id>_tension.png``, a VTK polyline series per line (``vtk/line_<id>.vtk.series``,
+    node tensions included) and the last state (``line_<id>_last_state.npz``, also when
+    the run diverges).  Returns the static.json dictionary.
     """
     from moorfsi.mooring.dynamics import CableSimulation, write_vtk_series
 
@@ -312,5 +332,6 @@ def run_moordyn_file(path, out_dir, motion: dict | None = None, t_end: float | N
                        header="t_s,fairlead_tension_N,anchor_tension_N", comments="")
             write_vtk_series(cable, h, out / "vtk", name=f"line_{lid}", every=max(1, int(round(0.5 / step))))
             sim.save_state(out / f"line_{lid}_last_state.npz")
+            _plot_tension(out / f"line_{lid}_tension.png", h, lid)
         result["lines"][lid]["energy"] = sim.energy_report()
     return result

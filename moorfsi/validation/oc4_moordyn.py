@@ -156,8 +156,9 @@ def run_moorfsi(path, period, duration, step, elements=None, n_lines=1):
         start = time.perf_counter()
         sim.advance(duration)
         wall += time.perf_counter() - start
-        series.append(sim.history.fairlead_tension)
-        times = np.asarray(sim.history.time)
+        # resample on the nominal step grid (halved steps add samples)
+        times = np.linspace(0.0, duration, int(round(duration / step)) + 1)
+        series.append(np.interp(times, np.asarray(sim.history.time), sim.history.fairlead_tension))
     return times, np.array(series).T, static, wall
 
 
