@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from moorfsi.mooring.catenary import Segment, solve_line
-from moorfsi.mooring.moordyn_input import line_type_from, read_moordyn, run_moordyn_file
+from moorfsi.mooring.moordyn_input import is_moordyn_file, line_type_from, read_moordyn, run_moordyn_file
 from moorfsi.validation.oc4_moordyn import INTERNAL_DAMPING, oc4_input
 
 
@@ -64,3 +64,12 @@ def test_bad_files_name_the_problem(tmp_path):
     free.write_text(path.read_text().replace("Coupled", "Free"))
     with pytest.raises(ValueError, match="free points are not"):
         run_moordyn_file(free, tmp_path / "o2")
+
+
+def test_is_moordyn_file(tmp_path):
+    path = oc4_input(tmp_path / "oc4.dat", n_segments=10, dtm=1e-3)
+    assert is_moordyn_file(path)
+    toml = tmp_path / "case.toml"
+    toml.write_text("[mooring]\nlines = 3\n")
+    assert not is_moordyn_file(toml)
+    assert not is_moordyn_file(tmp_path / "missing.dat")

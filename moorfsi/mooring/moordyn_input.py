@@ -93,6 +93,20 @@ class MoorDynModel:
         return float(self.option("g", "gravity", default=9.80665))
 
 
+def is_moordyn_file(path) -> bool:
+    """True if ``path`` looks like a MoorDyn input file (a dashed header line naming
+    LINE TYPES / LINE DICTIONARY and one naming LINES or LINE PROPERTIES) - for
+    ``moorfsi run FILE`` to tell MoorDyn files from TOML case files."""
+    try:
+        text = Path(path).read_text(errors="replace")
+    except OSError:
+        return False
+    headers = [line.upper() for line in text.splitlines() if line.strip().startswith("---")]
+    has_types = any("LINE TYPES" in h or "LINE DICTIONARY" in h for h in headers)
+    has_lines = any(("LINES" in h or "LINE PROPERTIES" in h) and "TYPES" not in h for h in headers)
+    return has_types and has_lines
+
+
 def _number(text, what, path, lineno):
     try:
         return float(text)
