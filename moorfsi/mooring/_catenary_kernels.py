@@ -134,38 +134,37 @@ def _residual(log_H, va, X, Z, seg_L, seg_w, seg_EA, n_seg, mu, seabed, L_total)
 
 
 @njit(cache=True)
+def _hanging_height(s_td, seg_L, seg_w, seg_EA, n_seg):
+    """Stretched height (m) of the line above arc length ``s_td`` hanging vertically."""
+    height = 0.0
+    s = 0.0
+    v = 0.0
+    for i in range(n_seg):
+        L = seg_L[i]
+        if s + L > s_td:
+            piece = s + L - max(s_td, s)
+            v_top = v + seg_w[i] * piece
+            height += piece + piece * (v + v_top) / (2.0 * seg_EA[i])
+            v = v_top
+        s += L
+    return height
+
+
+@njit(cache=True)
 def _vertical_hang(Z, seg_L, seg_w, seg_EA, n_seg):
     """With H = 0: the unstretched arc length of the touchdown point such that the line
     hangs vertically from the fairlead to the seabed (height Z), or -1 if the whole line,
-    hanging, is too short.  Needs positive weights."""
-    # the hanging height of the part above arc length s_td decreases with s_td
+    hanging, is too short.  Needs positive weights (the height then falls with s_td)."""
     L_total = 0.0
     for i in range(n_seg):
         L_total += seg_L[i]
-
+    if _hanging_height(0.0, seg_L, seg_w, seg_EA, n_seg) < Z:
+        return -1.0
     lo = 0.0
     hi = L_total
-    # height if touchdown at lo (= whole line hangs)
-    for it in range(200):
-        s_td = 0.5 * (lo + hi) if it > 0 else 0.0
-        height = 0.0
-        s = 0.0
-        v = 0.0
-        for i in range(n_seg):
-            L = seg_L[i]
-            w = seg_w[i]
-            EA = seg_EA[i]
-            if s + L > s_td:
-                piece = s + L - max(s_td, s)
-                v_top = v + w * piece
-                height += piece + piece * (v + v_top) / (2.0 * EA)
-                v = v_top
-            s += L
-        if it == 0:
-            if height < Z:
-                return -1.0
-            continue
-        if height > Z:
+    for _ in range(200):
+        s_td = 0.5 * (lo + hi)
+        if _hanging_height(s_td, seg_L, seg_w, seg_EA, n_seg) > Z:
             lo = s_td
         else:
             hi = s_td
@@ -200,7 +199,9 @@ def solve_one(X, Z, seg_L, seg_w, seg_EA, n_seg, mu, seabed, tol):
     taut = L_total < chord
 
     # --- H = 0 closed forms: slack vertical hang, or a vertical line -----------------
-    if seabed and all_positive and Z >= 0.0:
+    if seabed and all_positive and Z >= 0.0 and X < L_total and \
+            _hanging_height(X, seg_L, seg_w, seg_EA, n_seg) >= Z:
+        # with touchdown at arc length X the vertical hang still reaches the fairlead: slack
         s_td = _vertical_hang(Z, seg_L, seg_w, seg_EA, n_seg)
         if s_td >= 0.0 and s_td >= X:
             W_td = 0.0
@@ -278,19 +279,22 @@ def solve_one(X, Z, seg_L, seg_w, seg_EA, n_seg, mu, seabed, tol):
     norm = math.hypot(r1, r2)
     converged = norm < tol
     iterations = 0
-    for iterations in range(1, 101):
+    for iterations in range(1, 41):
         if converged:
             break
         scale_v = abs(W_total) + abs(va) + math.exp(log_H)
-        du = 1e-7
-        dv = 1e-7 * scale_v
+        # central differences: a taut line's Jacobian is nearly singular (H and va both
+        # mainly change the tension along the chord), so it must be accurate
+        du = 1e-5
+        dv = 1e-5 * scale_v
         a1, a2 = _residual(log_H + du, va, X, Z, seg_L, seg_w, seg_EA, n_seg, mu, seabed, L_total)
-        va_probe = va + dv
-        b1, b2 = _residual(log_H, va_probe, X, Z, seg_L, seg_w, seg_EA, n_seg, mu, seabed, L_total)
-        j11 = (a1 - r1) / du
-        j21 = (a2 - r2) / du
-        j12 = (b1 - r1) / dv
-        j22 = (b2 - r2) / dv
+        c1, c2 = _residual(log_H - du, va, X, Z, seg_L, seg_w, seg_EA, n_seg, mu, seabed, L_total)
+        b1, b2 = _residual(log_H, va + dv, X, Z, seg_L, seg_w, seg_EA, n_seg, mu, seabed, L_total)
+        d1, d2 = _residual(log_H, va - dv, X, Z, seg_L, seg_w, seg_EA, n_seg, mu, seabed, L_total)
+        j11 = (a1 - c1) / (2.0 * du)
+        j21 = (a2 - c2) / (2.0 * du)
+        j12 = (b1 - d1) / (2.0 * dv)
+        j22 = (b2 - d2) / (2.0 * dv)
         det = j11 * j22 - j12 * j21
         if det == 0.0 or not math.isfinite(det):
             break
@@ -337,52 +341,107 @@ def solve_one(X, Z, seg_L, seg_w, seg_EA, n_seg, mu, seabed, tol):
 
 
 @njit(cache=True)
+def _height_misfit(H, va, Z, seg_L, seg_w, seg_EA, n_seg, mu, seabed, L_total):
+    _, z, _, _ = span_to(H, va, seg_L, seg_w, seg_EA, n_seg, mu, seabed, L_total)
+    return z - Z
+
+
+@njit(cache=True)
 def _va_for_height(H, Z, seg_L, seg_w, seg_EA, n_seg, mu, seabed, L_total, W_total, va_floor):
-    """For a given H, the va at which the fairlead height equals Z (z increases with va)."""
-    span = abs(W_total) + H + 1.0
-    lo = max(-span, va_floor) if math.isfinite(va_floor) else -span
-    hi = span
-    for _ in range(200):
-        _, z, _, _ = span_to(H, lo, seg_L, seg_w, seg_EA, n_seg, mu, seabed, L_total)
-        if z <= Z or (math.isfinite(va_floor) and lo <= va_floor):
+    """For a given H, the va at which the fairlead height equals Z (z increases with va):
+    bracket, then the Illinois variant of regula falsi."""
+    width = abs(W_total) + H + 1.0
+    lo = -width
+    if math.isfinite(va_floor) and lo < va_floor:
+        lo = va_floor
+    hi = width
+    f_lo = _height_misfit(H, lo, Z, seg_L, seg_w, seg_EA, n_seg, mu, seabed, L_total)
+    for _ in range(100):
+        if f_lo <= 0.0 or (math.isfinite(va_floor) and lo <= va_floor):
             break
-        lo = max(lo - 2.0 * (hi - lo), va_floor) if math.isfinite(va_floor) else lo - 2.0 * (hi - lo)
-    for _ in range(200):
-        _, z, _, _ = span_to(H, hi, seg_L, seg_w, seg_EA, n_seg, mu, seabed, L_total)
-        if z >= Z:
+        lo = lo - 2.0 * (hi - lo)
+        if math.isfinite(va_floor) and lo < va_floor:
+            lo = va_floor
+        f_lo = _height_misfit(H, lo, Z, seg_L, seg_w, seg_EA, n_seg, mu, seabed, L_total)
+    f_hi = _height_misfit(H, hi, Z, seg_L, seg_w, seg_EA, n_seg, mu, seabed, L_total)
+    for _ in range(100):
+        if f_hi >= 0.0:
             break
         hi = hi + 2.0 * (hi - lo)
+        f_hi = _height_misfit(H, hi, Z, seg_L, seg_w, seg_EA, n_seg, mu, seabed, L_total)
+    return _illinois_va(H, Z, seg_L, seg_w, seg_EA, n_seg, mu, seabed, L_total, lo, hi,
+                        f_lo, f_hi)
+
+
+@njit(cache=True)
+def _illinois_va(H, Z, seg_L, seg_w, seg_EA, n_seg, mu, seabed, L_total, lo, hi, f_lo, f_hi):
+    side = 0
     for _ in range(200):
-        mid = 0.5 * (lo + hi)
-        _, z, _, _ = span_to(H, mid, seg_L, seg_w, seg_EA, n_seg, mu, seabed, L_total)
-        if z < Z:
-            lo = mid
-        else:
-            hi = mid
-        if hi - lo <= 1e-16 * (abs(lo) + abs(hi)) + 1e-300:
+        if f_hi == f_lo:
             break
-    return 0.5 * (lo + hi)
+        mid = (lo * f_hi - hi * f_lo) / (f_hi - f_lo)
+        if not (lo < mid < hi):
+            mid = 0.5 * (lo + hi)
+        f_mid = _height_misfit(H, mid, Z, seg_L, seg_w, seg_EA, n_seg, mu, seabed, L_total)
+        if f_mid == 0.0:
+            return mid
+        if f_mid < 0.0:
+            lo, f_lo = mid, f_mid
+            if side == -1:
+                f_hi *= 0.5
+            side = -1
+        else:
+            hi, f_hi = mid, f_mid
+            if side == 1:
+                f_lo *= 0.5
+            side = 1
+        if hi - lo <= 1e-15 * (abs(lo) + abs(hi)) + 1e-300 or abs(f_mid) < 1e-15 * L_total:
+            break
+    return lo if abs(f_lo) < abs(f_hi) else hi
+
+
+@njit(cache=True)
+def _span_misfit(log_H, X, Z, seg_L, seg_w, seg_EA, n_seg, mu, seabed, L_total, W_total,
+                 va_floor):
+    H = math.exp(log_H)
+    va = _va_for_height(H, Z, seg_L, seg_w, seg_EA, n_seg, mu, seabed, L_total, W_total,
+                        va_floor)
+    x, _, _, _ = span_to(H, va, seg_L, seg_w, seg_EA, n_seg, mu, seabed, L_total)
+    return x - X, va
 
 
 @njit(cache=True)
 def _nested_bisection(X, Z, seg_L, seg_w, seg_EA, n_seg, mu, seabed, L_total, W_total,
                       va_floor, tol):
-    """Robust fallback: bisection on log H of x(H, va(H)) - X, va(H) from the height."""
+    """Robust fallback: x(H, va(H)) - X = 0 in log H by Illinois, va(H) from the height."""
     lo = math.log(1e-12 * (abs(W_total) + 1e-6))
     hi = math.log(1e12 * (abs(W_total) + 1.0) + 1e6)
-    for _ in range(200):
-        mid = 0.5 * (lo + hi)
-        H = math.exp(mid)
-        va = _va_for_height(H, Z, seg_L, seg_w, seg_EA, n_seg, mu, seabed, L_total, W_total,
-                            va_floor)
-        x, _, _, _ = span_to(H, va, seg_L, seg_w, seg_EA, n_seg, mu, seabed, L_total)
-        if x < X:
-            lo = mid
-        else:
-            hi = mid
-        if hi - lo < 1e-15:
+    f_lo, _ = _span_misfit(lo, X, Z, seg_L, seg_w, seg_EA, n_seg, mu, seabed, L_total,
+                           W_total, va_floor)
+    f_hi, _ = _span_misfit(hi, X, Z, seg_L, seg_w, seg_EA, n_seg, mu, seabed, L_total,
+                           W_total, va_floor)
+    side = 0
+    for _ in range(300):
+        if f_hi == f_lo:
             break
-    log_H = 0.5 * (lo + hi)
+        mid = (lo * f_hi - hi * f_lo) / (f_hi - f_lo)
+        if not (lo < mid < hi) or side == 0:
+            mid = 0.5 * (lo + hi)
+        f_mid, _ = _span_misfit(mid, X, Z, seg_L, seg_w, seg_EA, n_seg, mu, seabed, L_total,
+                                W_total, va_floor)
+        if f_mid < 0.0:
+            lo, f_lo = mid, f_mid
+            if side == -1:
+                f_hi *= 0.5
+            side = -1
+        else:
+            hi, f_hi = mid, f_mid
+            if side == 1:
+                f_lo *= 0.5
+            side = 1
+        if hi - lo < 1e-15 or abs(f_mid) < 1e-15 * L_total:
+            break
+    log_H = lo if abs(f_lo) < abs(f_hi) else hi
     H = math.exp(log_H)
     va = _va_for_height(H, Z, seg_L, seg_w, seg_EA, n_seg, mu, seabed, L_total, W_total, va_floor)
     r1, r2 = _residual(log_H, va, X, Z, seg_L, seg_w, seg_EA, n_seg, mu, seabed, L_total)
