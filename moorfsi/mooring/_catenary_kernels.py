@@ -300,14 +300,13 @@ def solve_one(X, Z, seg_L, seg_w, seg_EA, n_seg, mu, seabed, tol):
             break
         step_u = -(j22 * r1 - j12 * r2) / det
         step_v = -(-j21 * r1 + j11 * r2) / det
-        # limit the step: at most a factor e in H, half the line weight in va
-        limit = 1.0
+        # Deuflhard's natural monotonicity test (affine invariant): accept a damped step
+        # when the simplified Newton correction shrinks; a plain residual test crawls
+        # along the narrow valleys of taut lines
+        step_norm = math.hypot(step_u, step_v / scale_v)
+        factor = 1.0
         if abs(step_u) > 1.0:
-            limit = 1.0 / abs(step_u)
-        max_dv = 0.5 * scale_v
-        if abs(step_v) * limit > max_dv:
-            limit = max_dv / abs(step_v)
-        factor = limit
+            factor = 1.0 / abs(step_u)  # at most a factor e in H per iteration
         accepted = False
         for _ in range(40):
             new_u = log_H + factor * step_u
@@ -316,7 +315,10 @@ def solve_one(X, Z, seg_L, seg_w, seg_EA, n_seg, mu, seabed, tol):
                 new_v = 0.5 * (va + va_floor)
             s1, s2 = _residual(new_u, new_v, X, Z, seg_L, seg_w, seg_EA, n_seg, mu, seabed, L_total)
             new_norm = math.hypot(s1, s2)
-            if new_norm < norm or new_norm < tol:
+            simplified_u = -(j22 * s1 - j12 * s2) / det
+            simplified_v = -(-j21 * s1 + j11 * s2) / det
+            if (math.hypot(simplified_u, simplified_v / scale_v) < (1.0 - 0.25 * factor) * step_norm
+                    or new_norm < tol):
                 accepted = True
                 break
             factor *= 0.5
