@@ -451,8 +451,7 @@ def _nested_bisection(X, Z, seg_L, seg_w, seg_EA, n_seg, mu, seabed, L_total, W_
     return log_H, va, norm, norm < 1e3 * tol
 
 
-@njit(cache=True, parallel=True)
-def solve_batch(X, Z, seg_L, seg_w, seg_EA, n_seg, mu, seabed, tol):
+def _solve_batch(X, Z, seg_L, seg_w, seg_EA, n_seg, mu, seabed, tol):
     """Solve many lines at once (padded segment arrays of shape (n_lines, max_segments))."""
     n = X.shape[0]
     H = np.empty(n)
@@ -469,22 +468,10 @@ def solve_batch(X, Z, seg_L, seg_w, seg_EA, n_seg, mu, seabed, tol):
     return H, va, config, status
 
 
-@njit(cache=True)
-def solve_batch_serial(X, Z, seg_L, seg_w, seg_EA, n_seg, mu, seabed, tol):
-    """As :func:`solve_batch` on one thread (for timing one core)."""
-    n = X.shape[0]
-    H = np.empty(n)
-    va = np.empty(n)
-    config = np.empty(n, dtype=np.int64)
-    status = np.empty(n, dtype=np.int64)
-    for k in range(n):
-        h, v, c, st, _ = solve_one(X[k], Z[k], seg_L[k], seg_w[k], seg_EA[k], n_seg[k], mu[k],
-                                   seabed[k], tol)
-        H[k] = h
-        va[k] = v
-        config[k] = c
-        status[k] = st
-    return H, va, config, status
+#: threads over lines
+solve_batch = njit(cache=True, parallel=True)(_solve_batch)
+#: one thread (prange runs as range), for timing one core; compiled on first use
+solve_batch_serial = njit(_solve_batch)
 
 
 @njit(cache=True)
