@@ -73,3 +73,39 @@ def test_is_moordyn_file(tmp_path):
     toml.write_text("[mooring]\nlines = 3\n")
     assert not is_moordyn_file(toml)
     assert not is_moordyn_file(tmp_path / "missing.dat")
+
+
+V1_FILE = """--------------------- MoorDyn Input File ------------------------------------
+v1 layout
+---------------------- LINE DICTIONARY ---------------------------------------------
+LineType  Diam    MassDenInAir   EA        BA/-zeta    Can     Cat    Cdn     Cdt
+(-)       (m)       (kg/m)       (N)       (Pa-s/-)    (-)     (-)    (-)     (-)
+main     0.13376   116.6      7.536E8      -0.8        0.865  0.269  1.08    0.213
+---------------------- NODE PROPERTIES ----------------------------------------------
+Node      Type      X        Y         Z        M        V        FX       FY      FZ     CdA   CA
+(-)       (-)      (m)      (m)       (m)      (kg)     (m^3)    (kN)     (kN)    (kN)   (m^2)  (-)
+1         Fixed   -837.6     0.0     -200.0     0        0        0        0       0       0      0
+2         Vessel  -40.868    0.0     -14.0      0        0        0        0       0       0      0
+---------------------- LINE PROPERTIES -----------------------------------------------
+Line     LineType  UnstrLen  NumSegs   NodeAnch  NodeFair  Flags/Outputs
+(-)      (-)       (m)         (-)       (-)       (-)       (-)
+1         main     835.5        20        1         2         -
+---------------------- SOLVER OPTIONS-----------------------------------------
+0.001    dtM
+200      WtrDpth
+3.0e6    kBot
+3.0e5    cBot
+--------------------- need this line ------------------
+"""
+
+
+def test_read_v1_layout(tmp_path):
+    path = tmp_path / "v1.dat"
+    path.write_text(V1_FILE)
+    model = read_moordyn(path)
+    lt = model.line_types["main"]
+    assert (lt.Cd, lt.Ca, lt.CdAx, lt.CaAx, lt.EI) == (1.08, 0.865, 0.213, 0.269, 0.0)
+    line = model.lines["1"]
+    assert (line.attach_a, line.attach_b, line.length, line.n_segments) == ("1", "2", 835.5, 20)
+    data = run_moordyn_file(path, tmp_path / "out")
+    assert data["lines"]["1"]["fairlead_tension_N"] == pytest.approx(1.0366e6, rel=2e-3)

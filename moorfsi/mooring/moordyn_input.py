@@ -1,7 +1,7 @@
 """Read MoorDyn v2 input files into moorfsi cables, solve their statics and dynamics.
 
-Supported sections: ``LINE TYPES`` (or ``LINE DICTIONARY``), ``POINTS`` (or
-``CONNECTION PROPERTIES`` / ``NODE PROPERTIES`` of v1), ``LINES`` (or ``LINE PROPERTIES``)
+Supported sections: ``LINE TYPES`` (v1: ``LINE DICTIONARY``, its column order), ``POINTS`` (or
+``CONNECTION PROPERTIES`` / ``NODE PROPERTIES`` of v1), ``LINES`` (v1: ``LINE PROPERTIES``)
 and ``OPTIONS`` (or ``SOLVER OPTIONS``).  Recognised options: ``WtrDpth``/``depth``,
 ``rho``/``WtrDnsty``, ``g``/``gravity``, ``kBot``/``kb``, ``cBot``/``cb``,
 ``FrictionCoefficient``/``mu_kT`` (transverse), ``mu_kA`` (axial), ``cv`` (creep velocity),
@@ -120,6 +120,7 @@ def read_moordyn(path) -> MoorDynModel:
     path = Path(path)
     model = MoorDynModel(path=path)
     section = None
+    version1 = False
     header_rows = 0
     for lineno, raw in enumerate(path.read_text().splitlines(), start=1):
         line = raw.strip()
@@ -138,6 +139,9 @@ def read_moordyn(path) -> MoorDynModel:
                     break
             if section == "lines" and "TYPES" in upper:
                 section = "types"
+            # v1 layouts: LINE DICTIONARY (no EI, Can Cat Cdn Cdt), LINE PROPERTIES
+            # (ID LineType UnstrLen NumSegs NodeAnch NodeFair)
+            version1 = "DICTIONARY" in upper or "LINE PROPERTIES" in upper
             header_rows = 0 if section in ("types", "points", "lines") else -1
             if "ROD" in upper or "BOD" in upper:
                 section = "unsupported_geometry"
@@ -153,10 +157,16 @@ def read_moordyn(path) -> MoorDynModel:
                 continue
             header_rows = 2
         parts = line.split()
-        if section == "types":
+        if section == "types" and version1:
+            if len(parts) < 9:
+                raise ValueError(f"{path}:{lineno}: LINE DICTIONARY row needs 9 columns "
+                                 f"(Name Diam MassDen EA BA/-zeta Can Cat Cdn Cdt), got {len(parts)}")
+            d, m, ea, ba, can, cat, cdn, cdt = [_number(p, "LINE DICTIONARY value", path, lineno) for p in parts[1:9]]
+            model.line_types[parts[0]] = MoorDynLineType(parts[0], d, m, ea, ba, 0.0, cdn, can, cdt, cat)
+        elif section == "types":
             if len(parts) < 10:
                 raise ValueError(f"{path}:{lineno}: LINE TYPES row needs 10 columns "
-                                 "(Name Diam Mass/m EA BA/-zeta EI Cd Ca CdAx CaAx), got {len(parts)}")
+                                 f"(Name Diam Mass/m EA BA/-zeta EI Cd Ca CdAx CaAx), got {len(parts)}")
             num = [_number(p, name, path, lineno) for p, name in zip(parts[1:10], (
                 "Diam", "Mass/m", "EA", "BA", "EI", "Cd", "Ca", "CdAx", "CaAx"))]
             model.line_types[parts[0]] = MoorDynLineType(parts[0], *num)
@@ -167,6 +177,13 @@ def read_moordyn(path) -> MoorDynModel:
             mass = _number(parts[5], "M", path, lineno) if len(parts) > 5 else 0.0
             volume = _number(parts[6], "V", path, lineno) if len(parts) > 6 else 0.0
             model.points[parts[0]] = MoorDynPoint(parts[0], parts[1].lower(), pos, mass, volume)
+        elif section == "lines" and version1:
+            if len(parts) < 6:
+                raise ValueError(f"{path}:{lineno}: LINE PROPERTIES row needs ID LineType UnstrLen NumSegs "
+                                 "NodeAnch NodeFair")
+            model.lines[parts[0]] = MoorDynLine(parts[0], parts[1], parts[4], parts[5],
+                                                _number(parts[2], "UnstrLen", path, lineno),
+                                                int(_number(parts[3], "NumSegs", path, lineno)))
         elif section == "lines":
             if len(parts) < 6:
                 raise ValueError(f"{path}:{lineno}: LINES row needs ID LineType AttachA AttachB UnstrLen NumSegs")
