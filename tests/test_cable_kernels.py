@@ -65,10 +65,9 @@ def test_structural_and_seabed_tangents_are_exact(friction):
     assert _fd_error(cable, q, v, a, 2, (1, 0, 0)) < 1e-6
 
 
-def test_morison_velocity_and_acceleration_tangents_are_exact():
-    # the position tangent leaves out the dependence of the Morison load on the nodal
-    # slope direction (documented); velocity and acceleration tangents are exact
+def test_morison_tangents_are_exact():
     cable, q, v, a = _cable(fluid_density=1025.0, friction=0.0)
+    assert _fd_error(cable, q, v, a, 0, (0, 0, 1)) < 1e-6
     assert _fd_error(cable, q, v, a, 1, (0, 1, 0)) < 1e-6
     assert _fd_error(cable, q, v, a, 2, (1, 0, 0)) < 1e-6
 

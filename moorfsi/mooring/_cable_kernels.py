@@ -315,6 +315,34 @@ def assemble_cable(q, v, acc, length, EA, EI, damping, no_compression, strain_me
                             for d in range(3):
                                 _add_band(ab, base + 3 * k + c, nb + d,
                                           fac * (c_damp * dc[c, d] + c_mass * kc[c, d]))
+                    # dependence on the nodal slope through t = r'/|r'|: df/dt (I - t t^T)/|r'|
+                    if c_stiff != 0.0:
+                        for c in range(3):
+                            for d in range(3):
+                                delta = 1.0 if c == d else 0.0
+                                # normal drag: d(|un| un)/dun . dun/dt, dun/dt = -(t u^T + (u.t) I)
+                                val = 0.0
+                                for m in range(3):
+                                    g = cn_ * un_mag * (1.0 if c == m else 0.0)
+                                    if un_mag > 0.0:
+                                        g += cn_ * un[c] * un[m] / un_mag
+                                    val -= g * (t[m] * u[d] + (ut_s if m == d else 0.0))
+                                # tangential drag |u.t| (u.t) t
+                                val += ct_ * (2.0 * abs(ut_s) * t[c] * u[d] + abs(ut_s) * ut_s * delta)
+                                # added mass (C_at - C_an) (du.t) t
+                                val += rho_fluid * area * (ca_tangential[e] - ca_normal[e]) * (
+                                    t[c] * du[d] + dut_s * delta)
+                                kc[c, d] = val
+                        for c in range(3):
+                            for d in range(3):
+                                dc[c, d] = 0.0
+                                for m in range(3):
+                                    dc[c, d] += kc[c, m] * ((1.0 if m == d else 0.0) - t[m] * t[d]) / tn
+                        for k in range(4):
+                            fac = -pw[k] * c_stiff
+                            for c in range(3):
+                                for d in range(3):
+                                    _add_band(ab, base + 3 * k + c, nb + 3 + d, fac * dc[c, d])
     # --- point masses / buoys at nodes
     n_nodes = n_elem + 1
     for node in range(n_nodes):
