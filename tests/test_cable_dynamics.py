@@ -78,3 +78,23 @@ def test_divergence_keeps_last_good_state():
         sim.advance(1.0)
     t, q, v, acc = err.value.state
     assert t == sim.state.t and np.all(np.isfinite(q))
+
+
+def test_component_protocol_matches_the_residual():
+    from moorfsi.mooring.cable import CableComponent
+
+    cable, q0 = _swinging_chain(4)
+    cable.constraints.clear()
+    comp = CableComponent("line", cable, q0)
+    comp.velocities[:] = 0.1
+    f0 = comp.forces(0.0)
+    k, c = comp.jacobians(0.0)
+    dq = np.zeros(cable.n_dofs)
+    dq[7] = 1e-6
+    comp.positions += dq
+    f1 = comp.forces(0.0)
+    assert np.allclose((f1 - f0) / 1e-6, -k[:, 7], rtol=1e-4, atol=1e-3)
+    m = comp.mass_matrix()
+    assert m.shape == (cable.n_dofs, cable.n_dofs)
+    assert np.sum(m[0::6, 0::6]) == pytest.approx(2.0 * 20.0, rel=1e-12)  # total mass
+    assert comp.node_dofs(-1) == [24, 25, 26]

@@ -89,3 +89,19 @@ def test_line_lying_on_seabed_carries_its_weight_and_friction_opposes_sliding():
     v.reshape(-1, 6)[:, 1] = 1.0  # slide sideways
     r2, _ = cable.assemble(q_eq, v, 0 * q, 0.0, jacobian=False)
     assert -np.sum(r2[1::6] - r0[1::6]) == pytest.approx(-0.8 * 150.0 * 10.0, rel=1e-6)
+
+
+def test_as_kinematics_accepts_the_waves_api():
+    class XYZWave:  # the moorfsi.waves signature: velocity(x, y, z, t), elevation(x, y, t)
+        def velocity(self, x, y, z, t):
+            return np.stack([np.ones_like(x), 0 * x, 0 * x], -1)
+
+        def acceleration(self, x, y, z, t, kind="material"):
+            return np.stack([0 * x, 0 * x, np.ones_like(x)], -1)
+
+        def elevation(self, x, y, t):
+            return np.zeros_like(x)
+
+    pts = np.array([[0.0, 0, -1.0], [0.0, 0, 0.5]])
+    u, du = as_kinematics(XYZWave())(pts, 0.0)
+    assert np.allclose(u, [[1, 0, 0], [0, 0, 0]]) and np.allclose(du, [[0, 0, 1], [0, 0, 0]])

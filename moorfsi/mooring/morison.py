@@ -21,7 +21,7 @@ against the Hermite shapes exactly by Gauss quadrature.
 
 from __future__ import annotations
 
-from typing import Callable, Protocol
+from typing import Callable
 
 import numpy as np
 
@@ -34,17 +34,32 @@ def still_water(points: np.ndarray, t: float) -> tuple[np.ndarray, np.ndarray]:
     return zero, zero.copy()
 
 
-class _WaveLike(Protocol):
-    def velocity(self, points, t): ...
+def as_kinematics(wave) -> FluidKinematics:
+    """The ``(points (n,3), t) -> (velocity, acceleration)`` callable of a wave.
 
-    def acceleration(self, points, t): ...
+    Accepts a ``moorfsi.waves`` wave (methods ``velocity(x, y, z, t)``,
+    ``acceleration(x, y, z, t, kind="material")`` and ``elevation(x, y, t)``; points above
+    the free surface get zero kinematics), an object with ``velocity(points, t)`` and
+    ``acceleration(points, t)``, or such a callable itself (returned as is).
+    """
+    import inspect
 
-
-def as_kinematics(wave: _WaveLike) -> FluidKinematics:
-    """Wrap an object with ``velocity(points, t)`` and ``acceleration(points, t)`` (m/s,
-    m/s^2, arrays (n, 3)) as the ``(points, t) -> (velocity, acceleration)`` callable."""
     if callable(wave) and not hasattr(wave, "velocity"):
         return wave
+    n_args = len(inspect.signature(wave.velocity).parameters)
+    if n_args >= 4:  # moorfsi.waves API: velocity(x, y, z, t)
+        def kinematics(points, t):
+            p = np.asarray(points, float)
+            x, y, z = p[:, 0], p[:, 1], p[:, 2]
+            u = np.asarray(wave.velocity(x, y, z, t), float).reshape(-1, 3)
+            du = np.asarray(wave.acceleration(x, y, z, t), float).reshape(-1, 3)
+            if hasattr(wave, "elevation"):
+                dry = z > np.asarray(wave.elevation(x, y, t), float)
+                u[dry] = 0.0
+                du[dry] = 0.0
+            return u, du
+
+        return kinematics
 
     def kinematics(points, t):
         return np.asarray(wave.velocity(points, t), float), np.asarray(wave.acceleration(points, t), float)
