@@ -71,13 +71,16 @@ def test_prescribed_table_motion_and_end_work():
     assert rep["dissipated_J"] > 0  # drag and material damping take energy out
 
 
-def test_divergence_keeps_last_good_state():
+def test_divergence_keeps_last_good_state(tmp_path):
     cable, q0 = _swinging_chain(4)
-    sim = CableSimulation(cable, q0, step=0.5, max_iterations=1, min_step=0.2)
+    sim = CableSimulation(cable, q0, step=0.5, max_iterations=1, min_step=0.2,
+                          failure_path=tmp_path / "last.npz")
     with pytest.raises(CableDivergenceError, match="last good state") as err:
         sim.advance(1.0)
     t, q, v, acc = err.value.state
     assert t == sim.state.t and np.all(np.isfinite(q))
+    saved = np.load(tmp_path / "last.npz")
+    assert np.array_equal(saved["q"], q)
 
 
 def test_component_protocol_matches_the_residual():

@@ -186,13 +186,14 @@ class CableSimulation:
 
     Parameters: cable; q0 (initial unknowns; velocities zero unless v0); step (s);
     rho_inf; tol (Newton residual tolerance relative to the line weight); max_iterations;
-    min_step (s); output_every (steps between recorded samples); record_positions.
+    min_step (s); output_every (steps between recorded samples); record_positions;
+    failure_path: where the last good state is written (``.npz``) if the run diverges.
     """
 
     def __init__(self, cable: Cable, q0, step: float, v0=None, t0: float = 0.0, rho_inf: float = 0.8,
                  tol: float = 1e-7, max_iterations: int = 25, min_step: float | None = None,
                  output_every: int = 1, record_positions: bool = False, fairlead_node: int = -1,
-                 anchor_node: int = 0):
+                 anchor_node: int = 0, failure_path=None):
         if not step > 0:
             raise ValueError(f"step must be > 0 s, got {step!r}")
         self.cable = cable
@@ -203,6 +204,7 @@ class CableSimulation:
         self.max_iterations = max_iterations
         self.backtrack_ratio = 1.0  # backtrack when a Newton iterate raises the residual by this factor
         self.output_every = max(1, int(output_every))
+        self.failure_path = failure_path
         self.record_positions = record_positions
         self.fairlead_node = cable._node_index(fairlead_node)
         self.anchor_node = cable._node_index(anchor_node)
@@ -268,6 +270,8 @@ class CableSimulation:
                     h *= 0.5
                     if h < self.min_step:
                         s = self.state
+                        if self.failure_path is not None:
+                            self.save_state(self.failure_path)
                         raise CableDivergenceError(
                             f"cable dynamics diverged at t = {s.t:.6g} s: Newton failed (or met a NaN) "
                             f"with steps down to {h * 2:.3e} s (min_step {self.min_step:.3e} s); "

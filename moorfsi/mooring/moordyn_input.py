@@ -353,6 +353,7 @@ def run_moordyn_file(path, out_dir, motion: dict | None = None, t_end: float | N
                 cable.prescribe_node(node, motion[pid])
         anchor, fairlead = line_ends(model, line)
         sim = CableSimulation(cable, statics[lid][0], step=step, fairlead_node=fairlead, anchor_node=anchor,
+                              failure_path=out / f"line_{lid}_last_state.npz",
                               record_positions=True)
         try:
             sim.advance(float(t_end))
