@@ -142,22 +142,24 @@ def _linear_start(n, height, omega, depth, current):
 
 def solve_fenton(height, omega, depth, n, current=0.0, criterion="eulerian",
                  height_steps=None, tolerance=1e-12, residual_tolerance=1e-13,
-                 max_iterations=60):
+                 stall_tolerance=1e-9, max_iterations=60):
     """Solve the non-dimensional problem (g = 1).  Returns (z, iterations per step).
 
     Converged when the largest residual is below ``residual_tolerance`` or the largest
     Newton correction below ``tolerance`` (both non-dimensional, equations of order 1;
     the Jacobian's condition number reaches 1e13 at N = 30 in deep water, so the
-    corrections stall at ~1e-11 while the residuals are at rounding level)."""
+    corrections stall at ~1e-11 while the residuals are at rounding level).  A residual
+    below ``stall_tolerance`` that has not halved in three iterations is accepted as the
+    rounding floor (large N in deep water)."""
     start = _linear_start(n, height / max(height_steps or 1, 1), omega, depth, current)
     steps = max(int(height_steps or 1), 1)
     with np.errstate(all="ignore"):
         return _solve_steps(start, n, height, omega, depth, current, criterion, steps,
-                            tolerance, residual_tolerance, max_iterations)
+                            tolerance, residual_tolerance, stall_tolerance, max_iterations)
 
 
 def _solve_steps(start, n, height, omega, depth, current, criterion, steps, tolerance,
-                 residual_tolerance, max_iterations):
+                 residual_tolerance, stall_tolerance, max_iterations):
     history = []
     iterations = []
     for step in range(1, steps + 1):
@@ -170,9 +172,18 @@ def _solve_steps(start, n, height, omega, depth, current, criterion, steps, tole
             z[n + 5:] *= step / (step - 1)
         else:
             z = start.copy()
+        best = math.inf
+        stalled = 0
         for iteration in range(1, max_iterations + 1):
             f, jac = _residual_and_jacobian(z, n, target, omega, depth, current, criterion)
-            if np.max(np.abs(f)) < residual_tolerance:
+            residual = np.max(np.abs(f))
+            if residual < residual_tolerance:
+                break
+            # rounding floor: for large N in deep water the e^{j k eta} terms limit the
+            # attainable residual; accept a small residual that has stopped decreasing
+            stalled = stalled + 1 if residual > 0.5 * best else 0
+            best = min(best, residual)
+            if best < stall_tolerance and stalled >= 3:
                 break
             try:
                 delta = np.linalg.solve(jac, -f)
@@ -190,8 +201,8 @@ def _solve_steps(start, n, height, omega, depth, current, criterion, steps, tole
         else:
             raise FentonConvergenceError(
                 f"Fenton's Newton iterations did not converge in {max_iterations} "
-                f"iterations at height step {step}/{steps} (last correction "
-                f"{np.max(np.abs(delta)):.3g}); try more height_steps or n_fourier")
+                f"iterations at height step {step}/{steps} (residual {residual:.3g}); "
+                "try more height_steps or another n_fourier")
         history.append(z)
         iterations.append(iteration)
     return history[-1], iterations
