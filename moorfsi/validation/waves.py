@@ -1,0 +1,249 @@
+"""Validation of the wave theories (issue 3; thesis III.2, V.4.4, V.6).
+
+- ``fenton-raschii``: our Fenton solver against raschii (test dependency) for seven
+  waves from deep to shallow water and H/H_break = 0.1 to 0.9.
+- ``jonswap-hs``: Hs = 4 sqrt(m0) of the discretised JONSWAP spectrum against the
+  input Hs, and the spectral peak against Tp.
+- ``focused-wave-V44``: the V.4.4 focused wave; the linear elevation at (x_f, t_f).
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import time
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from moorfsi.validation.registry import Metric, ValidationContext, validation_case  # noqa: E402
+from moorfsi.waves import (  # noqa: E402
+    JONSWAP,
+    Fenton,
+    Focused,
+    Irregular,
+    PiersonMoskowitz,
+    fenton_breaking_height,
+)
+
+#: (period s, depth m, H / H_break): deep to shallow water, 0.1 to 0.9 of the limit
+FENTON_WAVES = [(8.0, math.inf, 0.9), (6.0, 200.0, 0.5), (8.0, 30.0, 0.7),
+                (10.0, 10.0, 0.9), (12.0, 5.0, 0.3), (3.0, 2.0, 0.1), (20.0, 5.0, 0.6)]
+
+
+@validation_case("fenton-raschii", "Fenton stream-function waves against raschii, deep to "
+                 "shallow, H/H_break 0.1-0.9: wavelength, crest, velocities at crest and trough")
+def fenton_raschii(ctx: ValidationContext) -> dict[str, Metric]:
+    import raschii
+
+    model, _ = raschii.get_wave_model("Fenton")
+    n = 20 if ctx.quick else 30
+    rows = []
+    for period, depth, ratio in FENTON_WAVES:
+        height = ratio * fenton_breaking_height(period, depth)
+        start = time.perf_counter()
+        ours = Fenton(height, period, depth, n_fourier=n)
+        ours_time = time.perf_counter() - start
+        # raschii measures z from the bed; its deep-water mode (depth -1 = 25 wavelengths)
+        # overflows in velocity(), so the velocities use the finite depth 3 wavelengths
+        raschii_depth = depth if math.isfinite(depth) else -1.0
+        start = time.perf_counter()
+        by_period = model(height=height, depth=raschii_depth, period=period, N=n)
+        raschii_time = time.perf_counter() - start
+        offset = depth if math.isfinite(depth) else 3.0 * ours.wavelength
+        same = model(height=height, depth=offset, length=ours.wavelength, N=n)
+        crest = float(same.surface_elevation(0.0, 0.0)) - offset
+        trough = float(same.surface_elevation(same.length / 2, 0.0)) - offset
+        xs = np.array([0.0, ours.wavelength / 2])
+        zs = np.array([ours.crest_elevation, ours.trough_elevation])
+        theirs_v = same.velocity(xs, zs + offset, 0.0, all_points_wet=True)
+        ours_v = ours.velocity(xs, 0.0, zs, 0.0)[:, [0, 2]]
+        scale = float(np.max(np.abs(theirs_v)))
+        rows.append({
+            "period_s": period, "depth_m": depth, "H_over_Hbreak": ratio, "height_m": height,
+            "wavelength_m": ours.wavelength, "raschii_wavelength_m": by_period.length,
+            "wavelength_rel": abs(by_period.length / ours.wavelength - 1),
+            "period_rel": abs(same.period / period - 1),
+            "crest_m": ours.crest_elevation, "raschii_crest_m": crest,
+            "crest_rel": abs(ours.crest_elevation / crest - 1),
+            "trough_rel": abs(ours.trough_elevation / trough - 1),
+            "u_crest": ours_v[0, 0], "raschii_u_crest": theirs_v[0, 0],
+            "u_crest_rel": abs(ours_v[0, 0] / theirs_v[0, 0] - 1),
+            "u_trough": ours_v[1, 0], "raschii_u_trough": theirs_v[1, 0],
+            "u_trough_rel": abs(ours_v[1, 0] / theirs_v[1, 0] - 1),
+            "w_rel_to_max_speed": float(np.max(np.abs(ours_v[:, 1] - theirs_v[:, 1]))) / scale,
+            "ours_solve_s": ours_time, "raschii_period_solve_s": raschii_time,
+        })
+    keys = ["wavelength_rel", "period_rel", "crest_rel", "trough_rel", "u_crest_rel",
+            "u_trough_rel", "w_rel_to_max_speed"]
+    worst = max(max(row[k] for k in keys) for row in rows)
+    with open(ctx.out_dir / "fenton_raschii.csv", "w", newline="") as handle:
+        writer = csv.DictWriter(handle, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+    _plot_fenton(ctx, rows, n, model)
+
+    v6 = Fenton(0.20608, 1.71, 4.0, n_fourier=n)
+    v6_stokes = Fenton(0.20608, 1.71, 4.0, n_fourier=n, criterion="stokes")
+    ctx.note(
+        f"N = {n} Fourier terms for both codes.  raschii gets our wavelength for the "
+        "crest and velocity comparison (the same wave) and the period for the wavelength "
+        "comparison (its secant search on the length stops at 1e-4 m).  raschii's "
+        "deep-water mode (depth = -1 -> 25 wavelengths) returns nan velocities "
+        "(cosh(157 j) overflows for j >= 5), so for the deep wave its velocities use a "
+        "finite depth of 3 wavelengths (e^{-2kd} = 4e-17).  H_break is Fenton's (1990) "
+        "highest-wave fit with the linear wavelength.  Worst relative difference per "
+        "quantity: " + ", ".join(f"{k} {max(r[k] for r in rows):.2e}" for k in keys) + ".  "
+        f"V.6 wave (H = 0.20608 m, T = 1.71 s, d = 4 m): lambda = {v6.wavelength:.4f} m "
+        f"(Eulerian current 0), {v6_stokes.wavelength:.4f} m (no mass transport); the "
+        "thesis prints 4.66 m.")
+    return {
+        "max_rel_diff": Metric(value=worst, reference=0.0,
+                               source="raschii 2.0 FentonWave (Rienecker & Fenton 1981)",
+                               goal="< 1e-4", met=bool(worst < 1e-4)),
+        "n_waves": Metric(value=len(rows), goal=">= 6", met=len(rows) >= 6),
+        "wavelength_V6_m": Metric(value=v6.wavelength, reference=4.66,
+                                  source="thesis V.6 (CASES.md V.6), printed to 3 digits",
+                                  goal="", met=None, unit="m"),
+    }
+
+
+def _plot_fenton(ctx, rows, n, model):
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for row in rows:
+        depth = row["depth_m"]
+        wave = Fenton(row["height_m"], row["period_s"], depth, n_fourier=n)
+        x = np.linspace(-0.5, 0.5, 201) * wave.wavelength
+        label = f"T={row['period_s']:g} s, d={depth:g} m, H/Hb={row['H_over_Hbreak']:g}"
+        ax.plot(x / wave.wavelength, wave.elevation(x, 0.0, 0.0) / wave.height, label=label)
+        offset = depth if math.isfinite(depth) else 3.0 * wave.wavelength
+        other = model(height=row["height_m"], depth=offset, length=wave.wavelength, N=n)
+        ax.plot(x[::10] / wave.wavelength, (other.surface_elevation(x[::10], 0.0) - offset)
+                / wave.height, "k.", ms=3)
+    ax.set_xlabel("x / wavelength")
+    ax.set_ylabel("elevation / H")
+    ax.set_title("Fenton waves: moorfsi (lines), raschii (dots)")
+    ax.legend(fontsize=6)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(ctx.out_dir / "fenton_profiles.png", dpi=110)
+    plt.close(fig)
+
+
+@validation_case("jonswap-hs", "JONSWAP (III.54-56) and Pierson-Moskowitz: Hs from m0 of "
+                 "the discretised spectrum within 1 % of Hs, peak at Tp")
+def jonswap_hs(ctx: ValidationContext) -> dict[str, Metric]:
+    hs, tp, depth = 3.0, 10.0, 100.0
+    n = 100 if ctx.quick else 400
+    f_min, f_max = 0.5 / tp, 4.0 / tp
+    gammas = [1.0, 2.0, 3.3, 5.0, 7.0]
+    rows = []
+    fig, ax = plt.subplots(figsize=(7, 4))
+    fine = np.linspace(0.2 / tp, 4.0 / tp, 400001)
+    for gamma in gammas:
+        spectrum = JONSWAP(hs, tp, gamma)
+        wave = Irregular(spectrum, depth, n, f_min, f_max, seed=1)
+        literal = JONSWAP(hs, tp, gamma, normalisation="goda")
+        rows.append({
+            "gamma": gamma,
+            "hs_m0_discrete": wave.significant_height(),
+            "hs_rel_error": abs(wave.significant_height() / hs - 1),
+            "peak_period_rel_error": abs(1.0 / fine[np.argmax(spectrum(fine))] / tp - 1),
+            "goda_literal_hs_m0": literal.significant_height(),
+        })
+        ax.plot(fine[::200], spectrum(fine[::200]), label=f"gamma = {gamma:g}")
+        ax.plot(wave.frequencies, wave.amplitudes**2 / (2 * wave.bandwidths), "k.", ms=2)
+    pm = Irregular(PiersonMoskowitz(hs, tp), depth, n, f_min, f_max, seed=1)
+    pm_error = abs(pm.significant_height() / hs - 1)
+    ax.set_xlabel("f (Hz)")
+    ax.set_ylabel("S (m$^2$/Hz)")
+    ax.set_title(f"JONSWAP, Hs = {hs} m, Tp = {tp} s; dots: {n} components")
+    ax.legend(fontsize=7)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(ctx.out_dir / "jonswap_spectra.png", dpi=110)
+    plt.close(fig)
+    with open(ctx.out_dir / "jonswap_hs.csv", "w", newline="") as handle:
+        writer = csv.DictWriter(handle, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+    worst = max(max(r["hs_rel_error"] for r in rows), pm_error)
+    peak = max(r["peak_period_rel_error"] for r in rows)
+    literal_333 = next(r["goda_literal_hs_m0"] for r in rows if r["gamma"] == 3.3) / hs - 1
+    ctx.note(
+        f"{n} components at the centres of equal bins in [{f_min:g}, {f_max:g}] Hz "
+        "(0.5 f_p to 4 f_p); Hs_m0 = 4 sqrt(sum a_i^2 / 2).  The error is the energy "
+        "outside the band (about 0.2 % of Hs) plus the midpoint rule.  The default "
+        "normalisation keeps Goda's shape and rescales beta so that 4 sqrt(m0) = Hs over "
+        "(0, inf); Goda's beta_J of III.56 taken literally is fitted to H_1/3 and gives "
+        f"4 sqrt(m0) = {1 + literal_333:.4f} Hs at gamma = 3.3 (see jonswap_hs.csv for "
+        "each gamma); that literal spectrum is available as normalisation = 'goda'.")
+    return {
+        "hs_rel_error": Metric(value=worst, reference=0.0, source="input Hs (issue 3)",
+                               goal="< 0.01", met=bool(worst < 0.01)),
+        "peak_period_rel_error": Metric(value=peak, reference=0.0, source="input Tp",
+                                        goal="< 1e-4", met=bool(peak < 1e-4)),
+        "goda_literal_hs_rel_error": Metric(value=literal_333, reference=0.0,
+                                            source="thesis III.56 beta_J, gamma 3.3",
+                                            goal="", met=None),
+    }
+
+
+@validation_case("focused-wave-V44", "Thesis V.4.4 focused wave: 29 JONSWAP components "
+                 "0.6-1.6 Hz, a_f = 0.06 m at x_f = 7 m, t_f = 20 s, depth 0.4 m")
+def focused_wave_v44(ctx: ValidationContext) -> dict[str, Metric]:
+    depth, x_f, t_f, a_f = 0.4, 7.0, 20.0, 0.06
+    spectrum = JONSWAP(0.0365, 1.0, 3.3)  # gamma not stated in the thesis
+    plain = Focused(spectrum, depth, 29, 0.6, 1.6, x_f, t_f, a_f)
+    shifted = Focused(spectrum, depth, 29, 0.6, 1.6, x_f, t_f, a_f, focus_shift=0.5)
+    error = abs(float(plain.elevation(x_f, 0.0, t_f)) - a_f)
+    t = np.linspace(0.0, 30.0, 30001)
+    eta_plain = plain.elevation(x_f, 0.0, t)
+    eta_shifted = shifted.elevation(x_f, 0.0, t)
+    x = np.linspace(4.0, 10.0, 6001)
+    profile = shifted.elevation(x, 0.0, t_f)
+    focus_x_shifted = float(x[np.argmax(profile)])
+    peak_time = float(t[np.argmax(eta_shifted)])
+    fig, axes = plt.subplots(2, 1, figsize=(8, 6))
+    axes[0].plot(t, eta_plain, lw=0.9, label="III.61-63 (focus at 7 m)")
+    axes[0].plot(t, eta_shifted, lw=0.9, label="V.16 shift 0.5 m (linear focus 6.5 m)")
+    axes[0].set_xlim(14, 26)
+    axes[0].set_xlabel("t (s)")
+    axes[0].set_ylabel("elevation at x = 7 m (m)")
+    axes[0].legend(fontsize=8)
+    axes[1].plot(x, plain.elevation(x, 0.0, t_f), lw=0.9, label="III.61-63")
+    axes[1].plot(x, profile, lw=0.9, label="V.16")
+    axes[1].set_xlabel("x (m)")
+    axes[1].set_ylabel(f"elevation at t = {t_f:g} s (m)")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(ctx.out_dir / "focused_wave_V44.png", dpi=110)
+    plt.close(fig)
+    hs_equivalent = plain.equivalent_significant_height()
+    ctx.note(
+        "Case file cases/focused_wave_V44.toml.  29 frequencies 0.6..1.6 Hz inclusive "
+        "(the wavemaker's), JONSWAP gamma = 3.3 (not stated in the thesis), linear "
+        "kinematics.  With the V.16 correction the linear wave at x = 7 m peaks at "
+        f"t = {peak_time:.3f} s with {eta_shifted.max():.4f} m; the thesis's numerical "
+        "(nonlinear) wave focuses at 7 m at 20.3 s.  The Hs of the same JONSWAP shape "
+        f"whose sqrt(2 S df) sum to a_f is {hs_equivalent:.4f} m (thesis: about 0.0365 m; "
+        "it depends on gamma and the frequency spacing).")
+    return {
+        "focus_elevation_error_m": Metric(value=error, reference=0.0,
+                                          source="thesis III.61-63: eta(x_f, t_f) = a_f",
+                                          goal="< 1e-10", met=bool(error < 1e-10), unit="m"),
+        "shifted_focus_x_m": Metric(value=focus_x_shifted, reference=6.5,
+                                    source="thesis V.16: x_cf = x_f - 0.5",
+                                    goal="within 1 mm", met=abs(focus_x_shifted - 6.5) < 1e-3,
+                                    unit="m"),
+        "shifted_peak_time_at_7m_s": Metric(value=peak_time, reference=20.3,
+                                            source="thesis V.4.4 numerical focus time",
+                                            goal="", met=None, unit="s"),
+        "equivalent_hs_m": Metric(value=hs_equivalent, reference=0.0365,
+                                  source="thesis V.4.4 analytical Hs", goal="", met=None,
+                                  unit="m"),
+    }
