@@ -142,3 +142,19 @@ def test_regular_waves_either_build_or_explain(height, period, depth):
             assert "waves" in str(exc)
             continue
         assert np.isfinite(wave.wavelength)
+
+
+def test_waves_command_writes_the_plots(tmp_path):
+    from moorfsi.waves.plots import waves_command
+
+    data = tomllib.loads((CASES_DIR / "focused_wave_V44.toml").read_text())
+    section = WavesSection.model_validate(data["waves"])
+    paths = waves_command(section, data["environment"]["depth"], tmp_path)
+    names = {p.name for p in paths}
+    assert names == {"waves_elevation.png", "waves_spectrum.png", "waves_profile.png",
+                     "waves_velocity_profile.png"}
+    assert all(p.stat().st_size > 1000 for p in paths)
+    regular = WavesSection.model_validate({"type": "airy", "height": 1.0, "period": 8.0})
+    paths = waves_command(regular, 30.0, tmp_path / "airy", gauges_x=[0.0, 10.0])
+    assert {p.name for p in paths} == {"waves_elevation.png", "waves_profile.png",
+                                       "waves_velocity_profile.png"}

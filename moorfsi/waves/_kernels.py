@@ -16,7 +16,7 @@ import numpy as np
 from numba import njit
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=True)
 def surface(x, y, t, a, w, k, c, s, p, eta, eta_t, eta_x, eta_y):
     """eta and its derivatives d/dt, d/dx, d/dy at each point (written in place)."""
     n = x.size
@@ -40,7 +40,7 @@ def surface(x, y, t, a, w, k, c, s, p, eta, eta_t, eta_x, eta_y):
         eta_y[j] = ey
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=True)
 def elevation(x, y, t, a, w, k, c, s, p, eta):
     """eta only (written in place)."""
     for j in range(x.size):
@@ -50,7 +50,7 @@ def elevation(x, y, t, a, w, k, c, s, p, eta):
         eta[j] = e
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=True)
 def kinematics(x, y, z, t, a, w, k, c, s, p, e2d, inv_den, velocity, local, gradient,
                pressure, need_gradient):
     """Velocity, local acceleration, gradient (if ``need_gradient``) and dynamic pressure
