@@ -38,6 +38,7 @@ FENTON_WAVES = [(8.0, math.inf, 0.9), (6.0, 200.0, 0.5), (8.0, 30.0, 0.7),
                  "shallow, H/H_break 0.1-0.9: wavelength, crest, velocities at crest and trough")
 def fenton_raschii(ctx: ValidationContext) -> dict[str, Metric]:
     import raschii
+    from raschii.wave_fenton import fenton_coefficients
 
     model, _ = raschii.get_wave_model("Fenton")
     n = 20 if ctx.quick else 30
@@ -62,6 +63,11 @@ def fenton_raschii(ctx: ValidationContext) -> dict[str, Metric]:
         theirs_v = same.velocity(xs, zs + offset, 0.0, all_points_wet=True)
         ours_v = ours.velocity(xs, 0.0, zs, 0.0)[:, [0, 2]]
         scale = float(np.max(np.abs(theirs_v)))
+        # raschii's Newton tolerance is 1e-8 on residuals scaled by the depth; its
+        # module function takes a tighter one (same equations, same solver)
+        tight = fenton_coefficients(height, offset, ours.wavelength, n, 9.81,
+                                    tolerance=1e-12, relax=0.5)
+        tight_crest = float(tight["eta"][0]) - offset
         rows.append({
             "period_s": period, "depth_m": depth, "H_over_Hbreak": ratio, "height_m": height,
             "wavelength_m": ours.wavelength, "raschii_wavelength_m": by_period.length,
@@ -70,6 +76,7 @@ def fenton_raschii(ctx: ValidationContext) -> dict[str, Metric]:
             "crest_m": ours.crest_elevation, "raschii_crest_m": crest,
             "crest_rel": abs(ours.crest_elevation / crest - 1),
             "trough_rel": abs(ours.trough_elevation / trough - 1),
+            "crest_rel_raschii_tol_1e-12": abs(ours.crest_elevation / tight_crest - 1),
             "u_crest": ours_v[0, 0], "raschii_u_crest": theirs_v[0, 0],
             "u_crest_rel": abs(ours_v[0, 0] / theirs_v[0, 0] - 1),
             "u_trough": ours_v[1, 0], "raschii_u_trough": theirs_v[1, 0],
@@ -97,6 +104,10 @@ def fenton_raschii(ctx: ValidationContext) -> dict[str, Metric]:
         "finite depth of 3 wavelengths (e^{-2kd} = 4e-17).  H_break is Fenton's (1990) "
         "highest-wave fit with the linear wavelength.  Worst relative difference per "
         "quantity: " + ", ".join(f"{k} {max(r[k] for r in rows):.2e}" for k in keys) + ".  "
+        "These ~1e-7 differences are raschii's stopping tolerance (1e-8 on residuals "
+        "scaled by the depth, i.e. 1e-8 d / H relative): with raschii's own "
+        "fenton_coefficients at tolerance 1e-12 the crest elevations agree to "
+        f"{max(r['crest_rel_raschii_tol_1e-12'] for r in rows):.1e}.  "
         f"V.6 wave (H = 0.20608 m, T = 1.71 s, d = 4 m): lambda = {v6.wavelength:.4f} m "
         f"(Eulerian current 0), {v6_stokes.wavelength:.4f} m (no mass transport); the "
         "thesis prints 4.66 m.")
@@ -104,6 +115,10 @@ def fenton_raschii(ctx: ValidationContext) -> dict[str, Metric]:
         "max_rel_diff": Metric(value=worst, reference=0.0,
                                source="raschii 2.0 FentonWave (Rienecker & Fenton 1981)",
                                goal="< 1e-4", met=bool(worst < 1e-4)),
+        "crest_rel_diff_raschii_tol_1e-12": Metric(
+            value=max(r["crest_rel_raschii_tol_1e-12"] for r in rows), reference=0.0,
+            source="raschii.wave_fenton.fenton_coefficients(tolerance=1e-12)",
+            goal="< 1e-8", met=bool(max(r["crest_rel_raschii_tol_1e-12"] for r in rows) < 1e-8)),
         "n_waves": Metric(value=len(rows), goal=">= 6", met=len(rows) >= 6),
         "wavelength_V6_m": Metric(value=v6.wavelength, reference=4.66,
                                   source="thesis V.6 (CASES.md V.6), printed to 3 digits",
