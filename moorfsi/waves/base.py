@@ -32,6 +32,10 @@ class Wave:
         dynamic pressure per unit density (n,), m^2/s^2) at flat arrays."""
         raise NotImplementedError
 
+    def _velocity(self, x, y, z, t):
+        """Velocity (n,3) only; override where that is cheaper than ``_kinematics``."""
+        return self._kinematics(x, y, z, t, False)[0]
+
     # -- public API --------------------------------------------------------------------
     def elevation(self, x, y, t):
         """Free-surface elevation eta (m) above still water at (x, y) and time t."""
@@ -80,6 +84,9 @@ class Wave:
         need_gradient = what in ("material", "gradient")
         for start in range(0, n, CHUNK):
             part = slice(start, start + CHUNK)
+            if what == "velocity":
+                out[part] = self._velocity(*(a[part] for a in flat))
+                continue
             velocity, local, gradient, pressure = self._kinematics(
                 *(a[part] for a in flat), need_gradient)
             if what == "velocity":

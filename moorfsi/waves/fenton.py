@@ -299,6 +299,16 @@ class Fenton(Wave):
         j = np.arange(self.n_fourier + 1)
         return np.cos(theta[:, None] * j) @ self.A
 
+    def _velocity(self, x, y, z, t):
+        theta = self._theta(x, y, t)[:, None] * self._j
+        jk = self._j * self.k
+        s, c = _depth_factors(jk, z[:, None], self.depth)
+        jkb = jk * self.B
+        u_h = self.eulerian_current + (c * np.cos(theta)) @ jkb
+        w = (s * np.sin(theta)) @ jkb
+        return np.stack([u_h * math.cos(self.heading), u_h * math.sin(self.heading), w],
+                        axis=-1)
+
     def _kinematics(self, x, y, z, t, need_gradient):
         theta = self._theta(x, y, t)[:, None] * self._j
         jk = self._j * self.k

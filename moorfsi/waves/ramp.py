@@ -42,6 +42,10 @@ class Ramp(Wave):
     def _elevation(self, x, y, t):
         return ramp_factor(t, self.ramp_time, self.start_time)[0] * self.wave._elevation(x, y, t)
 
+    def _velocity(self, x, y, z, t):
+        r = ramp_factor(t, self.ramp_time, self.start_time)[0]
+        return r[:, None] * self.wave._velocity(x, y, z, t)
+
     def _kinematics(self, x, y, z, t, need_gradient):
         velocity, local, gradient, pressure = self.wave._kinematics(x, y, z, t, need_gradient)
         r, dr = ramp_factor(t, self.ramp_time, self.start_time)
