@@ -37,8 +37,12 @@ FENTON_WAVES = [(8.0, math.inf, 0.9), (6.0, 200.0, 0.5), (8.0, 30.0, 0.7),
 @validation_case("fenton-raschii", "Fenton stream-function waves against raschii, deep to "
                  "shallow, H/H_break 0.1-0.9: wavelength, crest, velocities at crest and trough")
 def fenton_raschii(ctx: ValidationContext) -> dict[str, Metric]:
-    import raschii
-    from raschii.wave_fenton import fenton_coefficients
+    try:  # a test dependency (the peer), not a runtime one
+        import raschii
+        from raschii.wave_fenton import fenton_coefficients
+    except ImportError:
+        raise RuntimeError("the fenton-raschii case needs raschii: pip install "
+                           "'moorfsi[test]'") from None
 
     model, _ = raschii.get_wave_model("Fenton")
     n = 20 if ctx.quick else 30
