@@ -87,6 +87,22 @@ class LinearWaveSum(Wave):
                             velocity, local, gradient, pressure, need_gradient)
         return velocity, local, gradient, pressure
 
+    def _velocity(self, x, y, z, t):
+        x, y, z, t = (np.ascontiguousarray(a) for a in (x, y, z, t))
+        if self.stretching == "none":
+            return self._field(x, y, z, t, False)[0]
+        eta = self._elevation(x, y, t)
+        dry = z > eta
+        velocity = self._field(x, y, np.where(dry, 0.0, self._stretch(z, eta)), t, False)[0]
+        velocity[dry] = 0.0
+        return velocity
+
+    def _stretch(self, z, eta):
+        """Wheeler's z' = d (z - eta) / (d + eta) (z - eta in deep water)."""
+        if math.isinf(self.depth):
+            return z - eta
+        return self.depth * (z - eta) / (self.depth + eta)
+
     def _kinematics(self, x, y, z, t, need_gradient):
         x, y, z, t = (np.ascontiguousarray(a) for a in (x, y, z, t))
         if self.stretching == "none":
@@ -95,13 +111,12 @@ class LinearWaveSum(Wave):
 
     def _wheeler(self, x, y, z, t, need_gradient):
         eta, eta_t, eta_x, eta_y = self._surface(x, y, t)
+        z_stretched = self._stretch(z, eta)
         if math.isinf(self.depth):
-            z_stretched = z - eta
             dzs_deta = -np.ones_like(z)
             dzs_dz = np.ones_like(z)
         else:
             d = self.depth
-            z_stretched = d * (z - eta) / (d + eta)
             dzs_deta = -d * (d + z) / (d + eta) ** 2
             dzs_dz = d / (d + eta)
         dry = z > eta
