@@ -218,7 +218,10 @@ class Fenton(Wave):
     ``current`` (m/s) with ``criterion``: ``"eulerian"`` (default: the time-mean
     velocity at a fixed point is ``current``) or ``"stokes"`` (the depth-mean mass
     transport velocity is ``current``; a return current appears).  ``height_steps``:
-    number of steps to raise H (default ceil(12 H / H_break)).
+    number of steps to raise H (default ceil(12 H / H_break)).  ``heading`` (rad from +x)
+    and ``phase`` (rad): theta = k (x cos b + y sin b) - omega t + phase, so ``phase``
+    shifts the whole profile (III.51 writes i(k x - omega t) + phi, which for i > 1 would
+    change the wave's shape; we read phi as a shift).  The crest is at theta = 0.
 
     Attributes: ``wavelength``, ``wavenumber`` k, ``celerity`` c, ``A`` (elevation
     Fourier coefficients A_0..A_N, m: eta = sum A_j cos(j theta), III.51), ``B``
