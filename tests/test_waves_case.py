@@ -158,3 +158,24 @@ def test_waves_command_writes_the_plots(tmp_path):
     paths = waves_command(regular, 30.0, tmp_path / "airy", gauges_x=[0.0, 10.0])
     assert {p.name for p in paths} == {"waves_elevation.png", "waves_profile.png",
                                        "waves_velocity_profile.png"}
+
+
+EXTREMES = [1e-300, 1e-12, 1e-3, 1.0, 8.0, 1e3, 1e12, 1e300]
+
+
+@pytest.mark.parametrize("kind", ["airy", "fenton", "jonswap"])
+def test_extreme_values_give_clear_errors(kind):
+    """Absurd but finite numbers: either a wave or a WaveInputError, never another error."""
+    for a in EXTREMES:
+        for period in EXTREMES:
+            for depth in (1e-12, 1.0, 1e300):
+                if kind == "jonswap":
+                    data = {"type": kind, "hs": a, "tp": period, "n_components": 5}
+                else:
+                    data = {"type": kind, "height": a, "period": period}
+                try:
+                    build_wave(WavesSection.model_validate(data), depth)
+                except pydantic.ValidationError:
+                    pass
+                except WaveInputError as exc:
+                    assert "waves" in str(exc)

@@ -155,6 +155,12 @@ class WavesSection(BaseModel):
         """Problems of this wave in water of ``depth`` (m): breaking steepness exceeded,
         or period / depth out of range of the theory.  Empty when the wave is usable."""
         depth = math.inf if self.deep_water else depth
+        try:
+            return self._environment_problems(depth, gravity)
+        except (ValueError, ArithmeticError) as exc:
+            return [f"waves ({self.type!r}) in depth {depth} m cannot be evaluated: {exc}"]
+
+    def _environment_problems(self, depth: float, gravity: float) -> list[str]:
         problems = []
         if self.type in ("airy", "fenton"):
             problems += _regular_problems(self, depth, gravity)
@@ -280,7 +286,7 @@ def build_wave(section: WavesSection, depth: float, gravity: float = 9.81,
                              f"{section.period} s): {exc}") from None
     except WaveInputError:
         raise
-    except ValueError as exc:
+    except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
         raise WaveInputError(f"waves (type {kind!r}): {exc}") from None
     if section.ramp_time > 0:
         wave = waves.Ramp(wave, section.ramp_time)

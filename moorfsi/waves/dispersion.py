@@ -26,22 +26,28 @@ def wavenumber(omega, depth: float, gravity: float = 9.81):
         raise ValueError(f"omega must be positive and finite, got {omega!r}")
     if not depth > 0:
         raise ValueError(f"depth must be positive (m) or math.inf, got {depth!r}")
-    k_deep = omega**2 / gravity
+    with np.errstate(all="ignore"):
+        k_deep = omega**2 / gravity
+        alpha = k_deep * (1.0 if math.isinf(depth) else depth)  # omega^2 d / g
+    if not (np.all(np.isfinite(alpha)) and np.all(alpha > 1e-250)):
+        raise ValueError(f"omega = {omega!r} rad/s in depth {depth!r} m is outside the range "
+                         "the dispersion relation can be evaluated in (omega^2 d / g, or "
+                         "omega^2 / g in deep water, must lie between 1e-250 and 1e308)")
     if math.isinf(depth):
         return k_deep
-    alpha = k_deep * depth  # omega^2 d / g
-    with np.errstate(over="ignore"):
+    with np.errstate(all="ignore"):
         y = alpha / np.tanh(alpha**0.75) ** (2.0 / 3.0)
-    for _ in range(60):
-        t = np.tanh(y)
-        f = y * t - alpha
-        df = t + y * (1.0 - t * t)
-        step = f / df
-        y = y - step
-        if np.all(np.abs(step) <= 1e-14 * y):
-            break
-    else:  # pragma: no cover - Newton on a convex monotone function converges
-        raise RuntimeError("dispersion relation did not converge")
+        y = np.where(alpha > 50.0, alpha, y)  # tanh(y) = 1 to double precision
+        for _ in range(60):
+            t = np.tanh(y)
+            f = y * t - alpha
+            df = t + y * (1.0 - t * t)
+            step = f / df
+            y = y - step
+            if np.all(np.abs(step) <= 1e-14 * y):
+                break
+    if not (np.all(np.isfinite(y)) and np.all(y > 0)):  # pragma: no cover
+        raise ValueError(f"the dispersion relation did not converge for omega = {omega!r}")
     return y / depth
 
 
