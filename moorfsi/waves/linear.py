@@ -60,7 +60,12 @@ class LinearWaveSum(Wave):
             self._e2d = np.zeros_like(self.wavenumbers)
         else:
             self._e2d = np.exp(-2.0 * self.wavenumbers * self.depth)
-        self._inv_den = 1.0 / (1.0 - self._e2d)
+        with np.errstate(divide="ignore", over="ignore"):
+            # 1 / (1 - e^{-2kd}), accurate also for small k d
+            self._inv_den = (np.ones_like(self.wavenumbers) if math.isinf(self.depth)
+                             else 1.0 / -np.expm1(-2.0 * self.wavenumbers * self.depth))
+        if not np.all(np.isfinite(self._inv_den)):
+            raise ValueError(f"k d is too small to evaluate (depth {self.depth} m)")
 
     @property
     def n_components(self) -> int:
