@@ -52,10 +52,14 @@ def _depth_factors(jk, level, depth, need_k_derivative=False):
     else:
         e2d = np.exp(-2.0 * jk * depth)  # (N,); 0 where j k d > ~370: deep there
         # e^{-2jk(d+z)} e^{jkz} = e2d / e (no second exponential; 0 where e2d is 0)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            tail = np.where(e2d > 0.0, e2d / e, 0.0)
-        s = (e - tail) / (1.0 + e2d)
-        c = (e + tail) / (1.0 + e2d)
+        if np.all(e2d > 0.0):
+            tail = e2d / e
+        else:
+            with np.errstate(divide="ignore", invalid="ignore"):
+                tail = np.where(e2d > 0.0, e2d / e, 0.0)
+        inverse = 1.0 / (1.0 + e2d)
+        s = (e - tail) * inverse
+        c = (e + tail) * inverse
         extra = 4.0 * depth * e2d / (1.0 + e2d) ** 2  # d / cosh^2(j k d)
     if not need_k_derivative:
         return s, c
