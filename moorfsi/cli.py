@@ -3,6 +3,7 @@
     moorfsi run [CASE.toml] [--out DIR]   run a case (the built-in default without CASE)
     moorfsi check CASE.toml               validate a case file only
     moorfsi validate NAME [--quick]       run a thesis validation case (``--list`` names them)
+    moorfsi waves CASE.toml [--out DIR]   plot the [waves] of a case: gauges, spectrum, profiles
 """
 
 from __future__ import annotations
@@ -68,6 +69,32 @@ def command_run(args) -> int:
     return 0
 
 
+def command_waves(args) -> int:
+    from moorfsi.case import CaseError
+    from moorfsi.case.waves import WaveInputError
+    from moorfsi.waves.plots import waves_command
+
+    try:
+        case_path, case = _load(args.case)
+    except CaseError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    if case.waves is None:
+        print(f"error: {case_path}: the case has no [waves] table", file=sys.stderr)
+        return 2
+    out_dir = Path(args.out) if args.out else Path("results") / case.name
+    try:
+        paths = waves_command(case.waves, case.environment.depth, out_dir,
+                              gravity=case.environment.gravity, base_dir=case_path.parent)
+    except WaveInputError as exc:
+        print(f"error: {case_path}: {exc}", file=sys.stderr)
+        return 1
+    console = _console()
+    for path in paths:
+        console.print(f"wrote {path}")
+    return 0
+
+
 def command_validate(args) -> int:
     from moorfsi.validation.registry import available_cases, run_validation
 
@@ -118,6 +145,11 @@ def build_parser() -> argparse.ArgumentParser:
     check = sub.add_parser("check", help="validate a case file without running it")
     check.add_argument("case", nargs="?", help="case file (TOML); omitted: the default case")
     check.set_defaults(func=command_check)
+
+    waves = sub.add_parser("waves", help="plot the waves of a case file")
+    waves.add_argument("case", help="case file (TOML) with a [waves] table")
+    waves.add_argument("--out", help="output folder (default results/<case name>)")
+    waves.set_defaults(func=command_waves)
 
     validate = sub.add_parser("validate", help="run thesis validation cases")
     validate.add_argument("names", nargs="*", help="case names, or 'all'")

@@ -141,3 +141,14 @@ def test_malformed_values_load_or_say_why(path, value):
         load_case_data(data)
     except CaseError as exc:
         assert str(exc).strip()
+
+
+def test_cli_waves_command_writes_plots(tmp_path):
+    case = default_case_path().parents[2] / "cases" / "fenton_regular.toml"
+    assert main(["waves", str(case), "--out", str(tmp_path)]) == 0
+    assert (tmp_path / "waves_elevation.png").is_file()
+
+
+def test_cli_waves_without_waves_table_is_an_error(tmp_path, capsys):
+    assert main(["waves", str(default_case_path()), "--out", str(tmp_path / "x")]) == 2
+    assert "no [waves] table" in capsys.readouterr().err

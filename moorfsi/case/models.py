@@ -10,6 +10,8 @@ from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+from moorfsi.case.waves import WavesSection
+
 PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 NonNegativeFloat = Annotated[float, Field(ge=0, allow_inf_nan=False)]
 FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
@@ -136,14 +138,20 @@ class Case(Strict):
     description: str = ""
     environment: Environment = Field(default_factory=Environment)
     mooring: Mooring | None = None
+    waves: WavesSection | None = None
     body: Body = Field(default_factory=Body)
     statics: Statics = Field(default_factory=Statics)
 
     @model_validator(mode="after")
     def _consistent(self):
-        if self.mooring is None:
-            return self
         problems = []
+        if self.waves is not None:
+            problems += self.waves.environment_problems(self.environment.depth,
+                                                        self.environment.gravity)
+        if self.mooring is None:
+            if problems:
+                raise ValueError("\n".join(problems))
+            return self
         types = {t.name: t for t in self.mooring.line_types}
         if len(types) != len(self.mooring.line_types):
             problems.append("mooring.line_types: names must be unique")
