@@ -105,3 +105,28 @@ def test_as_kinematics_accepts_the_waves_api():
     pts = np.array([[0.0, 0, -1.0], [0.0, 0, 0.5]])
     u, du = as_kinematics(XYZWave())(pts, 0.0)
     assert np.allclose(u, [[1, 0, 0], [0, 0, 0]]) and np.allclose(du, [[0, 0, 1], [0, 0, 0]])
+
+
+def test_airy_wave_drives_a_line():
+    from moorfsi.mooring.cable import Cable, CableSegment, LineType
+    from moorfsi.mooring.dynamics import CableSimulation
+    from moorfsi.waves import Airy
+
+    wave = Airy(height=4.0, period=8.0, depth=50.0)
+    kin = as_kinematics(wave)
+    pts = np.array([[0.0, 0.0, -1.0], [0.0, 0.0, 10.0]])
+    u, du = kin(pts, 0.0)
+    assert np.allclose(u[0], wave.velocity(0.0, 0.0, -1.0, 0.0)) and not u[1].any()
+    lt = LineType(diameter=0.1, mass_per_length=20.0, EA=1e8, cd_normal=1.2, ca_normal=1.0)
+    still = Cable([CableSegment(lt, 50.0, 10)], fluid_density=1025.0)
+    waves = Cable([CableSegment(lt, 50.0, 10)], fluid_density=1025.0, kinematics=kin)
+    tips = []
+    for cable in (still, waves):
+        cable.fix_node(0, [0, 0, -50.0])
+        cable.fix_node(-1, [0, 0, -0.01])
+        q = cable.straight_state([0, 0, -50.0], [0, 0, -0.01])
+        q.reshape(-1, 6)[:, 5] *= 1.0005
+        sim = CableSimulation(cable, q, step=0.1)
+        sim.advance(4.0)
+        tips.append(cable.positions(sim.state.q)[8, 0])
+    assert abs(tips[0]) < 1e-6 and abs(tips[1]) > 1e-3  # the wave moves the line in x
