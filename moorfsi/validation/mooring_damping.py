@@ -208,6 +208,18 @@ def mooring_damping(ctx: ValidationContext) -> dict[str, Metric]:
     fig.tight_layout()
     fig.savefig(ctx.out_dir / "damping_vs_pretension.png", dpi=110)
     plt.close(fig)
+    # spatial convergence on case 16 (thesis Fig. V.32: order 1.9 at dt = 1e-4 s)
+    counts = [10, 20, 40] if ctx.quick else [10, 20, 40, 80]
+    finest = 80 if ctx.quick else 160
+    row16 = next(r for r in rows if int(r["case"]) == 16)
+    losses16 = {n: run_case(n, row16["X0_m"], row16["omega_rad_s"], 200, 3)[3][-1] for n in counts + [finest]}
+    errors16 = np.array([abs(losses16[n] - losses16[finest]) for n in counts])
+    order16 = float(-np.polyfit(np.log(counts), np.log(errors16), 1)[0])
+    metrics["spatial_order_case_16"] = Metric(
+        value=order16, reference=1.9, source="thesis V.5.3.3 (Fig. V.32)",
+        goal="reported (thesis: 1.9)")
+    ctx.note("Case 16, E_L/(w0 h a) against n_E (200 steps per period, 3 cycles): "
+             + ", ".join(f"{n}: {v:.5f}" for n, v in losses16.items()) + f"; fitted order {order16:.2f}.")
     cycle_change = max(abs(l[1] - l[0]) / max(abs(l[1]), 1e-12) for _, _, _, l in results)
     ctx.note(f"n_E = {n_elements}, {steps_per_period} generalised-alpha steps per period (rho_inf = 0.8), "
              f"{cycles} cycles, E_L from the last; largest relative change of E_L between the last two "
