@@ -34,6 +34,25 @@ def _load(path: str | None):
     return case_path, load_case(case_path)
 
 
+def _run_moordyn(args) -> int:
+    """``moorfsi run FILE.dat``: statics (static.json) and, with TMax, ANCF dynamics."""
+    from moorfsi.mooring.moordyn_input import run_moordyn_file
+
+    out_dir = Path(args.out) if args.out else Path("results") / Path(args.case).stem
+    console = _console()
+    try:
+        with console.status(f"solving {args.case} ..."):
+            result = run_moordyn_file(args.case, out_dir)
+    except (ValueError, RuntimeError) as exc:  # CableDivergenceError is a RuntimeError
+        print(f"error: {args.case}: {exc}", file=sys.stderr)
+        return 1
+    for line_id, line in result["lines"].items():
+        console.print(f"line {line_id}: fairlead tension {line['fairlead_tension_N']:.6g} N, "
+                      f"anchor tension {line['anchor_tension_N']:.6g} N")
+    console.print(f"wrote {out_dir / 'static.json'}")
+    return 0
+
+
 def command_check(args) -> int:
     from moorfsi.case import CaseError
 
@@ -48,7 +67,10 @@ def command_check(args) -> int:
 
 def command_run(args) -> int:
     from moorfsi.case import CaseError
+    from moorfsi.mooring.moordyn_input import is_moordyn_file
 
+    if args.case and is_moordyn_file(args.case):
+        return _run_moordyn(args)
     try:
         case_path, case = _load(args.case)
     except CaseError as exc:

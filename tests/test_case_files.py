@@ -152,3 +152,18 @@ def test_cli_waves_command_writes_plots(tmp_path):
 def test_cli_waves_without_waves_table_is_an_error(tmp_path, capsys):
     assert main(["waves", str(default_case_path()), "--out", str(tmp_path / "x")]) == 2
     assert "no [waves] table" in capsys.readouterr().err
+
+
+def test_cli_runs_a_moordyn_file_statics(tmp_path):
+    import json
+
+    source = default_case_path().parents[2] / "cases" / "oc4_moordyn.dat"
+    lines = [line for line in source.read_text().splitlines(keepends=True)
+             if "TMax" not in line]
+    statics_only = tmp_path / "oc4.dat"
+    statics_only.write_text("".join(lines))
+    out = tmp_path / "out"
+    assert main(["run", str(statics_only), "--out", str(out)]) == 0
+    data = json.loads((out / "static.json").read_text())
+    assert set(data["lines"]) == {"1", "2", "3"}
+    assert not (out / "line_1_tension.csv").exists()  # no TMax: statics only

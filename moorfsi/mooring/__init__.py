@@ -1,2 +1,3 @@
 """Mooring lines: elastic catenary statics (``catenary``), quasi-static systems
-(``system``)."""
+(``system``), ANCF cable dynamics (``cable``, ``dynamics``), Morison loads (``morison``),
+seabed contact (``seabed``) and MoorDyn v2 input files (``moordyn_input``)."""
