@@ -84,7 +84,12 @@ def command_run(args) -> int:
     from moorfsi.io.statics_run import run_mooring_statics
 
     try:
-        run_mooring_statics(case, case_path, out_dir, console=_console())
+        console = _console()
+        run_mooring_statics(case, case_path, out_dir, console=console)
+        if case.dynamics is not None:
+            from moorfsi.io.dynamics_run import run_mooring_dynamics
+
+            run_mooring_dynamics(case, case_path, out_dir, console=console)
     except (ValueError, RuntimeError) as exc:
         print(f"error: {case_path}: {exc}", file=sys.stderr)
         return 1

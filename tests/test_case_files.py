@@ -167,3 +167,38 @@ def test_cli_runs_a_moordyn_file_statics(tmp_path):
     data = json.loads((out / "static.json").read_text())
     assert set(data["lines"]) == {"1", "2", "3"}
     assert not (out / "line_1_tension.csv").exists()  # no TMax: statics only
+
+
+DYNAMICS_CASE = default_case_path().parents[2] / "cases" / "mooring_dynamics_oc4.toml"
+
+
+def test_cli_runs_ancf_dynamics_case(tmp_path):
+    import json
+
+    import numpy as np
+
+    text = DYNAMICS_CASE.read_text().replace("duration = 10.0", "duration = 1.0")
+    case = tmp_path / "dyn.toml"
+    case.write_text(text)
+    out = tmp_path / "out"
+    assert main(["run", str(case), "--out", str(out)]) == 0
+    series = np.loadtxt(out / "fairlead_tension.csv", delimiter=",", skiprows=1)
+    assert series[-1, 0] == pytest.approx(1.0)
+    summary = json.loads((out / "dynamics.json").read_text())
+    statics = json.loads((out / "statics.json").read_text())
+    for name in ("1", "2", "3"):
+        # the ANCF static equilibrium agrees with the catenary statics
+        assert summary["lines"][name]["static_fairlead_tension_N"] == pytest.approx(
+            statics["lines"][name]["fairlead_tension_N"], rel=2e-3)
+    # lines 2 and 3 mirror each other across the surge direction; the motion moves them
+    assert series[:, 2] == pytest.approx(series[:, 3], rel=1e-6)
+    assert np.ptp(series[:, 1]) > 0.5 and np.ptp(series[:, 2]) > 0.5
+    assert (out / "fairlead_tension.png").is_file()
+
+
+def test_dynamics_needs_line_mass(tmp_path):
+    text = DYNAMICS_CASE.read_text().replace(
+        "mass_per_length = 0.0466   # kg/m (Table V.10 prints 0.466, a typo: METHODS.md 25.15)\n"
+        "diameter = 0.002675        # m, volume-equivalent diameter\n", "submerged_weight = 0.4\n")
+    with pytest.raises(CaseError, match="needs mass_per_length"):
+        load_case_text(text)

@@ -42,6 +42,13 @@ class LineType(Strict):
     mass_per_length: PositiveFloat | None = None
     diameter: PositiveFloat | None = None
     max_strain: Annotated[float, Field(gt=0, le=1.0)] = 0.2
+    # dynamics only (ANCF cables, [dynamics]): Morison coefficients, internal damping, bending
+    cd_normal: NonNegativeFloat = 0.0
+    cd_tangential: NonNegativeFloat = 0.0
+    ca_normal: NonNegativeFloat = 0.0
+    ca_tangential: NonNegativeFloat = 0.0
+    internal_damping: NonNegativeFloat = 0.0
+    EI: NonNegativeFloat = 0.0
 
     @model_validator(mode="after")
     def _weight_given_once(self):
@@ -133,6 +140,42 @@ class Statics(Strict):
     profile_points: Annotated[int, Field(ge=2, le=100000)] = 50
 
 
+DOF = Literal["surge", "sway", "heave", "roll", "pitch", "yaw"]
+
+
+class Motion(Strict):
+    """Prescribed sinusoidal body motion on one DOF: amplitude (m or rad), period (s),
+    switched on over ``ramp_time`` (s, default one period) by a half-cosine ramp."""
+
+    dof: DOF = "surge"
+    amplitude: FiniteFloat
+    period: PositiveFloat
+    ramp_time: NonNegativeFloat | None = None
+
+
+class Dynamics(Strict):
+    """ANCF mooring dynamics with the fairleads moved by the body motion.
+
+    duration and time_step in s; element_length (m): each segment gets
+    ceil(length / element_length) elements; seabed contact stiffness (Pa/m) and damping
+    (Pa s/m); outputs every ``output_interval`` s."""
+
+    duration: PositiveFloat
+    time_step: PositiveFloat
+    element_length: PositiveFloat
+    motion: Motion | None = None
+    seabed_stiffness: PositiveFloat = 3.0e6
+    seabed_damping: NonNegativeFloat = 0.0
+    output_interval: PositiveFloat | None = None
+
+    @model_validator(mode="after")
+    def _steps(self):
+        steps = self.duration / self.time_step
+        if steps > 1e7:
+            raise ValueError(f"dynamics: {steps:.3g} steps (duration / time_step); at most 1e7")
+        return self
+
+
 class Case(Strict):
     name: str = "case"
     description: str = ""
@@ -141,6 +184,7 @@ class Case(Strict):
     waves: WavesSection | None = None
     body: Body = Field(default_factory=Body)
     statics: Statics = Field(default_factory=Statics)
+    dynamics: Dynamics | None = None
 
     @model_validator(mode="after")
     def _consistent(self):
@@ -182,6 +226,12 @@ class Case(Strict):
                 problems.append(f"{where}.segments: total length {length:.6g} m cannot reach "
                                 f"the fairlead {distance:.6g} m away even stretched to its "
                                 "line types' max_strain")
+        if self.dynamics is not None:
+            for k, line_type in enumerate(self.mooring.line_types):
+                if line_type.mass_per_length is None:
+                    problems.append(f"mooring.line_types.{k} ({line_type.name!r}): [dynamics] "
+                                    "needs mass_per_length (kg/m) and diameter (m), not only "
+                                    "submerged_weight")
         if problems:
             raise ValueError("\n".join(problems))
         return self
