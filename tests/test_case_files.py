@@ -202,3 +202,12 @@ def test_dynamics_needs_line_mass(tmp_path):
         "diameter = 0.002675        # m, volume-equivalent diameter\n", "submerged_weight = 0.4\n")
     with pytest.raises(CaseError, match="needs mass_per_length"):
         load_case_text(text)
+
+
+def test_large_step_against_the_seabed_contact_period_warns(tmp_path, capsys):
+    text = DYNAMICS_CASE.read_text().replace("duration = 10.0", "duration = 0.05").replace(
+        "time_step = 0.002 ", "time_step = 0.01 ")
+    case = tmp_path / "dyn.toml"
+    case.write_text(text)
+    assert main(["run", str(case), "--out", str(tmp_path / "out")]) == 0
+    assert "seabed contact period" in capsys.readouterr().out

@@ -55,6 +55,19 @@ def build_cable(case, spec) -> Cable:
     return Cable(segments, seabed=seabed, fluid_density=env.water_density, gravity=env.gravity)
 
 
+def seabed_contact_period(case) -> float:
+    """Shortest period (s) of a line bouncing on the penalty seabed,
+    2 pi sqrt(m' / (k d)), with m' the mass plus normal added mass per length (kg/m), k the
+    seabed stiffness (Pa/m) and d the diameter (m)."""
+    env, dyn = case.environment, case.dynamics
+    periods = []
+    for t in case.mooring.line_types:
+        added = t.ca_normal * env.water_density * math.pi * t.diameter**2 / 4
+        periods.append(2 * math.pi * math.sqrt((t.mass_per_length + added)
+                                               / (dyn.seabed_stiffness * t.diameter)))
+    return min(periods)
+
+
 def run_mooring_dynamics(case, case_path: Path, out_dir: Path, console) -> dict:
     """Static equilibrium at t = 0, then the dynamics of every line over the duration."""
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
@@ -63,7 +76,15 @@ def run_mooring_dynamics(case, case_path: Path, out_dir: Path, console) -> dict:
     out = prepare_folder(out_dir)
     pose = body_pose_function(case)
     output_interval = dyn.output_interval or dyn.time_step
-    summary = {"case": case.name, "lines": {}}
+    summary = {"case": case.name, "lines": {}, "warnings": []}
+    contact_period = seabed_contact_period(case)
+    if dyn.time_step > contact_period / 3:
+        warning = (f"dynamics.time_step = {dyn.time_step} s is more than a third of the "
+                   f"seabed contact period {contact_period:.3g} s (2 pi sqrt(m'/(k d))): "
+                   "lines that slap the seabed may end in a wrong state; use at most "
+                   f"{contact_period / 3:.3g} s or a softer seabed_stiffness")
+        summary["warnings"].append(warning)
+        console.print(f"[yellow]warning[/yellow]: {warning}")
     histories = {}
     with Progress(TextColumn("{task.description}"), BarColumn(),
                   TextColumn("t = {task.completed:.2f} / {task.total:.2f} s"),
