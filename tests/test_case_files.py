@@ -210,4 +210,4 @@ def test_large_step_against_the_seabed_contact_period_warns(tmp_path, capsys):
     case = tmp_path / "dyn.toml"
     case.write_text(text)
     assert main(["run", str(case), "--out", str(tmp_path / "out")]) == 0
-    assert "seabed contact period" in capsys.readouterr().out
+    assert "seabed contact period" in " ".join(capsys.readouterr().out.split())
