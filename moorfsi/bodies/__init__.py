@@ -1,0 +1,15 @@
+"""Rigid bodies, the multibody system and simple force models (thesis III.3, IV.2.3, IV.4.1).
+
+``RigidBody`` (6x6 mass incl. added mass, DOF mask, pivot), force elements
+(``LinearSpring``, ``DofDamper``), joints (``PointJoint``, ``HingeJoint``), the implicit
+``MultibodySystem`` with the component protocol for cables, and hydrostatics.
+"""
+
+from moorfsi.bodies.rigid_body import (DOF_NAMES, BodyPoint, ComponentPoint, DofDamper,
+                                       ExternalForce, GroundPoint, LinearSpring, RigidBody)
+from moorfsi.bodies.multibody import (HingeJoint, LumpedMassLine, MultibodySystem, PointJoint,
+                                      PointMass)
+
+__all__ = ["DOF_NAMES", "BodyPoint", "ComponentPoint", "DofDamper", "ExternalForce",
+           "GroundPoint", "LinearSpring", "RigidBody", "HingeJoint", "LumpedMassLine",
+           "MultibodySystem", "PointJoint", "PointMass"]

@@ -1,0 +1,467 @@
+"""Multibody system: rigid bodies + components (cables) + joints, one implicit system.
+
+Time integration (thesis III.3: "backward Euler for all models"; Chrono's linearised
+implicit Euler).  Over a sub-step ``h`` the unknowns are the end-of-step velocities ``U`` of
+every free body (6 each, ``u = (v, omega_b)``) and every component DOF, and the constraint
+impulses ``Lambda``:
+
+    M (U - U0) = h (F_explicit + F_implicit(X(U), U)) + G^T Lambda
+    g(X(U)) / h = 0          (position-level joints, translational DOF locks)
+    G_v U = 0                (velocity-level rows: rotational DOF locks, hinge axes)
+
+with positions advanced from the new velocities, ``x = x0 + h v``, ``q = q0 exp(h omega_b/2)``,
+``p = p0 + h w``.  ``F_explicit`` (gravity, force callbacks, the external force passed to
+:meth:`MultibodySystem.step`, the stabilisation force ``A a(n)``, gyroscopic terms) is
+evaluated at the start of the sub-step; ``F_implicit`` (springs, dampers, component internal
+forces) enters Newton with its stiffness ``K = -dF/dX`` and damping ``C = -dF/dU``:
+
+    [ M + h C + h^2 K   G^T ] [ dU      ]   [ -R ]
+    [ G                  0  ] [ -dLambda] = [ -r ]
+
+For a body with only explicit forces this is the semi-implicit (symplectic) Euler scheme,
+energy-bounded without damping; implicit elements are dissipated as in backward Euler.
+
+The component protocol (how an ANCF cable joins the system)
+-----------------------------------------------------------
+A component is any object with
+
+* ``name`` (str) and ``n_dof`` (int): number of generalised coordinates, which are also
+  its velocity DOFs (``positions`` advance as ``p + h w``, true for ANCF nodal
+  coordinates: positions and slopes);
+* ``positions``, ``velocities``: float arrays of shape ``(n_dof,)``, read and written by
+  the system (the trial state during Newton, the final state after the sub-step);
+* ``mass_matrix() -> (n_dof, n_dof)`` array (constant consistent or lumped mass);
+* ``forces(t) -> (n_dof,)``: generalised internal + external force at the current
+  ``positions``/``velocities`` (elastic, weight, buoyancy, seabed contact, Morison);
+* ``jacobians(t) -> (K, C)``: ``K = -d forces / d positions``, ``C = -d forces / d velocities``
+  (dense arrays; an approximate K only slows Newton down, the residual stays exact).
+
+A cable end node is then a :class:`~moorfsi.bodies.rigid_body.ComponentPoint` (the three
+DOF indices holding the node position, e.g. ``6 i .. 6 i + 2`` for gradient-deficient ANCF)
+and a fairlead is ``PointJoint(ComponentPoint(cable, dofs), BodyPoint(body, r))``; an
+anchor is ``PointJoint(ComponentPoint(cable, dofs0), GroundPoint(anchor))``; two lines are
+joined with ``PointJoint(ComponentPoint(a, ..), ComponentPoint(b, ..))``.  Joint reaction
+forces (fairlead tensions) are in ``joint.reaction`` after each sub-step.
+:class:`PointMass` and :class:`LumpedMassLine` are simple components that test this path.
+"""
+
+from __future__ import annotations
+
+from typing import Mapping, Sequence
+
+import numpy as np
+
+from moorfsi.bodies import rotations
+from moorfsi.bodies.rigid_body import (BodyPoint, ComponentPoint, DofDamper, GroundPoint,
+                                       LinearSpring, RigidBody)
+
+
+# ---------------------------------------------------------------------- joints
+class PointJoint:
+    """Spherical joint: two points coincide (3 position-level rows); rotation free.
+
+    ``reaction`` is the force (N, global axes) the joint applies on ``point_a``.
+    """
+
+    def __init__(self, point_a, point_b):
+        self.points = (point_a, point_b)
+        self.reaction = np.zeros(3)
+
+    def rows(self, t):
+        a, b = self.points
+        gap = a.position(t) - b.position(t)
+        return [(a, a.jacobian(), 1.0), (b, b.jacobian(), -1.0)], gap, "position"
+
+    def set_impulse(self, impulse, h):
+        self.reaction = impulse / h
+
+
+class HingeJoint:
+    """Revolute joint: a point of ``body_a`` coincides with a point of ``body_b`` (or the
+    ground) and the relative rotation is only about ``axis`` (global axes at set-up,
+    then fixed in ``body_a``).  The axis rows are velocity-level.
+    """
+
+    def __init__(self, body_a: RigidBody, point, axis, body_b: RigidBody | None = None):
+        point = np.asarray(point, dtype=float)
+        axis = np.asarray(axis, dtype=float)
+        if np.linalg.norm(axis) == 0:
+            raise ValueError("hinge axis must be a non-zero vector")
+        axis = axis / np.linalg.norm(axis)
+        self.body_a, self.body_b = body_a, body_b
+        self.point_joint = PointJoint(BodyPoint.at_global(body_a, point),
+                                      GroundPoint(point) if body_b is None
+                                      else BodyPoint.at_global(body_b, point))
+        helper = np.eye(3)[np.argmin(np.abs(axis))]
+        n1 = np.cross(axis, helper)
+        n1 /= np.linalg.norm(n1)
+        n2 = np.cross(axis, n1)
+        self.normals_body = body_a.rotation().T @ np.stack([n1, n2])   # rows, body-a axes
+        self.reaction = np.zeros(3)
+        self.reaction_moment = np.zeros(2)
+
+    def rows(self, t):
+        entries, gap, _ = self.point_joint.rows(t)
+        return entries, gap, "position"
+
+    def velocity_rows(self, t):
+        normals = (self.body_a.rotation() @ self.normals_body.T).T       # global
+        entries = [(self.body_a, np.hstack([np.zeros((2, 3)), normals @ self.body_a.rotation()]), 1.0)]
+        if self.body_b is not None:
+            entries.append((self.body_b, np.hstack([np.zeros((2, 3)), normals @ self.body_b.rotation()]), -1.0))
+        return entries
+
+    def set_impulse(self, impulse, h):
+        self.reaction = impulse[:3] / h
+        self.point_joint.reaction = self.reaction
+        self.reaction_moment = impulse[3:] / h
+
+
+# ---------------------------------------------------------------------- test components
+class PointMass:
+    """A point mass (3 DOFs) with its weight: the smallest component (a pendulum bob)."""
+
+    def __init__(self, name: str, mass: float, position, velocity=(0.0, 0.0, 0.0),
+                 gravity=(0.0, 0.0, -9.81)):
+        if mass <= 0:
+            raise ValueError(f"mass of PointMass {name!r} must be > 0, got {mass!r}")
+        self.name, self.n_dof = name, 3
+        self.mass = float(mass)
+        self.positions = np.array(position, dtype=float)
+        self.velocities = np.array(velocity, dtype=float)
+        self.gravity = np.asarray(gravity, dtype=float)
+
+    def mass_matrix(self):
+        return self.mass * np.eye(3)
+
+    def forces(self, t):
+        return self.mass * self.gravity
+
+    def jacobians(self, t):
+        return np.zeros((3, 3)), np.zeros((3, 3))
+
+    def point(self, node: int = 0) -> ComponentPoint:
+        return ComponentPoint(self, [0, 1, 2])
+
+
+class LumpedMassLine:
+    """A lumped-mass line: nodes joined by linear axial springs, with wet weight per node.
+
+    A stand-in for an ANCF cable with the same protocol (node i position = DOFs 3i..3i+2).
+    ``axial_stiffness`` is EA (N); each segment has stiffness EA / L0.
+    """
+
+    def __init__(self, name: str, nodes, mass_per_length: float, axial_stiffness: float,
+                 weight_per_length: float = 0.0, damping_ratio: float = 0.0,
+                 rest_length_per_segment=None):
+        nodes = np.asarray(nodes, dtype=float)
+        if nodes.ndim != 2 or nodes.shape[1] != 3 or len(nodes) < 2:
+            raise ValueError(f"nodes must be an (n >= 2, 3) array, got shape {nodes.shape}")
+        self.name = name
+        self.n_nodes = len(nodes)
+        self.n_dof = 3 * self.n_nodes
+        self.positions = nodes.reshape(-1).copy()
+        self.velocities = np.zeros(self.n_dof)
+        lengths = np.linalg.norm(np.diff(nodes, axis=0), axis=1)
+        self.rest_lengths = lengths if rest_length_per_segment is None else \
+            np.broadcast_to(np.asarray(rest_length_per_segment, float), lengths.shape).copy()
+        self.segment_stiffness = axial_stiffness / self.rest_lengths
+        segment_mass = mass_per_length * self.rest_lengths
+        self.node_mass = np.zeros(self.n_nodes)
+        self.node_mass[:-1] += 0.5 * segment_mass
+        self.node_mass[1:] += 0.5 * segment_mass
+        segment_weight = weight_per_length * self.rest_lengths
+        self.node_weight = np.zeros(self.n_nodes)
+        self.node_weight[:-1] += 0.5 * segment_weight
+        self.node_weight[1:] += 0.5 * segment_weight
+        # damping as a fraction of the critical damping of one segment: c = 2 z sqrt(k m)
+        self.segment_damping = 2 * damping_ratio * np.sqrt(self.segment_stiffness * segment_mass)
+
+    def node_dofs(self, node: int) -> list[int]:
+        node = range(self.n_nodes)[node]
+        return [3 * node, 3 * node + 1, 3 * node + 2]
+
+    def point(self, node: int) -> ComponentPoint:
+        return ComponentPoint(self, self.node_dofs(node))
+
+    def mass_matrix(self):
+        return np.diag(np.repeat(self.node_mass, 3))
+
+    def _segments(self):
+        p = self.positions.reshape(-1, 3)
+        v = self.velocities.reshape(-1, 3)
+        d = p[1:] - p[:-1]
+        length = np.linalg.norm(d, axis=1)
+        e = d / length[:, None]
+        rate = np.einsum("ij,ij->i", e, v[1:] - v[:-1])
+        tension = self.segment_stiffness * (length - self.rest_lengths) + self.segment_damping * rate
+        return e, length, tension
+
+    def tensions(self):
+        """Segment tensions (N)."""
+        return self._segments()[2]
+
+    def forces(self, t):
+        e, _, tension = self._segments()
+        f = np.zeros((self.n_nodes, 3))
+        f[:-1] += tension[:, None] * e
+        f[1:] -= tension[:, None] * e
+        f[:, 2] -= self.node_weight
+        return f.reshape(-1)
+
+    def jacobians(self, t):
+        e, length, tension = self._segments()
+        K = np.zeros((self.n_dof, self.n_dof))
+        C = np.zeros((self.n_dof, self.n_dof))
+        eye = np.eye(3)
+        for s in range(self.n_nodes - 1):
+            ee = np.outer(e[s], e[s])
+            k_block = self.segment_stiffness[s] * ee + tension[s] / length[s] * (eye - ee)
+            c_block = self.segment_damping[s] * ee
+            i, j = slice(3 * s, 3 * s + 3), slice(3 * s + 3, 3 * s + 6)
+            for block, matrix in ((k_block, K), (c_block, C)):
+                matrix[i, i] += block
+                matrix[j, j] += block
+                matrix[i, j] -= block
+                matrix[j, i] -= block
+        return K, C
+
+
+# ---------------------------------------------------------------------- the system
+class MultibodySystem:
+    """Bodies, components, force elements and joints stepped as one implicit system.
+
+    Parameters
+    ----------
+    bodies : rigid bodies (prescribed-motion bodies follow their motion, not unknowns).
+    components : objects following the component protocol (module docstring).
+    elements : force elements (LinearSpring, DofDamper), treated implicitly.
+    joints : PointJoint, HingeJoint.
+    gravity : gravitational acceleration (m/s^2) applied to the bodies.
+    substeps : sub-steps per :meth:`step` (the thesis's MBD sub-stepping, dt_s = dt/substeps).
+    """
+
+    def __init__(self, bodies: Sequence[RigidBody] = (), components: Sequence = (),
+                 elements: Sequence = (), joints: Sequence = (), gravity=(0.0, 0.0, -9.81),
+                 substeps: int = 1, newton_tolerance: float = 1e-10, max_newton: int = 25):
+        self.bodies = list(bodies)
+        names = [b.name for b in self.bodies]
+        if len(set(names)) != len(names):
+            raise ValueError(f"body names must be unique, got {names}")
+        self.components = list(components)
+        self.elements = list(elements)
+        self.joints = list(joints)
+        self.gravity = np.asarray(gravity, dtype=float)
+        if int(substeps) < 1:
+            raise ValueError(f"substeps must be >= 1, got {substeps!r}")
+        self.substeps = int(substeps)
+        self.newton_tolerance = float(newton_tolerance)
+        self.max_newton = int(max_newton)
+        self.time = 0.0
+        self.newton_iterations = 0
+        self._columns = {}
+        offset = 0
+        for body in self.bodies:
+            if body.prescribed_motion is None:
+                self._columns[id(body)] = np.arange(offset, offset + 6)
+                offset += 6
+        for component in self.components:
+            self._columns[id(component)] = np.arange(offset, offset + component.n_dof)
+            offset += component.n_dof
+        self.n_unknowns = offset
+        self._free_bodies = [b for b in self.bodies if b.prescribed_motion is None]
+
+    # -------------------------------------------------------------- public API
+    def body(self, name: str) -> RigidBody:
+        for body in self.bodies:
+            if body.name == name:
+                return body
+        raise KeyError(f"no body named {name!r}; bodies: {[b.name for b in self.bodies]}")
+
+    def step(self, dt: float, external_forces: Mapping[str, Sequence[float]] | None = None) -> dict:
+        """Advance by ``dt`` (s) in ``substeps`` sub-steps and return the new state.
+
+        ``external_forces`` maps body names to a 6-vector (global axes, moment about the
+        CoG), held constant over the step: the fluid force f_f(n) of the CSS scheme.  The
+        stabilisation force C_am A a(n) uses each body's mean acceleration over the
+        previous step (thesis IV.17).
+        """
+        if not (np.isfinite(dt) and dt > 0):
+            raise ValueError(f"dt must be > 0, got {dt!r}")
+        external = {}
+        for name, force in (external_forces or {}).items():
+            self.body(name)
+            force = np.asarray(force, dtype=float)
+            if force.shape != (6,) or not np.all(np.isfinite(force)):
+                raise ValueError(f"external force on {name!r} must be 6 finite numbers, got {force!r}")
+            external[name] = force
+        start_velocity = {b.name: np.concatenate([b.velocity, b.angular_velocity]) for b in self.bodies}
+        correction = {b.name: b.stabilisation_added_mass_global() @ b.acceleration
+                      for b in self._free_bodies}
+        h = dt / self.substeps
+        for _ in range(self.substeps):
+            self._substep(h, external, correction)
+            self.time += h
+        for body in self.bodies:
+            end = np.concatenate([body.velocity, body.angular_velocity])
+            body.acceleration = (end - start_velocity[body.name]) / dt
+        return self.state()
+
+    def state(self) -> dict:
+        """``{"time": t, body name: {position, orientation, velocity, angular_velocity,
+        acceleration}}`` (global axes; copies)."""
+        out = {"time": self.time}
+        for b in self.bodies:
+            out[b.name] = {"position": b.position.copy(), "orientation": b.orientation.copy(),
+                           "velocity": b.velocity.copy(), "angular_velocity": b.angular_velocity,
+                           "acceleration": b.acceleration.copy()}
+        return out
+
+    # -------------------------------------------------------------- the sub-step
+    def _substep(self, h, external, correction):
+        t_end = self.time + h
+        for body in self.bodies:
+            if body.prescribed_motion is not None:
+                body._apply_prescribed(t_end)
+        start = [(b.position.copy(), b.orientation.copy()) for b in self._free_bodies]
+        start_components = [c.positions.copy() for c in self.components]
+        mass = np.zeros((self.n_unknowns, self.n_unknowns))
+        explicit = np.zeros(self.n_unknowns)
+        for body in self._free_bodies:
+            cols = self._columns[id(body)]
+            mass[np.ix_(cols, cols)] = body.mass_matrix()
+            load = body.callback_forces(self.time) + external.get(body.name, 0.0) + correction[body.name]
+            load[:3] += body.mass * self.gravity
+            generalized = body.global_force_to_generalized(load)
+            w = body.angular_velocity_body
+            generalized[3:] -= np.cross(w, body.inertia @ w)
+            explicit[cols] = generalized
+        for component in self.components:
+            cols = self._columns[id(component)]
+            mass[np.ix_(cols, cols)] = component.mass_matrix()
+        U0 = self._gather_velocities()
+        U = U0.copy()
+        impulse = None
+        for iteration in range(1, self.max_newton + 1):
+            self._set_trial(U, h, start, start_components)
+            force, stiffness, damping = self._implicit_forces(t_end)
+            G, residual_c, joint_slices = self._constraints(t_end, U, h)
+            if impulse is None:
+                impulse = np.zeros(len(residual_c))
+            residual = mass @ (U - U0) - h * (explicit + force) - G.T @ impulse
+            H = mass + h * damping + h * h * stiffness
+            n, m = self.n_unknowns, len(residual_c)
+            kkt = np.zeros((n + m, n + m))
+            kkt[:n, :n] = H
+            kkt[:n, n:] = G.T
+            kkt[n:, :n] = G
+            try:
+                solution = np.linalg.solve(kkt, -np.concatenate([residual, residual_c]))
+            except np.linalg.LinAlgError as error:
+                raise RuntimeError("singular multibody system: check for redundant joints/locks "
+                                   "or a free component DOF with no mass") from error
+            dU, d_impulse = solution[:n], -solution[n:]
+            U += dU
+            impulse += d_impulse
+            scale = 1.0 + np.max(np.abs(U), initial=0.0)
+            if np.max(np.abs(dU), initial=0.0) <= self.newton_tolerance * scale and iteration > 1:
+                break
+        else:
+            raise RuntimeError(f"multibody Newton did not converge in {self.max_newton} iterations "
+                               f"(last |dU| = {np.max(np.abs(dU)):.3e})")
+        self.newton_iterations = iteration
+        self._set_trial(U, h, start, start_components)
+        for joint, rows in joint_slices:
+            joint.set_impulse(impulse[rows], h)
+
+    # -------------------------------------------------------------- helpers
+    def _gather_velocities(self):
+        U = np.zeros(self.n_unknowns)
+        for body in self._free_bodies:
+            U[self._columns[id(body)]] = body.generalized_velocity
+        for component in self.components:
+            U[self._columns[id(component)]] = component.velocities
+        return U
+
+    def _set_trial(self, U, h, start, start_components):
+        for body, (position, orientation) in zip(self._free_bodies, start):
+            u = U[self._columns[id(body)]]
+            body.velocity = u[:3].copy()
+            body.angular_velocity_body = u[3:].copy()
+            body.position = position + h * u[:3]
+            body.orientation = rotations.integrate_body_rate(orientation, u[3:], h)
+        for component, positions in zip(self.components, start_components):
+            w = U[self._columns[id(component)]]
+            component.velocities = w.copy()
+            component.positions = positions + h * w
+
+    def _cols(self, owner):
+        return None if owner is None else self._columns.get(id(owner))
+
+    def _implicit_forces(self, t):
+        n = self.n_unknowns
+        force, K, C = np.zeros(n), np.zeros((n, n)), np.zeros((n, n))
+        for component in self.components:
+            cols = self._columns[id(component)]
+            force[cols] += component.forces(t)
+            k, c = component.jacobians(t)
+            K[np.ix_(cols, cols)] += k
+            C[np.ix_(cols, cols)] += c
+        for element in self.elements:
+            if isinstance(element, LinearSpring):
+                f_a, k_pt, c_pt = element.point_forces(t)
+                ends = [(p, self._cols(p.owner), p.jacobian(), sign)
+                        for p, sign in zip(element.points, (1.0, -1.0))]
+                for point, cols, J, sign in ends:
+                    if cols is not None:
+                        force[cols] += sign * J.T @ f_a
+                for _, cols_i, J_i, s_i in ends:
+                    for _, cols_j, J_j, s_j in ends:
+                        if cols_i is None or cols_j is None:
+                            continue
+                        idx = np.ix_(cols_i, cols_j)
+                        K[idx] += s_i * s_j * J_i.T @ k_pt @ J_j
+                        C[idx] += s_i * s_j * J_i.T @ c_pt @ J_j
+            elif isinstance(element, DofDamper):
+                cols = self._cols(element.body)
+                if cols is not None:
+                    i = cols[element.dof]
+                    u = element.body.generalized_velocity[element.dof]
+                    force[i] -= element.coefficient * u
+                    C[i, i] += element.coefficient
+            else:
+                raise TypeError(f"unknown force element {element!r}")
+        return force, K, C
+
+    def _constraints(self, t, U, h):
+        rows, values, joint_slices = [], [], []
+
+        def add(entries, value, kind):
+            block = np.zeros((len(value), self.n_unknowns))
+            for point_or_body, J, sign in entries:
+                owner = point_or_body.owner if hasattr(point_or_body, "owner") else point_or_body
+                cols = self._cols(owner)
+                if cols is not None:
+                    block[:, cols] += sign * J
+            rows.append(block)
+            values.append(value / h if kind == "position" else block @ U)
+
+        for body in self._free_bodies:
+            J = body.point_jacobian(body.pivot_body)
+            pivot = body.point_position(body.pivot_body)
+            for i in np.flatnonzero(~body.free[:3]):
+                add([(body, J[i:i + 1], 1.0)], np.array([pivot[i] - body.pivot_reference[i]]), "position")
+            for i in np.flatnonzero(~body.free[3:]):
+                e = np.zeros((1, 6))
+                e[0, 3 + i] = 1.0
+                add([(body, e, 1.0)], np.zeros(1), "velocity")
+        for joint in self.joints:
+            first = sum(len(v) for v in values)
+            entries, gap, kind = joint.rows(t)
+            add(entries, gap, kind)
+            if isinstance(joint, HingeJoint):
+                add(joint.velocity_rows(t), np.zeros(2), "velocity")
+            joint_slices.append((joint, slice(first, sum(len(v) for v in values))))
+        if not rows:
+            return np.zeros((0, self.n_unknowns)), np.zeros(0), joint_slices
+        return np.vstack(rows), np.concatenate(values), joint_slices
