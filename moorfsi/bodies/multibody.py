@@ -96,7 +96,7 @@ class HingeJoint:
         n1 = np.cross(axis, helper)
         n1 /= np.linalg.norm(n1)
         n2 = np.cross(axis, n1)
-        self.normals_body = body_a.rotation().T @ np.stack([n1, n2])   # rows, body-a axes
+        self.normals_body = np.stack([n1, n2]) @ body_a.rotation()      # rows, body-a axes
         self.reaction = np.zeros(3)
         self.reaction_moment = np.zeros(2)
 
@@ -227,6 +227,33 @@ class LumpedMassLine:
         return K, C
 
 
+def _solve_saddle_point(H, G, residual, residual_c):
+    """Solve [[H, G^T], [G, 0]] [dU, nu] = -[residual, residual_c] by the Schur complement.
+
+    The constraint block ``S = G H^-1 G^T`` is regularised by ``1e-12 max(diag S)``, so
+    redundant but consistent constraints (e.g. a hinge-axis row that repeats a body's DOF
+    lock) are accepted: they share the impulse (minimum-norm multipliers); the constraint
+    error this leaves is ~1e-12 relative and is removed by the next Newton iteration.
+    """
+    n, m = H.shape[0], G.shape[0]
+    try:
+        solved = np.linalg.solve(H, np.column_stack([-residual, G.T]) if m else -residual[:, None])
+    except np.linalg.LinAlgError as error:
+        raise RuntimeError("singular multibody mass/stiffness matrix: a free component DOF "
+                           "without mass?") from error
+    free = solved[:, 0]
+    if m == 0:
+        return free, np.zeros(0)
+    H_inv_GT = solved[:, 1:]
+    schur = G @ H_inv_GT
+    schur[np.diag_indices(m)] += 1e-12 * max(np.max(np.abs(np.diag(schur))), 1e-300)
+    try:
+        nu = np.linalg.solve(schur, residual_c + G @ free)
+    except np.linalg.LinAlgError as error:
+        raise RuntimeError("singular constraint system: a joint or lock acts on no free DOF") from error
+    return free - H_inv_GT @ nu, nu
+
+
 # ---------------------------------------------------------------------- the system
 class MultibodySystem:
     """Bodies, components, force elements and joints stepped as one implicit system.
@@ -243,7 +270,7 @@ class MultibodySystem:
 
     def __init__(self, bodies: Sequence[RigidBody] = (), components: Sequence = (),
                  elements: Sequence = (), joints: Sequence = (), gravity=(0.0, 0.0, -9.81),
-                 substeps: int = 1, newton_tolerance: float = 1e-10, max_newton: int = 25):
+                 substeps: int = 1, newton_tolerance: float = 1e-9, max_newton: int = 25):
         self.bodies = list(bodies)
         names = [b.name for b in self.bodies]
         if len(set(names)) != len(names):
@@ -350,17 +377,8 @@ class MultibodySystem:
                 impulse = np.zeros(len(residual_c))
             residual = mass @ (U - U0) - h * (explicit + force) - G.T @ impulse
             H = mass + h * damping + h * h * stiffness
-            n, m = self.n_unknowns, len(residual_c)
-            kkt = np.zeros((n + m, n + m))
-            kkt[:n, :n] = H
-            kkt[:n, n:] = G.T
-            kkt[n:, :n] = G
-            try:
-                solution = np.linalg.solve(kkt, -np.concatenate([residual, residual_c]))
-            except np.linalg.LinAlgError as error:
-                raise RuntimeError("singular multibody system: check for redundant joints/locks "
-                                   "or a free component DOF with no mass") from error
-            dU, d_impulse = solution[:n], -solution[n:]
+            dU, nu = _solve_saddle_point(H, G, residual, residual_c)
+            d_impulse = -nu
             U += dU
             impulse += d_impulse
             scale = 1.0 + np.max(np.abs(U), initial=0.0)

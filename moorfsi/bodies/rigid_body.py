@@ -125,8 +125,13 @@ class RigidBody:
 
     # ------------------------------------------------------------------ kinematics
     def rotation(self) -> np.ndarray:
-        """Body-to-global rotation matrix R."""
-        return rotations.to_matrix(self.orientation)
+        """Body-to-global rotation matrix R (cached for the current orientation)."""
+        key = self.orientation.tobytes()
+        cache = getattr(self, "_rotation_cache", None)
+        if cache is None or cache[0] != key:
+            cache = (key, rotations.to_matrix(self.orientation))
+            self._rotation_cache = cache
+        return cache[1]
 
     @property
     def angular_velocity(self) -> np.ndarray:

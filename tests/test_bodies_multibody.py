@@ -1,0 +1,239 @@
+"""MultibodySystem: DOF locks and pivots, joints, springs and dampers, the component protocol."""
+
+import numpy as np
+import pytest
+
+from moorfsi.bodies import (BodyPoint, DofDamper, GroundPoint, HingeJoint, LinearSpring,
+                            LumpedMassLine, MultibodySystem, PointJoint, PointMass, RigidBody,
+                            rotations)
+from moorfsi.bodies.hydrostatics import LinearHydrostatics
+from moorfsi.validation.bodies import log_increment_per_swing, mean_period
+
+G = 9.81
+
+
+def spring_callback(stiffness, dof=2, reference=0.0):
+    def force(body, t):
+        f = np.zeros(6)
+        f[dof] = -stiffness * (body.position[dof] - reference)
+        return f
+    return force
+
+
+def test_physical_pendulum_about_a_pivot():
+    """Pitch-only body hinged at a pivot 0.8 m above its CoG: T = 2 pi sqrt(I_p / (m g d))."""
+    m, d, i_cg = 2.0, 0.8, 0.05
+    theta0 = 0.02
+    R = rotations.to_matrix(rotations.from_euler(0, theta0, 0))
+    body = RigidBody("p", m, [i_cg] * 3, position=R @ [0, 0, -d],
+                     orientation=rotations.from_euler(0, theta0, 0), free_dofs=["pitch"], pivot=(0, 0, 0))
+    system = MultibodySystem([body])
+    expected = 2 * np.pi * np.sqrt((i_cg + m * d * d) / (m * G * d))
+    dt = expected / 400
+    n = 1200
+    theta = np.empty(n)
+    pivot_drift = 0.0
+    for k in range(n):
+        system.step(dt)
+        theta[k] = body.euler_angles[1]
+        pivot_drift = max(pivot_drift, np.linalg.norm(body.point_position(body.pivot_body)))
+    assert mean_period(dt * np.arange(1, n + 1), theta) == pytest.approx(expected, rel=2e-3)
+    assert pivot_drift < 1e-12
+    assert np.max(np.abs(theta)) == pytest.approx(theta0, rel=1e-3)
+
+
+def test_heave_only_body_keeps_locked_dofs():
+    body = RigidBody("h", 10.0, [1, 1, 1], position=(0, 0, 0.1), free_dofs=["heave"],
+                     forces=[spring_callback(1000.0, reference=-10.0 * G / 1000.0),
+                             lambda b, t: [5.0, -3.0, 0, 1.0, 2.0, -1.0]])
+    system = MultibodySystem([body])
+    for _ in range(200):
+        system.step(1e-3)
+    assert np.allclose(body.position[:2], 0, atol=1e-14)
+    assert np.allclose(body.angular_velocity, 0, atol=1e-14)
+    assert abs(body.position[2]) > 0
+
+
+def test_critical_damping_fraction_gives_the_log_decrement():
+    """Heave oscillator with a DofDamper at zeta = 0.1: decrement per swing pi zeta / sqrt(1 - zeta^2)."""
+    m, k, zeta = 5.0, 2000.0, 0.1
+    body = RigidBody("d", m, [1, 1, 1], position=(0, 0, 0.05), free_dofs=["heave"],
+                     forces=[spring_callback(k)])
+    damper = DofDamper.from_critical_fraction(body, "heave", zeta, stiffness=k)
+    system = MultibodySystem([body], elements=[damper], gravity=(0, 0, 0))
+    period = 2 * np.pi * np.sqrt(m / k)
+    dt = period / 500
+    z = []
+    for _ in range(int(3 * period / dt)):
+        system.step(dt)
+        z.append(body.position[2])
+    expected = -np.pi * zeta / np.sqrt(1 - zeta ** 2)
+    assert log_increment_per_swing(np.array(z)) == pytest.approx(expected, rel=0.02)
+
+
+def test_free_rotation_conserves_angular_momentum():
+    body = RigidBody("r", 1.0, [1.0, 2.0, 3.0], angular_velocity=(0.01, 0.02, 2.0))
+    system = MultibodySystem([body], gravity=(0, 0, 0))
+    L0 = body.rotation() @ body.inertia @ body.angular_velocity_body
+    for _ in range(1000):
+        system.step(1e-3)
+    L = body.rotation() @ body.inertia @ body.angular_velocity_body
+    assert np.linalg.norm(L - L0) / np.linalg.norm(L0) < 2e-3
+    assert np.isclose(np.linalg.norm(body.orientation), 1.0)
+
+
+def test_substeps_equal_repeated_small_steps():
+    def make():
+        body = RigidBody("s", 3.0, [1, 1, 1], position=(0, 0, 0.2),
+                         forces=[spring_callback(300.0)], angular_velocity=(0, 0.1, 0))
+        return body
+    a, b = make(), make()
+    sa = MultibodySystem([a], substeps=10)
+    sb = MultibodySystem([b])
+    for _ in range(20):
+        sa.step(1e-2)
+    for _ in range(200):
+        sb.step(1e-3)
+    assert np.allclose(a.position, b.position, atol=1e-12)
+    assert np.allclose(a.orientation, b.orientation, atol=1e-12)
+
+
+def test_hinge_on_a_heaving_rod():
+    """Thesis V.4.4 layout: a hull hinged 20.4 mm above its CoG to a heaving rod of its own
+    mass, the rod on a vertical spring.  Upright, the heave period is that of the total mass."""
+    m_hull, m_rod, k = 14.5, 0.276, 5000.0
+    hinge = np.array([0.0, 0.0, 0.0204])
+    rod = RigidBody("rod", m_rod, [1e-3] * 3, position=hinge, free_dofs=["heave"])
+    hull = RigidBody("hull", m_hull, [0.1, 14.5 * 0.01535 ** 2, 0.1], position=(0, 0, 0),
+                     free_dofs=["surge", "heave", "pitch"])
+    joint = HingeJoint(hull, hinge, (0, 1, 0), body_b=rod)
+    rest = (m_hull + m_rod) * G / k
+    spring = LinearSpring(GroundPoint((0, 0, hinge[2] - 1.0)), BodyPoint(rod, (0, 0, 0)), k,
+                          rest_length=0.99 + rest)       # released 1 cm above equilibrium
+    system = MultibodySystem([rod, hull], elements=[spring], joints=[joint])
+    period = 2 * np.pi * np.sqrt((m_hull + m_rod) / k)
+    dt = period / 400
+    z = []
+    for _ in range(int(3 * period / dt)):
+        system.step(dt)
+        z.append(rod.position[2])
+        assert np.allclose(hull.point_position(joint.point_joint.points[0].local),
+                           rod.point_position(joint.point_joint.points[1].local), atol=1e-9)
+    z = np.array(z) - np.mean(z)
+    assert mean_period(dt * np.arange(len(z)), z) == pytest.approx(period, rel=2e-3)
+    assert abs(hull.position[0]) < 1e-9 and abs(hull.euler_angles[1]) < 1e-9
+    # the joint force on the hull carries its weight and its inertia force
+    assert joint.reaction[2] == pytest.approx(m_hull * (G + hull.acceleration[2]), rel=1e-2)
+
+
+def test_hinged_hull_swings_about_the_hinge():
+    m_hull = 14.5
+    i_cg = 14.5 * 0.01535 ** 2
+    d = 0.0204
+    theta0 = 0.05
+    R = rotations.to_matrix(rotations.from_euler(0, theta0, 0))
+    hull = RigidBody("hull", m_hull, [0.1, i_cg, 0.1], position=R @ [0, 0, -d],
+                     orientation=rotations.from_euler(0, theta0, 0), free_dofs=["surge", "heave", "pitch"])
+    system = MultibodySystem([hull], joints=[HingeJoint(hull, (0, 0, 0), (0, 1, 0))])
+    expected = 2 * np.pi * np.sqrt((i_cg + m_hull * d * d) / (m_hull * G * d))
+    dt = expected / 400
+    theta = []
+    for _ in range(1200):
+        system.step(dt)
+        theta.append(hull.euler_angles[1])
+    assert mean_period(dt * np.arange(1200), theta) == pytest.approx(expected, rel=3e-3)
+
+
+def test_point_mass_on_a_spherical_joint_conserves_momentum():
+    body = RigidBody("b", 4.0, [0.5, 0.6, 0.7], velocity=(0.3, 0.0, -0.1), angular_velocity=(0.2, 1.0, 0.1))
+    attach = np.array([0.5, 0.2, -0.3])
+    bob = PointMass("bob", 1.5, body.point_position(attach), velocity=body.point_velocity(attach),
+                    gravity=(0, 0, 0))
+    joint = PointJoint(bob.point(), BodyPoint(body, attach))
+    system = MultibodySystem([body], components=[bob], joints=[joint], gravity=(0, 0, 0))
+    p0 = 4.0 * body.velocity + 1.5 * bob.velocities
+    for _ in range(500):
+        system.step(2e-3)
+        assert np.linalg.norm(bob.positions - body.point_position(attach)) < 1e-9
+    assert np.allclose(4.0 * body.velocity + 1.5 * bob.velocities, p0, atol=1e-12)
+
+
+def test_pendulum_rod_with_a_point_mass_bob():
+    """A light rod pivoted at the origin (translations locked at the pivot) carries a point
+    mass on a spherical joint at its tip: compound pendulum period."""
+    m_rod, length, m_bob = 0.2, 1.0, 1.0
+    i_rod = m_rod * length ** 2 / 12
+    theta0 = 0.03
+    R = rotations.to_matrix(rotations.from_euler(0, theta0, 0))
+    rod = RigidBody("rod", m_rod, [i_rod, i_rod, 1e-4], position=R @ [0, 0, -length / 2],
+                    orientation=rotations.from_euler(0, theta0, 0),
+                    free_dofs=["roll", "pitch", "yaw"], pivot=(0, 0, 0))
+    bob = PointMass("bob", m_bob, R @ [0, 0, -length])
+    joint = PointJoint(bob.point(), BodyPoint(rod, (0, 0, -length / 2)))
+    system = MultibodySystem([rod], components=[bob], joints=[joint])
+    inertia = i_rod + m_rod * (length / 2) ** 2 + m_bob * length ** 2
+    expected = 2 * np.pi * np.sqrt(inertia / ((m_rod * length / 2 + m_bob * length) * G))
+    dt = expected / 400
+    x = []
+    for _ in range(1200):
+        system.step(dt)
+        x.append(bob.positions[0])
+    assert mean_period(dt * np.arange(1200), x) == pytest.approx(expected, rel=3e-3)
+    # the force on the bob (point a) holds it up against its weight
+    assert joint.reaction[2] == pytest.approx(m_bob * G, rel=0.01)
+
+
+def test_taut_line_between_anchor_and_floating_body_statics():
+    """Component protocol with two joints: a LumpedMassLine from an anchor to the fairlead
+    of a heave-only body on a linear hydrostatic spring.  Backward Euler at large dt
+    converges to the static balance K33 dz = -k_line (L + dz - L0)."""
+    depth, stretch, EA = 10.0, 0.1, 1e5
+    K33 = 2e4
+    body = RigidBody("buoy", 500.0, [100.0] * 3, free_dofs=["heave"])
+    hydro = LinearHydrostatics(np.diag([0, 0, K33, 0, 0, 0]), (0, 0, 0), displaced_volume=0.5)
+    body.forces.append(hydro)
+    nodes = np.column_stack([np.zeros(11), np.zeros(11), np.linspace(-depth, 0, 11)])
+    line = LumpedMassLine("line", nodes, mass_per_length=1.0, axial_stiffness=EA,
+                          rest_length_per_segment=(depth - stretch) / 10, damping_ratio=0.5)
+    anchor = PointJoint(line.point(0), GroundPoint(nodes[0]))
+    fairlead = PointJoint(line.point(-1), BodyPoint(body, (0, 0, 0)))
+    system = MultibodySystem([body], components=[line], joints=[anchor, fairlead])
+    for _ in range(800):
+        system.step(0.05)
+    k_line = EA / (depth - stretch)
+    dz = -k_line * stretch / (K33 + k_line)
+    assert body.position[2] == pytest.approx(dz, rel=1e-6)
+    tension = k_line * (depth + dz - (depth - stretch))
+    # reactions are the forces on the line ends: pulled up at the fairlead, down at the anchor
+    assert fairlead.reaction == pytest.approx([0, 0, tension], rel=1e-6, abs=1e-9)
+    assert anchor.reaction == pytest.approx([0, 0, -tension], rel=1e-6, abs=1e-9)
+    assert np.allclose(line.tensions(), tension, rtol=1e-6)
+
+
+def test_prescribed_body_drags_a_spring_mass():
+    speed = 0.5
+    carrier = RigidBody("carrier", 1.0, [1, 1, 1],
+                        prescribed_motion=lambda t: ((speed * t, 0, 0), rotations.IDENTITY))
+    towed = RigidBody("towed", 2.0, [1, 1, 1], position=(-1.0, 0, 0), free_dofs=["surge"])
+    spring = LinearSpring(BodyPoint(carrier, (0, 0, 0)), BodyPoint(towed, (0, 0, 0)), 50.0, damping=20.0)
+    system = MultibodySystem([carrier, towed], elements=[spring], gravity=(0, 0, 0))
+    for _ in range(500):
+        system.step(2e-2)
+    assert carrier.position[0] == pytest.approx(speed * 10.0)
+    assert towed.velocity[0] == pytest.approx(speed, rel=1e-4)
+
+
+def test_bad_inputs_are_named():
+    body = RigidBody("a", 1.0, [1, 1, 1])
+    with pytest.raises(ValueError, match="unique"):
+        MultibodySystem([body, RigidBody("a", 1.0, [1, 1, 1])])
+    system = MultibodySystem([body])
+    with pytest.raises(KeyError, match="no body named 'b'"):
+        system.step(0.1, {"b": np.zeros(6)})
+    with pytest.raises(ValueError, match="external force on 'a'"):
+        system.step(0.1, {"a": np.zeros(5)})
+    with pytest.raises(ValueError, match="dt"):
+        system.step(-1.0)
+    body.forces.append(lambda b, t: [0, 0, 1])
+    with pytest.raises(ValueError, match="force callback"):
+        system.step(0.1)
