@@ -237,3 +237,79 @@ def test_bad_inputs_are_named():
     body.forces.append(lambda b, t: [0, 0, 1])
     with pytest.raises(ValueError, match="force callback"):
         system.step(0.1)
+
+
+def _oscillator(scheme, dt, n_periods=3):
+    m, k = 2.0, 800.0
+    body = RigidBody("o", m, [1, 1, 1], position=(0, 0, 0.1), free_dofs=["heave"],
+                     forces=[spring_callback(k)])
+    system = MultibodySystem([body], gravity=(0, 0, 0), scheme=scheme)
+    period = 2 * np.pi * np.sqrt(m / k)
+    z, energy = [], []
+    for _ in range(int(round(n_periods * period / dt))):
+        system.step(dt)
+        z.append(body.position[2])
+        energy.append(body.kinetic_energy() + 0.5 * k * body.position[2] ** 2)
+    return period, np.array(z), np.array(energy)
+
+
+def test_midpoint_scheme_is_second_order_and_conserves_quadratic_energy():
+    """Global error of z(t) against 0.1 cos(omega t): first order for the (semi-implicit)
+    backward Euler, second order for the mid-point rule, which also keeps the quadratic
+    energy of a linear oscillator exactly."""
+    omega = np.sqrt(800.0 / 2.0)
+    period = 2 * np.pi / omega
+    errors = {}
+    for scheme in ("backward-euler", "midpoint"):
+        for n in (100, 200):
+            dt = period / n
+            _, z, energy = _oscillator(scheme, dt)
+            t = dt * np.arange(1, len(z) + 1)
+            errors[scheme, n] = np.max(np.abs(z - 0.1 * np.cos(omega * t)))
+            if scheme == "midpoint":
+                assert np.max(np.abs(energy / (0.5 * 800.0 * 0.01) - 1)) < 1e-8
+    assert errors["backward-euler", 100] / errors["backward-euler", 200] == pytest.approx(2.0, rel=0.1)
+    assert errors["midpoint", 100] / errors["midpoint", 200] == pytest.approx(4.0, rel=0.1)
+
+
+def test_midpoint_pendulum_with_constraints():
+    m, d, i_cg, theta0 = 2.0, 0.8, 0.05, 0.02
+    R = rotations.to_matrix(rotations.from_euler(0, theta0, 0))
+    body = RigidBody("p", m, [i_cg] * 3, position=R @ [0, 0, -d],
+                     orientation=rotations.from_euler(0, theta0, 0), free_dofs=["pitch"], pivot=(0, 0, 0))
+    system = MultibodySystem([body], scheme="midpoint")
+    expected = 2 * np.pi * np.sqrt((i_cg + m * d * d) / (m * G * d))
+    dt = expected / 100
+    theta = []
+    for _ in range(300):
+        system.step(dt)
+        theta.append(body.euler_angles[1])
+        assert np.linalg.norm(body.point_position(body.pivot_body)) < 1e-10
+    assert mean_period(dt * np.arange(1, 301), theta) == pytest.approx(expected, rel=1e-3)
+    assert max(np.abs(theta)) == pytest.approx(theta0, rel=1e-3)
+    with pytest.raises(ValueError, match="scheme"):
+        MultibodySystem([body], scheme="rk4")
+
+
+@pytest.mark.parametrize("scheme, bound", [("backward-euler", 0.04), ("midpoint", 1e-6)])
+def test_constrained_pendulum_energy(scheme, bound):
+    """No numerical dissipation of constrained motion: the constraint forces act along the
+    start-of-step (Euler) or mid-point Jacobian.  Euler: O(h) bounded energy error without
+    drift; mid-point: O(h^2) and tiny."""
+    m, d, i_cg, theta0 = 2.0, 0.8, 0.05, 0.02
+    R = rotations.to_matrix(rotations.from_euler(0, theta0, 0))
+    body = RigidBody("p", m, [i_cg] * 3, position=R @ [0, 0, -d],
+                     orientation=rotations.from_euler(0, theta0, 0),
+                     free_dofs=["surge", "heave", "pitch"])
+    joint = PointJoint(BodyPoint.at_global(body, (0, 0, 0)), GroundPoint((0, 0, 0)))
+    system = MultibodySystem([body], joints=[joint], scheme=scheme)
+    period = 2 * np.pi * np.sqrt((i_cg + m * d * d) / (m * G * d))
+    energy_scale = m * G * d * (1 - np.cos(theta0))
+    deviation = []
+    for _ in range(300):
+        system.step(period / 100)
+        deviation.append((body.kinetic_energy() + m * G * body.position[2] + m * G * d * np.cos(theta0))
+                         / energy_scale)
+    deviation = np.array(deviation)
+    assert np.max(np.abs(deviation)) < bound
+    assert abs(deviation[-100:].mean() - deviation[:100].mean()) < 0.1 * bound

@@ -5,7 +5,7 @@ implicit Euler).  Over a sub-step ``h`` the unknowns are the end-of-step velocit
 every free body (6 each, ``u = (v, omega_b)``) and every component DOF, and the constraint
 impulses ``Lambda``:
 
-    M (U - U0) = h (F_explicit + F_implicit(X(U), U)) + G^T Lambda
+    M (U - U0) = h (F_explicit + F_implicit(X(U), U)) + G0^T Lambda
     g(X(U)) / h = 0          (position-level joints, translational DOF locks)
     G_v U = 0                (velocity-level rows: rotational DOF locks, hinge axes)
 
@@ -13,13 +13,22 @@ with positions advanced from the new velocities, ``x = x0 + h v``, ``q = q0 exp(
 ``p = p0 + h w``.  ``F_explicit`` (gravity, force callbacks, the external force passed to
 :meth:`MultibodySystem.step`, the stabilisation force ``A a(n)``, gyroscopic terms) is
 evaluated at the start of the sub-step; ``F_implicit`` (springs, dampers, component internal
-forces) enters Newton with its stiffness ``K = -dF/dX`` and damping ``C = -dF/dU``:
+forces) enters Newton with its stiffness ``K = -dF/dX`` and damping ``C = -dF/dU``.  The
+constraint forces act along the start-of-step constraint Jacobian ``G0`` (as in SHAKE and
+Chrono's linearised Euler) while the constraints hold at the end:
 
-    [ M + h C + h^2 K   G^T ] [ dU      ]   [ -R ]
-    [ G                  0  ] [ -dLambda] = [ -r ]
+    [ M + h C + h^2 K   G0^T ] [ dU      ]   [ -R ]
+    [ G                  0   ] [ -dLambda] = [ -r ]
 
 For a body with only explicit forces this is the semi-implicit (symplectic) Euler scheme,
 energy-bounded without damping; implicit elements are dissipated as in backward Euler.
+
+``scheme="midpoint"`` is the implicit mid-point rule (second order, no numerical
+damping): positions advance with ``(U0 + U)/2``, every force (callbacks and the
+gyroscopic term included) is evaluated at the mid-point state, the Newton matrix is
+``M + h/2 C + h^2/4 K``, the constraints hold at the end of the sub-step and the end
+velocity is then projected onto the constraint tangent (``G U = 0``, mass metric).  Callback
+forces have no Jacobian and converge by fixed-point iteration (rate ~ (omega h / 2)^2).
 
 The component protocol (how an ANCF cable joins the system)
 -----------------------------------------------------------
@@ -227,8 +236,9 @@ class LumpedMassLine:
         return K, C
 
 
-def _solve_saddle_point(H, G, residual, residual_c):
-    """Solve [[H, G^T], [G, 0]] [dU, nu] = -[residual, residual_c] by the Schur complement.
+def _solve_saddle_point(H, G, residual, residual_c, G_force=None):
+    """Solve [[H, Gf^T], [G, 0]] [dU, nu] = -[residual, residual_c] by the Schur complement
+    (``Gf`` = ``G_force``, the direction of the constraint forces, default ``G``).
 
     The constraint block ``S = G H^-1 G^T`` is regularised by ``1e-12 max(diag S)``, so
     redundant but consistent constraints (e.g. a hinge-axis row that repeats a body's DOF
@@ -236,8 +246,9 @@ def _solve_saddle_point(H, G, residual, residual_c):
     error this leaves is ~1e-12 relative and is removed by the next Newton iteration.
     """
     n, m = H.shape[0], G.shape[0]
+    G_force = G if G_force is None else G_force
     try:
-        solved = np.linalg.solve(H, np.column_stack([-residual, G.T]) if m else -residual[:, None])
+        solved = np.linalg.solve(H, np.column_stack([-residual, G_force.T]) if m else -residual[:, None])
     except np.linalg.LinAlgError as error:
         raise RuntimeError("singular multibody mass/stiffness matrix: a free component DOF "
                            "without mass?") from error
@@ -266,11 +277,15 @@ class MultibodySystem:
     joints : PointJoint, HingeJoint.
     gravity : gravitational acceleration (m/s^2) applied to the bodies.
     substeps : sub-steps per :meth:`step` (the thesis's MBD sub-stepping, dt_s = dt/substeps).
+    scheme : "backward-euler" (default, the thesis's; explicit loads at the sub-step start)
+        or "midpoint" (implicit mid-point rule, second order: every force, callbacks
+        included, at the mid-point state; callbacks enter by fixed-point iteration).
     """
 
     def __init__(self, bodies: Sequence[RigidBody] = (), components: Sequence = (),
                  elements: Sequence = (), joints: Sequence = (), gravity=(0.0, 0.0, -9.81),
-                 substeps: int = 1, newton_tolerance: float = 1e-9, max_newton: int = 25):
+                 substeps: int = 1, scheme: str = "backward-euler",
+                 newton_tolerance: float = 1e-9, max_newton: int = 25):
         self.bodies = list(bodies)
         names = [b.name for b in self.bodies]
         if len(set(names)) != len(names):
@@ -282,6 +297,9 @@ class MultibodySystem:
         if int(substeps) < 1:
             raise ValueError(f"substeps must be >= 1, got {substeps!r}")
         self.substeps = int(substeps)
+        if scheme not in ("backward-euler", "midpoint"):
+            raise ValueError(f"scheme must be 'backward-euler' or 'midpoint', got {scheme!r}")
+        self.scheme = scheme
         self.newton_tolerance = float(newton_tolerance)
         self.max_newton = int(max_newton)
         self.time = 0.0
@@ -346,41 +364,47 @@ class MultibodySystem:
 
     # -------------------------------------------------------------- the sub-step
     def _substep(self, h, external, correction):
-        t_end = self.time + h
-        for body in self.bodies:
-            if body.prescribed_motion is not None:
-                body._apply_prescribed(t_end)
+        midpoint = self.scheme == "midpoint"
+        t_start, t_end = self.time, self.time + h
         start = [(b.position.copy(), b.orientation.copy()) for b in self._free_bodies]
         start_components = [c.positions.copy() for c in self.components]
         mass = np.zeros((self.n_unknowns, self.n_unknowns))
-        explicit = np.zeros(self.n_unknowns)
         for body in self._free_bodies:
             cols = self._columns[id(body)]
             mass[np.ix_(cols, cols)] = body.mass_matrix()
-            load = body.callback_forces(self.time) + external.get(body.name, 0.0) + correction[body.name]
-            load[:3] += body.mass * self.gravity
-            generalized = body.global_force_to_generalized(load)
-            w = body.angular_velocity_body
-            generalized[3:] -= np.cross(w, body.inertia @ w)
-            explicit[cols] = generalized
         for component in self.components:
             cols = self._columns[id(component)]
             mass[np.ix_(cols, cols)] = component.mass_matrix()
+        if not midpoint:
+            loads = self._body_loads(t_start, external, correction)
+            # constraint forces act along the start-of-step Jacobian (SHAKE-like): with the
+            # end-of-step one the scheme would dissipate constrained motion
+            G_force = self._constraints(t_start, self._gather_velocities(), h)[0]
         U0 = self._gather_velocities()
         U = U0.copy()
         impulse = None
         for iteration in range(1, self.max_newton + 1):
-            self._set_trial(U, h, start, start_components)
-            force, stiffness, damping = self._implicit_forces(t_end)
-            G, residual_c, joint_slices = self._constraints(t_end, U, h)
+            if midpoint:
+                # forces at the mid-point state, constraints at the end state
+                U_mid = 0.5 * (U0 + U)
+                self._set_trial(U_mid, U_mid, 0.5 * h, start, start_components, t_start + 0.5 * h)
+                loads = self._body_loads(t_start + 0.5 * h, external, correction)
+                force, stiffness, damping = self._implicit_forces(t_start + 0.5 * h)
+                G_force = self._constraints(t_start + 0.5 * h, U_mid, h)[0]
+                self._set_trial(U, U_mid, h, start, start_components, t_end)
+                H = mass + 0.5 * h * damping + 0.25 * h * h * stiffness
+                G, residual_c, joint_slices = self._constraints(t_end, U, 0.5 * h)
+            else:
+                self._set_trial(U, U, h, start, start_components, t_end)
+                force, stiffness, damping = self._implicit_forces(t_end)
+                H = mass + h * damping + h * h * stiffness
+                G, residual_c, joint_slices = self._constraints(t_end, U, h)
             if impulse is None:
                 impulse = np.zeros(len(residual_c))
-            residual = mass @ (U - U0) - h * (explicit + force) - G.T @ impulse
-            H = mass + h * damping + h * h * stiffness
-            dU, nu = _solve_saddle_point(H, G, residual, residual_c)
-            d_impulse = -nu
+            residual = mass @ (U - U0) - h * (loads + force) - G_force.T @ impulse
+            dU, nu = _solve_saddle_point(H, G, residual, residual_c, G_force)
             U += dU
-            impulse += d_impulse
+            impulse -= nu
             scale = 1.0 + np.max(np.abs(U), initial=0.0)
             if np.max(np.abs(dU), initial=0.0) <= self.newton_tolerance * scale and iteration > 1:
                 break
@@ -388,9 +412,32 @@ class MultibodySystem:
             raise RuntimeError(f"multibody Newton did not converge in {self.max_newton} iterations "
                                f"(last |dU| = {np.max(np.abs(dU)):.3e})")
         self.newton_iterations = iteration
-        self._set_trial(U, h, start, start_components)
+        advance = 0.5 * (U0 + U) if midpoint else U
+        if midpoint and len(residual_c):
+            # project the end velocity onto the constraint tangent (G U = 0): with position
+            # constraints alone the mid-point end velocity oscillates about it
+            self._set_trial(U, advance, h, start, start_components, t_end)
+            G = self._constraints(t_end, U, h)[0]
+            dU, nu = _solve_saddle_point(mass, G, np.zeros_like(U), G @ U)
+            U = U + dU
+            impulse -= nu
+        self._set_trial(U, advance, h, start, start_components, t_end)
         for joint, rows in joint_slices:
             joint.set_impulse(impulse[rows], h)
+
+    def _body_loads(self, t, external, correction):
+        """Generalised explicit loads on the free bodies at their current state: force
+        callbacks, the step's external force, the stabilisation force, gravity, and the
+        gyroscopic term -omega_b x I_b omega_b."""
+        loads = np.zeros(self.n_unknowns)
+        for body in self._free_bodies:
+            load = body.callback_forces(t) + external.get(body.name, 0.0) + correction[body.name]
+            load[:3] += body.mass * self.gravity
+            generalized = body.global_force_to_generalized(load)
+            w = body.angular_velocity_body
+            generalized[3:] -= np.cross(w, body.inertia @ w)
+            loads[self._columns[id(body)]] = generalized
+        return loads
 
     # -------------------------------------------------------------- helpers
     def _gather_velocities(self):
@@ -401,17 +448,23 @@ class MultibodySystem:
             U[self._columns[id(component)]] = component.velocities
         return U
 
-    def _set_trial(self, U, h, start, start_components):
+    def _set_trial(self, velocity, advance, h, start, start_components, t):
+        """Trial state: velocities ``velocity``, positions advanced from the sub-step start
+        over ``h`` with the velocities ``advance``; prescribed bodies at time ``t``."""
         for body, (position, orientation) in zip(self._free_bodies, start):
-            u = U[self._columns[id(body)]]
+            cols = self._columns[id(body)]
+            u, w = velocity[cols], advance[cols]
             body.velocity = u[:3].copy()
             body.angular_velocity_body = u[3:].copy()
-            body.position = position + h * u[:3]
-            body.orientation = rotations.integrate_body_rate(orientation, u[3:], h)
+            body.position = position + h * w[:3]
+            body.orientation = rotations.integrate_body_rate(orientation, w[3:], h)
         for component, positions in zip(self.components, start_components):
-            w = U[self._columns[id(component)]]
-            component.velocities = w.copy()
-            component.positions = positions + h * w
+            cols = self._columns[id(component)]
+            component.velocities = velocity[cols].copy()
+            component.positions = positions + h * advance[cols]
+        for body in self.bodies:
+            if body.prescribed_motion is not None:
+                body._apply_prescribed(t)
 
     def _cols(self, owner):
         return None if owner is None else self._columns.get(id(owner))
