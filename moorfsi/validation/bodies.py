@@ -305,9 +305,11 @@ BOX = dict(length=2.0, width=1.0, height=1.0, draft=0.5, density=1000.0, gravity
            added_heave=500.0, added_pitch=100.0)
 
 
-def floating_box_system(dimension=3, heave=0.0, pitch=0.0):
+def floating_box_system(dimension=3, heave=0.0, pitch=0.0, scheme="backward-euler"):
     """Box 2 x 1 x 1 m at draft 0.5 m (CoG at the box centre, on the waterline), exact mesh
-    hydrostatics, constant added mass A33 = 500 kg, A55 = 100 kg m^2 (body axes)."""
+    hydrostatics, constant added mass A33 = 500 kg, A55 = 100 kg m^2 in global axes (the
+    linear-seakeeping convention; a body-axes added mass would make the kinetic energy
+    orientation-dependent, and the Munk terms that balance this are not modelled)."""
     p = BOX
     mass = p["density"] * p["length"] * p["width"] * p["draft"]
     inertia = mass / 12 * np.array([p["width"] ** 2 + p["height"] ** 2,
@@ -318,8 +320,8 @@ def floating_box_system(dimension=3, heave=0.0, pitch=0.0):
     hydro = MeshHydrostatics.box(p["length"], p["width"], p["height"], density=p["density"], gravity=p["gravity"])
     body = RigidBody("box", mass, inertia, position=(0, 0, heave),
                      orientation=rotations.from_euler(0, pitch, 0), free_dofs=free,
-                     added_mass=added, forces=[hydro])
-    return MultibodySystem([body], gravity=(0, 0, -p["gravity"])), body, hydro
+                     added_mass=added, added_mass_frame="global", forces=[hydro])
+    return MultibodySystem([body], gravity=(0, 0, -p["gravity"]), scheme=scheme), body, hydro
 
 
 def floating_box_linear_periods():
@@ -335,8 +337,8 @@ def floating_box_linear_periods():
     return heave, pitch
 
 
-def run_floating_box(dimension, heave, pitch, dt, n_periods, period):
-    system, body, hydro = floating_box_system(dimension, heave, pitch)
+def run_floating_box(dimension, heave, pitch, dt, n_periods, period, scheme="backward-euler"):
+    system, body, hydro = floating_box_system(dimension, heave, pitch, scheme)
     n_steps = int(round(n_periods * period / dt))
     time = np.zeros(n_steps + 1)
     z, theta, energy = (np.zeros(n_steps + 1) for _ in range(3))
@@ -381,6 +383,12 @@ def floating_box(ctx: ValidationContext) -> dict[str, Metric]:
         quarter = len(deviation) // 4
         drifts.append(float(np.mean(deviation[-quarter:]) - np.mean(deviation[:quarter])))
     order = math.log(energy_errors[0] / energy_errors[1], 2)
+    midpoint_errors = []
+    for factor in (1, 2):
+        dt = pitch_linear / (steps_per_period * factor)
+        _, _, _, energy = run_floating_box(3, 0.01, 0.02, dt, n_periods, pitch_linear, "midpoint")
+        midpoint_errors.append(float(np.max(np.abs(energy - energy[0])) / _oscillation_energy()))
+    midpoint_order = math.log(midpoint_errors[0] / midpoint_errors[1], 2)
 
     heave_error = max(abs(results[d][0] / heave_linear - 1) for d in (2, 3))
     pitch_error = max(abs(results[d][1] / pitch_linear - 1) for d in (2, 3))
@@ -403,7 +411,7 @@ def floating_box(ctx: ValidationContext) -> dict[str, Metric]:
     plt.close(fig)
     ctx.note(f"Box 2 m (x) x 1 m (y) x 1 m (z), draft 0.5 m, m = 1000 kg, CoG at the box centre "
              f"(on the waterline), I_yy = m (L^2 + H^2)/12, constant added mass A33 = 500 kg and "
-             f"A55 = 100 kg m^2 (body axes, physical: mass matrix only).  Hydrostatics: exact "
+             f"A55 = 100 kg m^2 (global axes, physical: mass matrix only).  Hydrostatics: exact "
              f"pressure integration over the clipped box mesh (MeshHydrostatics).  Linear periods: "
              f"heave {heave_linear:.6f} s = 2 pi sqrt((m + A33)/(rho g A_wp)); pitch "
              f"{pitch_linear:.6f} s = 2 pi sqrt((I_yy + A55)/(rho g (I_wp + V (z_B - z_G)))).  "
@@ -414,7 +422,9 @@ def floating_box(ctx: ValidationContext) -> dict[str, Metric]:
              f"int(z dV): max |E - E0| / E_osc = {energy_errors[0]:.3g} at dt = T_pitch/"
              f"{steps_per_period} and {energy_errors[1]:.3g} at half that dt (order {order:.2f}; "
              f"the semi-implicit Euler energy error oscillates at O(dt) without secular drift: "
-             f"drift last vs first quarter {drifts[0]:.2g}, {drifts[1]:.2g}).")
+             f"drift last vs first quarter {drifts[0]:.2g}, {drifts[1]:.2g}).  With the "
+             f"second-order mid-point scheme: {midpoint_errors[0]:.3g} and {midpoint_errors[1]:.3g} "
+             f"(order {midpoint_order:.2f}).")
     return {
         "heave_period_rel_error": Metric(value=heave_error, reference=0.0,
                                          source="linear theory incl. A33", goal="< 0.005",
@@ -428,6 +438,12 @@ def floating_box(ctx: ValidationContext) -> dict[str, Metric]:
         "energy_error_order": Metric(value=order, reference=1.0,
                                      source="semi-implicit Euler is first order",
                                      goal="0.8 .. 1.2", met=bool(0.8 <= order <= 1.2)),
+        "energy_error_max_rel_midpoint": Metric(
+            value=midpoint_errors[0], reference=0.0, source="undamped system, mid-point scheme",
+            goal="< 1e-3", met=bool(midpoint_errors[0] < 1e-3)),
+        "energy_error_order_midpoint": Metric(
+            value=midpoint_order, reference=2.0, source="implicit mid-point is second order",
+            goal="1.7 .. 2.5", met=bool(1.7 <= midpoint_order <= 2.5)),
         "energy_drift_rel": Metric(value=max(abs(d) for d in drifts), reference=0.0,
                                    source="symplectic scheme: no secular drift",
                                    goal="< 0.2 x the max error", met=bool(max(abs(d) for d in drifts)
