@@ -103,3 +103,14 @@ def test_signal_helpers_on_a_known_signal():
     scales = np.array([1.0, 2.0, 4.0, 8.0])
     assert first_crossing(scales, [0.0, 0.005, 0.015, 0.03], 0.01) == pytest.approx(2 * np.sqrt(2))
     assert math.isnan(first_crossing(scales, [0, 0, 0, 0], 0.01))
+
+
+def test_stabilisation_force_is_held_over_substeps():
+    """With sub-steps the correction C_am A a(n) uses the mean acceleration of the previous
+    fluid step and stays constant over its sub-steps: A = m_a still gives f/(m + m_a)."""
+    body = RigidBody("b", 1.0, [1, 1, 1], free_dofs=["heave"])
+    body.set_added_mass_estimate(np.diag([0, 0, 2.0, 0, 0, 0]))
+    system = MultibodySystem([body], gravity=(0, 0, 0), substeps=7)
+    for _ in range(10):
+        system.step(0.01, {"b": [0, 0, 1.0 - 2.0 * body.acceleration[2], 0, 0, 0]})
+        assert body.acceleration[2] == pytest.approx(1.0 / 3.0, rel=1e-12)
