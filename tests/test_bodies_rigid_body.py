@@ -105,3 +105,11 @@ def test_prescribed_motion_velocities():
     body._apply_prescribed(0.5)
     assert np.allclose(body.velocity, [0.1 * np.cos(0.5), 0, 0], atol=1e-8)
     assert np.allclose(body.angular_velocity, [0, 0.2, 0], atol=1e-8)
+
+
+def test_force_about_cog_from_a_pivot_moment():
+    body = make_body(position=(1.0, 0.0, -0.5))
+    # a vertical force applied at the pivot (0, 0, 0): no moment about the pivot,
+    # a moment (p - x) x F about the CoG
+    out = body.force_about_cog([0, 0, 10.0, 0, 0, 0], point=(0, 0, 0))
+    assert np.allclose(out, [0, 0, 10.0, 0, 10.0, 0])

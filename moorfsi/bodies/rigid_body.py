@@ -216,6 +216,13 @@ class RigidBody:
         force6 = np.asarray(force6, dtype=float)
         return np.concatenate([force6[:3], self.rotation().T @ force6[3:]])
 
+    def force_about_cog(self, force6, point) -> np.ndarray:
+        """(F, M_point) with the moment about a global ``point`` (e.g. the pivot, as the
+        thesis integrates IV.5) -> (F, M_cog), global axes."""
+        force6 = np.asarray(force6, dtype=float)
+        lever = np.asarray(point, dtype=float) - self.position
+        return np.concatenate([force6[:3], force6[3:] + np.cross(lever, force6[:3])])
+
     def callback_forces(self, t: float) -> np.ndarray:
         """Sum of the force callbacks at time t, global axes (6,)."""
         total = np.zeros(6)
