@@ -59,6 +59,8 @@ from __future__ import annotations
 from typing import Mapping, Sequence
 
 import numpy as np
+import scipy.sparse
+import scipy.sparse.linalg
 
 from moorfsi.bodies import rotations
 from moorfsi.bodies.rigid_body import (BodyPoint, ComponentPoint, DofDamper, GroundPoint,
@@ -194,7 +196,7 @@ class LumpedMassLine:
         return ComponentPoint(self, self.node_dofs(node))
 
     def mass_matrix(self):
-        return np.diag(np.repeat(self.node_mass, 3))
+        return scipy.sparse.diags(np.repeat(self.node_mass, 3)).tocsc()
 
     def _segments(self):
         p = self.positions.reshape(-1, 3)
@@ -219,37 +221,84 @@ class LumpedMassLine:
         return f.reshape(-1)
 
     def jacobians(self, t):
+        """Sparse K and C: per segment k e e^T + T/L (I - e e^T) and c e e^T, in the
+        pattern [[B, -B], [-B, B]] over the segment's two nodes."""
         e, length, tension = self._segments()
-        K = np.zeros((self.n_dof, self.n_dof))
-        C = np.zeros((self.n_dof, self.n_dof))
-        eye = np.eye(3)
-        for s in range(self.n_nodes - 1):
-            ee = np.outer(e[s], e[s])
-            k_block = self.segment_stiffness[s] * ee + tension[s] / length[s] * (eye - ee)
-            c_block = self.segment_damping[s] * ee
-            i, j = slice(3 * s, 3 * s + 3), slice(3 * s + 3, 3 * s + 6)
-            for block, matrix in ((k_block, K), (c_block, C)):
-                matrix[i, i] += block
-                matrix[j, j] += block
-                matrix[i, j] -= block
-                matrix[j, i] -= block
-        return K, C
+        ee = np.einsum("si,sj->sij", e, e)
+        eye = np.eye(3)[None]
+        k_blocks = self.segment_stiffness[:, None, None] * ee + (tension / length)[:, None, None] * (eye - ee)
+        c_blocks = self.segment_damping[:, None, None] * ee
+        n_seg = self.n_nodes - 1
+        local = np.arange(3)
+        rows_i = (3 * np.arange(n_seg))[:, None, None] + local[None, :, None] + 0 * local[None, None, :]
+        cols_i = (3 * np.arange(n_seg))[:, None, None] + 0 * local[None, :, None] + local[None, None, :]
+        out = []
+        for blocks in (k_blocks, c_blocks):
+            rows = np.concatenate([rows_i, rows_i + 3, rows_i, rows_i + 3]).reshape(-1)
+            cols = np.concatenate([cols_i, cols_i + 3, cols_i + 3, cols_i]).reshape(-1)
+            data = np.concatenate([blocks, blocks, -blocks, -blocks]).reshape(-1)
+            out.append(scipy.sparse.csc_matrix((data, (rows, cols)), shape=(self.n_dof, self.n_dof)))
+        return out[0], out[1]
+
+
+DENSE_LIMIT = 200
+"""Systems with at most this many unknowns are solved densely, larger ones with SuperLU."""
+
+
+class _Triplets:
+    """COO accumulation of square blocks (duplicates summed)."""
+
+    def __init__(self, n):
+        self.n = n
+        self.rows, self.cols, self.values = [], [], []
+
+    def add(self, rows, cols, block):
+        rows, cols = np.asarray(rows), np.asarray(cols)
+        if scipy.sparse.issparse(block):
+            block = block.tocoo()
+            self.rows.append(rows[block.row])
+            self.cols.append(cols[block.col])
+            self.values.append(block.data)
+        else:
+            block = np.asarray(block, dtype=float)
+            self.rows.append(np.repeat(rows, len(cols)))
+            self.cols.append(np.tile(cols, len(rows)))
+            self.values.append(block.reshape(-1))
+
+    def matrix(self):
+        """Dense array up to DENSE_LIMIT unknowns (cheaper for a few bodies), else CSC."""
+        if self.n <= DENSE_LIMIT:
+            dense = np.zeros((self.n, self.n))
+            if self.rows:
+                np.add.at(dense, (np.concatenate(self.rows), np.concatenate(self.cols)),
+                          np.concatenate(self.values))
+            return dense
+        if not self.rows:
+            return scipy.sparse.csc_matrix((self.n, self.n))
+        return scipy.sparse.csc_matrix((np.concatenate(self.values),
+                                        (np.concatenate(self.rows), np.concatenate(self.cols))),
+                                       shape=(self.n, self.n))
 
 
 def _solve_saddle_point(H, G, residual, residual_c, G_force=None):
     """Solve [[H, Gf^T], [G, 0]] [dU, nu] = -[residual, residual_c] by the Schur complement
     (``Gf`` = ``G_force``, the direction of the constraint forces, default ``G``).
 
-    The constraint block ``S = G H^-1 G^T`` is regularised by ``1e-12 max(diag S)``, so
+    The constraint block ``S = G H^-1 Gf^T`` is regularised by ``1e-12 max(diag S)``, so
     redundant but consistent constraints (e.g. a hinge-axis row that repeats a body's DOF
     lock) are accepted: they share the impulse (minimum-norm multipliers); the constraint
     error this leaves is ~1e-12 relative and is removed by the next Newton iteration.
+    ``H`` is dense or sparse; sparse systems above DENSE_LIMIT unknowns use SuperLU.
     """
     n, m = H.shape[0], G.shape[0]
     G_force = G if G_force is None else G_force
+    rhs = np.column_stack([-residual, G_force.T]) if m else -residual[:, None]
     try:
-        solved = np.linalg.solve(H, np.column_stack([-residual, G_force.T]) if m else -residual[:, None])
-    except np.linalg.LinAlgError as error:
+        if scipy.sparse.issparse(H) and n > DENSE_LIMIT:
+            solved = scipy.sparse.linalg.splu(H.tocsc()).solve(rhs)
+        else:
+            solved = np.linalg.solve(H.toarray() if scipy.sparse.issparse(H) else H, rhs)
+    except (np.linalg.LinAlgError, RuntimeError) as error:
         raise RuntimeError("singular multibody mass/stiffness matrix: a free component DOF "
                            "without mass?") from error
     free = solved[:, 0]
@@ -368,13 +417,7 @@ class MultibodySystem:
         t_start, t_end = self.time, self.time + h
         start = [(b.position.copy(), b.orientation.copy()) for b in self._free_bodies]
         start_components = [c.positions.copy() for c in self.components]
-        mass = np.zeros((self.n_unknowns, self.n_unknowns))
-        for body in self._free_bodies:
-            cols = self._columns[id(body)]
-            mass[np.ix_(cols, cols)] = body.mass_matrix()
-        for component in self.components:
-            cols = self._columns[id(component)]
-            mass[np.ix_(cols, cols)] = component.mass_matrix()
+        mass = self._mass_matrix()
         if not midpoint:
             loads = self._body_loads(t_start, external, correction)
             # constraint forces act along the start-of-step Jacobian (SHAKE-like): with the
@@ -389,6 +432,8 @@ class MultibodySystem:
                 U_mid = 0.5 * (U0 + U)
                 self._set_trial(U_mid, U_mid, 0.5 * h, start, start_components, t_start + 0.5 * h)
                 loads = self._body_loads(t_start + 0.5 * h, external, correction)
+                if iteration > 1 and self._orientation_dependent_mass:
+                    mass = self._mass_matrix()              # added mass at the mid-point pose
                 force, stiffness, damping = self._implicit_forces(t_start + 0.5 * h)
                 G_force = self._constraints(t_start + 0.5 * h, U_mid, h)[0]
                 self._set_trial(U, U_mid, h, start, start_components, t_end)
@@ -424,6 +469,22 @@ class MultibodySystem:
         self._set_trial(U, advance, h, start, start_components, t_end)
         for joint, rows in joint_slices:
             joint.set_impulse(impulse[rows], h)
+
+    def _mass_matrix(self):
+        """Mass matrix of all unknowns at the current state (bodies rotate their added mass)."""
+        triplets = _Triplets(self.n_unknowns)
+        for body in self._free_bodies:
+            cols = self._columns[id(body)]
+            triplets.add(cols, cols, body.mass_matrix())
+        for component in self.components:
+            cols = self._columns[id(component)]
+            triplets.add(cols, cols, component.mass_matrix())
+        return triplets.matrix()
+
+    @property
+    def _orientation_dependent_mass(self):
+        return any(b.added_mass is not None or b.added_mass_estimate is not None
+                   for b in self._free_bodies)
 
     def _body_loads(self, t, external, correction):
         """Generalised explicit loads on the free bodies at their current state: force
@@ -470,14 +531,15 @@ class MultibodySystem:
         return None if owner is None else self._columns.get(id(owner))
 
     def _implicit_forces(self, t):
+        """Implicit generalised forces and their (sparse) stiffness K and damping C."""
         n = self.n_unknowns
-        force, K, C = np.zeros(n), np.zeros((n, n)), np.zeros((n, n))
+        force, K, C = np.zeros(n), _Triplets(n), _Triplets(n)
         for component in self.components:
             cols = self._columns[id(component)]
             force[cols] += component.forces(t)
             k, c = component.jacobians(t)
-            K[np.ix_(cols, cols)] += k
-            C[np.ix_(cols, cols)] += c
+            K.add(cols, cols, k)
+            C.add(cols, cols, c)
         for element in self.elements:
             if isinstance(element, LinearSpring):
                 f_a, k_pt, c_pt = element.point_forces(t)
@@ -490,19 +552,18 @@ class MultibodySystem:
                     for _, cols_j, J_j, s_j in ends:
                         if cols_i is None or cols_j is None:
                             continue
-                        idx = np.ix_(cols_i, cols_j)
-                        K[idx] += s_i * s_j * J_i.T @ k_pt @ J_j
-                        C[idx] += s_i * s_j * J_i.T @ c_pt @ J_j
+                        K.add(cols_i, cols_j, s_i * s_j * J_i.T @ k_pt @ J_j)
+                        C.add(cols_i, cols_j, s_i * s_j * J_i.T @ c_pt @ J_j)
             elif isinstance(element, DofDamper):
                 cols = self._cols(element.body)
                 if cols is not None:
                     i = cols[element.dof]
                     u = element.body.generalized_velocity[element.dof]
                     force[i] -= element.coefficient * u
-                    C[i, i] += element.coefficient
+                    C.add([i], [i], [[element.coefficient]])
             else:
                 raise TypeError(f"unknown force element {element!r}")
-        return force, K, C
+        return force, K.matrix(), C.matrix()
 
     def _constraints(self, t, U, h):
         rows, values, joint_slices = [], [], []

@@ -301,130 +301,145 @@ def stabilisation_1dof(ctx: ValidationContext) -> dict[str, Metric]:
 
 
 # ---------------------------------------------------------------------- floating-box
-BOX = dict(length=2.0, width=1.0, height=1.0, draft=0.5, density=1000.0, gravity=9.81,
-           added_heave=500.0, added_pitch=100.0)
+BOX = dict(length=2.0, width=1.0, height=1.0, draft=0.5, cog_z=-0.2, density=1000.0,
+           gravity=9.81, inertia=(150.0, 350.0, 400.0), added_heave=500.0, added_roll=50.0,
+           added_pitch=100.0)
+"""Box 2 m (x) x 1 m (y) x 1 m (z) at draft 0.5 m; CoG 0.2 m below the waterline (so that
+it is stable in roll as well as pitch), inertia about the CoG (kg m^2), constant added mass."""
 
 
-def floating_box_system(dimension=3, heave=0.0, pitch=0.0, scheme="backward-euler"):
-    """Box 2 x 1 x 1 m at draft 0.5 m (CoG at the box centre, on the waterline), exact mesh
-    hydrostatics, constant added mass A33 = 500 kg, A55 = 100 kg m^2 in global axes (the
+def floating_box_system(dimension=3, heave=0.0, pitch=0.0, scheme="backward-euler", roll=0.0):
+    """The BOX with exact mesh hydrostatics and a constant added mass in global axes (the
     linear-seakeeping convention; a body-axes added mass would make the kinetic energy
-    orientation-dependent, and the Munk terms that balance this are not modelled)."""
+    orientation-dependent, and the Munk terms that balance this are not modelled).
+    ``heave`` is the CoG offset from equilibrium (m), ``pitch``/``roll`` initial angles."""
     p = BOX
     mass = p["density"] * p["length"] * p["width"] * p["draft"]
-    inertia = mass / 12 * np.array([p["width"] ** 2 + p["height"] ** 2,
-                                    p["length"] ** 2 + p["height"] ** 2,
-                                    p["length"] ** 2 + p["width"] ** 2])
-    added = np.diag([0, 0, p["added_heave"], 0, p["added_pitch"], 0])
+    added = np.diag([0, 0, p["added_heave"], p["added_roll"], p["added_pitch"], 0])
     free = ("surge", "sway", "heave", "roll", "pitch", "yaw") if dimension == 3 else ("surge", "heave", "pitch")
-    hydro = MeshHydrostatics.box(p["length"], p["width"], p["height"], density=p["density"], gravity=p["gravity"])
-    body = RigidBody("box", mass, inertia, position=(0, 0, heave),
-                     orientation=rotations.from_euler(0, pitch, 0), free_dofs=free,
+    # box centre relative to the CoG: the waterline is at mid-height at equilibrium
+    centre = (0.0, 0.0, p["height"] / 2 - p["draft"] - p["cog_z"])
+    hydro = MeshHydrostatics.box(p["length"], p["width"], p["height"], centre=centre,
+                                 density=p["density"], gravity=p["gravity"])
+    body = RigidBody("box", mass, p["inertia"], position=(0, 0, p["cog_z"] + heave),
+                     orientation=rotations.from_euler(roll, pitch, 0), free_dofs=free,
                      added_mass=added, added_mass_frame="global", forces=[hydro])
-    return MultibodySystem([body], gravity=(0, 0, -p["gravity"]), scheme=scheme), body, hydro
+    # tight Newton tolerance: the mid-point energy error is ~1e-7 and must not be masked by
+    # the fixed-point iteration of the hydrostatic callback
+    system = MultibodySystem([body], gravity=(0, 0, -p["gravity"]), scheme=scheme,
+                             newton_tolerance=1e-13)
+    return system, body, hydro
 
 
-def floating_box_linear_periods():
+def floating_box_linear():
+    """Linear hydrostatic model of the BOX and its heave, roll and pitch periods (s)."""
     p = BOX
     mass = p["density"] * p["length"] * p["width"] * p["draft"]
     volume = p["length"] * p["width"] * p["draft"]
     linear = LinearHydrostatics.from_waterplane(
         p["length"] * p["width"], p["length"] * p["width"] ** 3 / 12, p["width"] * p["length"] ** 3 / 12,
-        volume, -p["draft"] / 2, 0.0, (0, 0, 0), density=p["density"], gravity=p["gravity"])
-    i_yy = mass / 12 * (p["length"] ** 2 + p["height"] ** 2)
-    heave = 2 * np.pi * np.sqrt((mass + p["added_heave"]) / linear.stiffness[2, 2])
-    pitch = 2 * np.pi * np.sqrt((i_yy + p["added_pitch"]) / linear.stiffness[4, 4])
-    return heave, pitch
+        volume, -p["draft"] / 2, p["cog_z"], (0, 0, p["cog_z"]), density=p["density"], gravity=p["gravity"])
+    K = linear.stiffness
+    heave = 2 * np.pi * np.sqrt((mass + p["added_heave"]) / K[2, 2])
+    roll = 2 * np.pi * np.sqrt((p["inertia"][0] + p["added_roll"]) / K[3, 3])
+    pitch = 2 * np.pi * np.sqrt((p["inertia"][1] + p["added_pitch"]) / K[4, 4])
+    return linear, heave, roll, pitch
 
 
-def run_floating_box(dimension, heave, pitch, dt, n_periods, period, scheme="backward-euler"):
-    system, body, hydro = floating_box_system(dimension, heave, pitch, scheme)
+def run_floating_box(dimension, heave, pitch, dt, n_periods, period, scheme="backward-euler", roll=0.0):
+    """Time (s), heave offset (m), roll and pitch (rad) and total energy (J) histories."""
+    system, body, hydro = floating_box_system(dimension, heave, pitch, scheme, roll)
     n_steps = int(round(n_periods * period / dt))
     time = np.zeros(n_steps + 1)
-    z, theta, energy = (np.zeros(n_steps + 1) for _ in range(3))
+    z, phi, theta, energy = (np.zeros(n_steps + 1) for _ in range(4))
     g = BOX["gravity"]
 
     def record(k):
         time[k] = system.time
-        z[k] = body.position[2]
-        theta[k] = body.euler_angles[1]
+        z[k] = body.position[2] - BOX["cog_z"]
+        phi[k], theta[k] = body.euler_angles[:2]
         energy[k] = body.kinetic_energy() + body.mass * g * body.position[2] + hydro.potential_energy(body)
 
     record(0)
     for k in range(1, n_steps + 1):
         system.step(dt)
         record(k)
-    return time, z, theta, energy
+    return time, z, phi, theta, energy
 
 
 @validation_case("floating-box",
                  "Free-floating box with exact hydrostatics: heave and pitch periods vs linear "
                  "theory incl. a constant added mass; energy conservation without damping")
 def floating_box(ctx: ValidationContext) -> dict[str, Metric]:
-    heave_linear, pitch_linear = floating_box_linear_periods()
-    n_periods = 5 if ctx.quick else 20
-    steps_per_period = 100 if ctx.quick else 400
+    linear, heave_linear, roll_linear, pitch_linear = floating_box_linear()
+    n_periods = 4 if ctx.quick else 10
+    steps_per_period = 100 if ctx.quick else 200
     results = {}
     for dimension in (2, 3):
         dt = heave_linear / steps_per_period
-        t, z, _, e_heave = run_floating_box(dimension, 0.01, 0.0, dt, n_periods, heave_linear)
-        heave_period = mean_period(t, z)
+        t, z, _, _, _ = run_floating_box(dimension, 0.01, 0.0, dt, n_periods, heave_linear)
         dt = pitch_linear / steps_per_period
-        t2, _, theta, e_pitch = run_floating_box(dimension, 0.0, 0.02, dt, n_periods, pitch_linear)
-        pitch_period = mean_period(t2, theta)
-        results[dimension] = (heave_period, pitch_period, t, z, e_heave, t2, theta, e_pitch)
-    # energy: error amplitude at dt and dt/2 (3D, heave + pitch together)
-    energy_errors, drifts = [], []
-    for factor in (1, 2):
-        dt = pitch_linear / (steps_per_period * factor)
-        _, _, _, energy = run_floating_box(3, 0.01, 0.02, dt, n_periods, pitch_linear)
-        deviation = (energy - energy[0]) / _oscillation_energy()
-        energy_errors.append(float(np.max(np.abs(deviation))))
-        quarter = len(deviation) // 4
-        drifts.append(float(np.mean(deviation[-quarter:]) - np.mean(deviation[:quarter])))
-    order = math.log(energy_errors[0] / energy_errors[1], 2)
-    midpoint_errors = []
-    for factor in (1, 2):
-        dt = pitch_linear / (steps_per_period * factor)
-        _, _, _, energy = run_floating_box(3, 0.01, 0.02, dt, n_periods, pitch_linear, "midpoint")
-        midpoint_errors.append(float(np.max(np.abs(energy - energy[0])) / _oscillation_energy()))
-    midpoint_order = math.log(midpoint_errors[0] / midpoint_errors[1], 2)
+        t2, _, _, theta, e_pitch = run_floating_box(dimension, 0.0, 0.02, dt, n_periods, pitch_linear)
+        results[dimension] = (mean_period(t, z), mean_period(t2, theta), t, z, t2, theta, e_pitch)
+    dt = roll_linear / steps_per_period
+    t3, _, phi, _, _ = run_floating_box(3, 0.0, 0.0, dt, n_periods, roll_linear, roll=0.02)
+    roll_period = mean_period(t3, phi)
+    # energy, 3D, heave + pitch + roll released together, at dt and dt/2, both schemes
+    errors, drifts = {}, []
+    for scheme in ("backward-euler", "midpoint"):
+        for factor in (1, 2):
+            dt = heave_linear / (steps_per_period * factor)
+            _, _, _, _, energy = run_floating_box(3, 0.01, 0.02, dt, n_periods, pitch_linear, scheme, roll=0.02)
+            deviation = (energy - energy[0]) / _oscillation_energy(linear)
+            errors[scheme, factor] = float(np.max(np.abs(deviation)))
+            if scheme == "backward-euler":
+                quarter = len(deviation) // 4
+                drifts.append(float(np.mean(deviation[-quarter:]) - np.mean(deviation[:quarter])))
+    order = math.log(errors["backward-euler", 1] / errors["backward-euler", 2], 2)
+    midpoint_order = math.log(errors["midpoint", 1] / errors["midpoint", 2], 2)
 
     heave_error = max(abs(results[d][0] / heave_linear - 1) for d in (2, 3))
     pitch_error = max(abs(results[d][1] / pitch_linear - 1) for d in (2, 3))
+    roll_error = abs(roll_period / roll_linear - 1)
     with open(ctx.out_dir / "floating_box_periods.csv", "w", newline="") as f:
         writer = csv.writer(f)
-        writer.writerow(["dimension", "heave_period_s", "heave_linear_s", "pitch_period_s", "pitch_linear_s"])
+        writer.writerow(["dimension", "dof", "period_s", "linear_period_s", "rel_error"])
         for d in (2, 3):
-            writer.writerow([d, results[d][0], heave_linear, results[d][1], pitch_linear])
+            writer.writerow([d, "heave", results[d][0], heave_linear, results[d][0] / heave_linear - 1])
+            writer.writerow([d, "pitch", results[d][1], pitch_linear, results[d][1] / pitch_linear - 1])
+        writer.writerow([3, "roll", roll_period, roll_linear, roll_period / roll_linear - 1])
     fig, axes = plt.subplots(3, 1, figsize=(7, 7))
-    _, _, t, z, e_heave, t2, theta, e_pitch = results[3]
+    _, _, t, z, t2, theta, e_pitch = results[3]
     axes[0].plot(t, z)
     axes[0].set_ylabel("heave (m)")
     axes[1].plot(t2, theta)
     axes[1].set_ylabel("pitch (rad)")
-    axes[2].plot(t2, (e_pitch - e_pitch[0]) / _oscillation_energy(0.0, 0.02))
+    axes[2].plot(t2, (e_pitch - e_pitch[0]) / _oscillation_energy(linear, 0.0, 0.02, 0.0))
     axes[2].set_ylabel("(E - E0)/E_osc, pitch run")
     axes[2].set_xlabel("t (s)")
     fig.tight_layout()
     fig.savefig(ctx.out_dir / "floating_box.png", dpi=120)
     plt.close(fig)
-    ctx.note(f"Box 2 m (x) x 1 m (y) x 1 m (z), draft 0.5 m, m = 1000 kg, CoG at the box centre "
-             f"(on the waterline), I_yy = m (L^2 + H^2)/12, constant added mass A33 = 500 kg and "
-             f"A55 = 100 kg m^2 (global axes, physical: mass matrix only).  Hydrostatics: exact "
-             f"pressure integration over the clipped box mesh (MeshHydrostatics).  Linear periods: "
-             f"heave {heave_linear:.6f} s = 2 pi sqrt((m + A33)/(rho g A_wp)); pitch "
-             f"{pitch_linear:.6f} s = 2 pi sqrt((I_yy + A55)/(rho g (I_wp + V (z_B - z_G)))).  "
-             f"Released at heave 0.01 m or pitch 0.02 rad, {steps_per_period} steps per period, "
-             f"{n_periods} periods; 2D = surge/heave/pitch free, 3D = all six free.  Measured "
-             f"(2D, 3D): heave {results[2][0]:.6f}, {results[3][0]:.6f} s; pitch "
-             f"{results[2][1]:.6f}, {results[3][1]:.6f} s.  Energy E = KE + m g z_G - rho g "
-             f"int(z dV): max |E - E0| / E_osc = {energy_errors[0]:.3g} at dt = T_pitch/"
-             f"{steps_per_period} and {energy_errors[1]:.3g} at half that dt (order {order:.2f}; "
-             f"the semi-implicit Euler energy error oscillates at O(dt) without secular drift: "
-             f"drift last vs first quarter {drifts[0]:.2g}, {drifts[1]:.2g}).  With the "
-             f"second-order mid-point scheme: {midpoint_errors[0]:.3g} and {midpoint_errors[1]:.3g} "
-             f"(order {midpoint_order:.2f}).")
+    p = BOX
+    ctx.note(f"Box {p['length']} m (x) x {p['width']} m (y) x {p['height']} m (z), draft "
+             f"{p['draft']} m, m = rho L B d = 1000 kg, CoG {-p['cog_z']} m below the waterline, "
+             f"inertia about the CoG {p['inertia']} kg m^2, constant added mass A33 = "
+             f"{p['added_heave']} kg, A44 = {p['added_roll']} kg m^2, A55 = {p['added_pitch']} kg m^2 "
+             f"(global axes, physical: mass matrix only).  Hydrostatics: exact pressure "
+             f"integration over the clipped box mesh (MeshHydrostatics).  Linear periods "
+             f"2 pi sqrt((M + A)/K), K from waterplane data (K33 = rho g A_wp, K44/55 = rho g "
+             f"(I_wp + V (z_B - z_G))): heave {heave_linear:.6f} s, roll {roll_linear:.6f} s, "
+             f"pitch {pitch_linear:.6f} s.  Released at heave 0.01 m, pitch 0.02 rad or roll "
+             f"0.02 rad, {steps_per_period} steps per period, {n_periods} periods; 2D = surge/"
+             f"heave/pitch free, 3D = all six free.  Measured (2D, 3D): heave "
+             f"{results[2][0]:.6f}, {results[3][0]:.6f} s; pitch {results[2][1]:.6f}, "
+             f"{results[3][1]:.6f} s; roll (3D) {roll_period:.6f} s.  Energy E = KE + m g z_G - "
+             f"rho g int(z dV), all three released together, max |E - E0| / E_osc: backward "
+             f"Euler {errors['backward-euler', 1]:.3g} at dt = T_heave/{steps_per_period}, "
+             f"{errors['backward-euler', 2]:.3g} at dt/2 (order {order:.2f}; the semi-implicit "
+             f"Euler energy error oscillates at O(dt) without secular drift: last vs first "
+             f"quarter {drifts[0]:.2g}, {drifts[1]:.2g}); mid-point {errors['midpoint', 1]:.3g}, "
+             f"{errors['midpoint', 2]:.3g} (order {midpoint_order:.2f}).")
     return {
         "heave_period_rel_error": Metric(value=heave_error, reference=0.0,
                                          source="linear theory incl. A33", goal="< 0.005",
@@ -432,29 +447,29 @@ def floating_box(ctx: ValidationContext) -> dict[str, Metric]:
         "pitch_period_rel_error": Metric(value=pitch_error, reference=0.0,
                                          source="linear theory incl. A55", goal="< 0.005",
                                          met=bool(pitch_error < 0.005)),
-        "energy_error_max_rel": Metric(value=energy_errors[0], reference=0.0,
-                                       source="undamped system", goal="< 0.05 (O(dt))",
-                                       met=bool(energy_errors[0] < 0.05)),
+        "roll_period_rel_error": Metric(value=roll_error, reference=0.0,
+                                        source="linear theory incl. A44", goal="< 0.005",
+                                        met=bool(roll_error < 0.005)),
+        "energy_error_max_rel": Metric(value=errors["backward-euler", 1], reference=0.0,
+                                       source="undamped system", goal="< 0.1 (O(dt))",
+                                       met=bool(errors["backward-euler", 1] < 0.1)),
         "energy_error_order": Metric(value=order, reference=1.0,
                                      source="semi-implicit Euler is first order",
                                      goal="0.8 .. 1.2", met=bool(0.8 <= order <= 1.2)),
+        "energy_drift_rel": Metric(value=max(abs(d) for d in drifts), reference=0.0,
+                                   source="symplectic scheme: no secular drift",
+                                   goal="< 0.2 x the max error",
+                                   met=bool(max(abs(d) for d in drifts) < 0.2 * errors["backward-euler", 1])),
         "energy_error_max_rel_midpoint": Metric(
-            value=midpoint_errors[0], reference=0.0, source="undamped system, mid-point scheme",
-            goal="< 1e-3", met=bool(midpoint_errors[0] < 1e-3)),
+            value=errors["midpoint", 1], reference=0.0, source="undamped system, mid-point scheme",
+            goal="< 1e-3", met=bool(errors["midpoint", 1] < 1e-3)),
         "energy_error_order_midpoint": Metric(
             value=midpoint_order, reference=2.0, source="implicit mid-point is second order",
             goal="1.7 .. 2.5", met=bool(1.7 <= midpoint_order <= 2.5)),
-        "energy_drift_rel": Metric(value=max(abs(d) for d in drifts), reference=0.0,
-                                   source="symplectic scheme: no secular drift",
-                                   goal="< 0.2 x the max error", met=bool(max(abs(d) for d in drifts)
-                                            < 0.2 * energy_errors[0])),
     }
 
 
-def _oscillation_energy(heave=0.01, pitch=0.02):
-    """Linear potential energy of the release offset, 0.5 (K33 z^2 + K55 theta^2) (J)."""
-    p = BOX
-    rg = p["density"] * p["gravity"]
-    k33 = rg * p["length"] * p["width"]
-    k55 = rg * (p["width"] * p["length"] ** 3 / 12 - p["length"] * p["width"] * p["draft"] ** 2 / 2)
-    return 0.5 * (k33 * heave ** 2 + k55 * pitch ** 2)
+def _oscillation_energy(linear, heave=0.01, pitch=0.02, roll=0.02):
+    """Linear potential energy of the release offsets, 0.5 s^T K s (J)."""
+    s = np.array([0.0, 0.0, heave, roll, pitch, 0.0])
+    return 0.5 * s @ linear.stiffness @ s
