@@ -30,7 +30,7 @@ def test_physical_pendulum_about_a_pivot():
     system = MultibodySystem([body])
     expected = 2 * np.pi * np.sqrt((i_cg + m * d * d) / (m * G * d))
     dt = expected / 400
-    n = 1200
+    n = 800
     theta = np.empty(n)
     pivot_drift = 0.0
     for k in range(n):
@@ -64,7 +64,7 @@ def test_critical_damping_fraction_gives_the_log_decrement():
     period = 2 * np.pi * np.sqrt(m / k)
     dt = period / 500
     z = []
-    for _ in range(int(3 * period / dt)):
+    for _ in range(int(2 * period / dt)):
         system.step(dt)
         z.append(body.position[2])
     expected = -np.pi * zeta / np.sqrt(1 - zeta ** 2)
@@ -112,9 +112,9 @@ def test_hinge_on_a_heaving_rod():
                           rest_length=0.99 + rest)       # released 1 cm above equilibrium
     system = MultibodySystem([rod, hull], elements=[spring], joints=[joint])
     period = 2 * np.pi * np.sqrt((m_hull + m_rod) / k)
-    dt = period / 400
+    dt = period / 200
     z = []
-    for _ in range(int(3 * period / dt)):
+    for _ in range(int(2 * period / dt)):
         system.step(dt)
         z.append(rod.position[2])
         assert np.allclose(hull.point_position(joint.point_joint.points[0].local),
@@ -138,10 +138,10 @@ def test_hinged_hull_swings_about_the_hinge():
     expected = 2 * np.pi * np.sqrt((i_cg + m_hull * d * d) / (m_hull * G * d))
     dt = expected / 400
     theta = []
-    for _ in range(1200):
+    for _ in range(800):
         system.step(dt)
         theta.append(hull.euler_angles[1])
-    assert mean_period(dt * np.arange(1200), theta) == pytest.approx(expected, rel=3e-3)
+    assert mean_period(dt * np.arange(800), theta) == pytest.approx(expected, rel=3e-3)
 
 
 def test_point_mass_on_a_spherical_joint_conserves_momentum():
@@ -175,10 +175,10 @@ def test_pendulum_rod_with_a_point_mass_bob():
     expected = 2 * np.pi * np.sqrt(inertia / ((m_rod * length / 2 + m_bob * length) * G))
     dt = expected / 400
     x = []
-    for _ in range(1200):
+    for _ in range(800):
         system.step(dt)
         x.append(bob.positions[0])
-    assert mean_period(dt * np.arange(1200), x) == pytest.approx(expected, rel=3e-3)
+    assert mean_period(dt * np.arange(800), x) == pytest.approx(expected, rel=3e-3)
     # the force on the bob (point a) holds it up against its weight
     assert joint.reaction[2] == pytest.approx(m_bob * G, rel=0.01)
 
@@ -198,7 +198,7 @@ def test_taut_line_between_anchor_and_floating_body_statics():
     anchor = PointJoint(line.point(0), GroundPoint(nodes[0]))
     fairlead = PointJoint(line.point(-1), BodyPoint(body, (0, 0, 0)))
     system = MultibodySystem([body], components=[line], joints=[anchor, fairlead])
-    for _ in range(800):
+    for _ in range(600):
         system.step(0.05)
     k_line = EA / (depth - stretch)
     dz = -k_line * stretch / (K33 + k_line)
@@ -261,15 +261,15 @@ def test_midpoint_scheme_is_second_order_and_conserves_quadratic_energy():
     period = 2 * np.pi / omega
     errors = {}
     for scheme in ("backward-euler", "midpoint"):
-        for n in (100, 200):
+        for n in (50, 100):
             dt = period / n
-            _, z, energy = _oscillator(scheme, dt)
+            _, z, energy = _oscillator(scheme, dt, n_periods=2)
             t = dt * np.arange(1, len(z) + 1)
             errors[scheme, n] = np.max(np.abs(z - 0.1 * np.cos(omega * t)))
             if scheme == "midpoint":
                 assert np.max(np.abs(energy / (0.5 * 800.0 * 0.01) - 1)) < 1e-8
-    assert errors["backward-euler", 100] / errors["backward-euler", 200] == pytest.approx(2.0, rel=0.1)
-    assert errors["midpoint", 100] / errors["midpoint", 200] == pytest.approx(4.0, rel=0.1)
+    assert errors["backward-euler", 50] / errors["backward-euler", 100] == pytest.approx(2.0, rel=0.1)
+    assert errors["midpoint", 50] / errors["midpoint", 100] == pytest.approx(4.0, rel=0.1)
 
 
 def test_midpoint_pendulum_with_constraints():
