@@ -313,3 +313,35 @@ def test_constrained_pendulum_energy(scheme, bound):
     deviation = np.array(deviation)
     assert np.max(np.abs(deviation)) < bound
     assert abs(deviation[-100:].mean() - deviation[:100].mean()) < 0.1 * bound
+
+
+def _hanging_line(n_seg=100, length=20.0, weight=5.0):
+    nodes = np.column_stack([np.zeros(n_seg + 1), np.zeros(n_seg + 1), np.linspace(0, -length, n_seg + 1)])
+    line = LumpedMassLine("line", nodes, mass_per_length=1.0, axial_stiffness=1e6,
+                          weight_per_length=weight, damping_ratio=1.0)
+    top = PointJoint(line.point(0), GroundPoint((0, 0, 0)))
+    return line, top, MultibodySystem([], components=[line], joints=[top])
+
+
+def test_hanging_line_statics_on_the_sparse_path():
+    """A 100-segment line (303 DOFs: the sparse SuperLU path) hanging from an anchor point
+    settles to segment tensions equal to the weight below it."""
+    n_seg, length, weight = 100, 20.0, 5.0
+    line, top, system = _hanging_line(n_seg, length, weight)
+    for _ in range(60):
+        system.step(0.2)
+    below = weight * length * (1 - np.arange(n_seg) / n_seg) - 0.5 * weight * length / n_seg
+    assert np.allclose(line.tensions(), below, rtol=1e-6)
+    assert top.reaction == pytest.approx([0, 0, weight * length], rel=1e-6, abs=1e-9)
+
+
+def test_sparse_and_dense_paths_agree(monkeypatch):
+    import moorfsi.bodies.multibody as multibody
+    sparse_line, _, sparse = _hanging_line()
+    for _ in range(3):
+        sparse.step(0.01)
+    monkeypatch.setattr(multibody, "DENSE_LIMIT", 10_000)
+    dense_line, _, dense = _hanging_line()
+    for _ in range(3):
+        dense.step(0.01)
+    assert np.allclose(sparse_line.positions, dense_line.positions, rtol=0, atol=1e-12)
