@@ -345,3 +345,20 @@ def test_sparse_and_dense_paths_agree(monkeypatch):
     for _ in range(3):
         dense.step(0.01)
     assert np.allclose(sparse_line.positions, dense_line.positions, rtol=0, atol=1e-12)
+
+
+def test_spring_between_two_free_bodies():
+    """Two surge-only bodies on a spring: momentum conserved, relative period 2 pi sqrt(mu/k)."""
+    m1, m2, k = 2.0, 3.0, 500.0
+    a = RigidBody("a", m1, [1, 1, 1], position=(0, 0, 0), velocity=(0.3, 0, 0), free_dofs=["surge"])
+    b = RigidBody("b", m2, [1, 1, 1], position=(1, 0, 0), free_dofs=["surge"])
+    spring = LinearSpring(BodyPoint(a, (0, 0, 0)), BodyPoint(b, (0, 0, 0)), k)
+    system = MultibodySystem([a, b], elements=[spring], gravity=(0, 0, 0))
+    period = 2 * np.pi * np.sqrt(m1 * m2 / (m1 + m2) / k)
+    dt = period / 300
+    gap = []
+    for _ in range(600):
+        system.step(dt)
+        gap.append(b.position[0] - a.position[0] - 1.0)
+        assert m1 * a.velocity[0] + m2 * b.velocity[0] == pytest.approx(0.6, abs=1e-12)
+    assert mean_period(dt * np.arange(600), gap) == pytest.approx(period, rel=1e-3)
