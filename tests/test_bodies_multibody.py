@@ -362,3 +362,45 @@ def test_spring_between_two_free_bodies():
         gap.append(b.position[0] - a.position[0] - 1.0)
         assert m1 * a.velocity[0] + m2 * b.velocity[0] == pytest.approx(0.6, abs=1e-12)
     assert mean_period(dt * np.arange(600), gap) == pytest.approx(period, rel=1e-3)
+
+
+def test_shared_line_between_two_bodies_conserves_momentum():
+    """A line joining two free bodies (a shared mooring): bodies + line momentum conserved."""
+    a = RigidBody("a", 10.0, [1, 2, 3], position=(0, 0, 0), velocity=(0.5, 0.1, 0.0))
+    b = RigidBody("b", 20.0, [2, 2, 2], position=(10, 0, 0), angular_velocity=(0, 0, 0.3))
+    nodes = np.column_stack([np.linspace(1, 9, 9), np.zeros(9), np.zeros(9)])
+    line = LumpedMassLine("shared", nodes, mass_per_length=2.0, axial_stiffness=1e4)
+    joints = [PointJoint(line.point(0), BodyPoint.at_global(a, (1, 0, 0))),
+              PointJoint(line.point(-1), BodyPoint.at_global(b, (9, 0, 0)))]
+    line.velocities[:] = 0.0
+    line.velocities[:3] = a.point_velocity(a.local_point((1, 0, 0)))
+    line.velocities[-3:] = b.point_velocity(b.local_point((9, 0, 0)))
+    system = MultibodySystem([a, b], components=[line], joints=joints, gravity=(0, 0, 0))
+
+    def momentum():
+        masses = np.repeat(line.node_mass, 3).reshape(-1, 3)
+        return 10.0 * a.velocity + 20.0 * b.velocity + np.sum(masses * line.velocities.reshape(-1, 3), axis=0)
+
+    p0 = momentum()
+    for _ in range(100):
+        system.step(1e-3)
+    assert np.allclose(momentum(), p0, atol=1e-10)
+    assert np.linalg.norm(line.positions[-3:] - b.point_position(joints[1].points[1].local)) < 1e-9
+
+
+def test_line_to_line_joint_statics():
+    """Two lines joined end to end by a PointJoint hang like one line: the junction carries
+    the weight of the lower line."""
+    weight, length = 4.0, 5.0
+    upper_nodes = np.column_stack([np.zeros(11), np.zeros(11), np.linspace(0, -length, 11)])
+    lower_nodes = upper_nodes - np.array([0, 0, length])
+    upper = LumpedMassLine("upper", upper_nodes, 1.0, 1e6, weight_per_length=weight, damping_ratio=1.0)
+    lower = LumpedMassLine("lower", lower_nodes, 1.0, 1e6, weight_per_length=weight, damping_ratio=1.0)
+    joint = PointJoint(upper.point(-1), lower.point(0))
+    top = PointJoint(upper.point(0), GroundPoint((0, 0, 0)))
+    system = MultibodySystem([], components=[upper, lower], joints=[top, joint])
+    for _ in range(60):
+        system.step(0.1)
+    assert top.reaction == pytest.approx([0, 0, 2 * weight * length], rel=1e-6, abs=1e-9)
+    # the joint pulls the upper line's last node down by the whole weight of the lower line
+    assert -joint.reaction[2] == pytest.approx(weight * length, rel=1e-6)
