@@ -90,7 +90,10 @@ class PointJoint:
 class HingeJoint:
     """Revolute joint: a point of ``body_a`` coincides with a point of ``body_b`` (or the
     ground) and the relative rotation is only about ``axis`` (global axes at set-up,
-    then fixed in ``body_a``).  The axis rows are velocity-level.
+    then fixed in ``body_a``).  The axis rows are velocity-level: exact for a hinge to the
+    ground, while between two bodies that also turn about other axes the alignment can
+    drift by O(h^2) per step.  Rows that repeat a body's DOF locks (a 2D hinge) are
+    accepted; the impulse is then shared between them.
     """
 
     def __init__(self, body_a: RigidBody, point, axis, body_b: RigidBody | None = None):
