@@ -44,3 +44,33 @@ def test_taut_ancf_line_holds_a_buoy_down():
     assert body.position[2] == pytest.approx(dz, rel=1e-8)
     assert fairlead.reaction[2] == pytest.approx(T0 + w * length, rel=1e-8)   # force on the line end
     assert anchor.reaction[2] == pytest.approx(-T0, rel=1e-8)
+
+
+def test_buoy_on_an_ancf_line_heave_period():
+    """Free heave of the buoy on the taut ANCF line: the period matches the linear estimate
+    2 pi sqrt((m + m_line/3) / (K33 + EA/L)) (line mass lumped by the 1/3 rule; the axial
+    line modes are ~50x faster)."""
+    depth, length, EA, w = 50.0, 49.9, 1e7, 50.0
+    line_type = cable_module.LineType(diameter=0.05, mass_per_length=10.0, EA=EA, submerged_weight=w)
+    cable = cable_module.Cable([cable_module.CableSegment(line_type, length, 10)], fluid_density=0.0)
+    K33, net_up, mass = 5e4, 2e4, 2000.0
+    A = np.array([[length / EA, -1.0], [1.0, K33]])
+    T0, dz = np.linalg.solve(A, [depth - length - w * length ** 2 / (2 * EA), net_up - w * length])
+    # start 2 cm above the static position, line stretched uniformly to it
+    top = dz + 0.02
+    line = cable_module.CableComponent("line", cable, cable.straight_state((0, 0, -depth), (0, 0, top)))
+    body = RigidBody("buoy", mass, [1e3] * 3, position=(0, 0, top), free_dofs=["heave"],
+                     forces=[LinearHydrostatics(np.diag([0, 0, K33, 0, 0, 0]), (0, 0, 0),
+                                                displaced_volume=(mass * G + net_up) / (RHO * G))])
+    joints = [PointJoint(line.point(0), GroundPoint((0, 0, -depth))),
+              PointJoint(line.point(-1), BodyPoint(body, (0, 0, 0)))]
+    system = MultibodySystem([body], components=[line], joints=joints, scheme="midpoint")
+    period = 2 * np.pi * np.sqrt((mass + 10.0 * length / 3) / (K33 + EA / length))
+    dt = period / 200
+    z = []
+    for _ in range(400):
+        system.step(dt)
+        z.append(body.position[2] - dz)
+    from moorfsi.validation.bodies import mean_period
+    assert mean_period(dt * np.arange(400), np.array(z)) == pytest.approx(period, rel=2e-3)
+    assert np.max(np.abs(z[-100:])) == pytest.approx(0.02, rel=0.02)    # mid-point: no decay
