@@ -32,3 +32,14 @@ def test_validation_case_meets_its_goals(name, tmp_path):
         assert metrics["sequence"]["value"] == [1.0, -1.0, 3.0, -5.0, 11.0, -21.0]
     if name == "stabilisation-1dof":
         assert metrics["thresholds_met"]["value"] == 6
+
+
+@pytest.mark.slow
+def test_oc4_moored_static_meets_its_goals(tmp_path):
+    """Runs once the ANCF cable and the quasi-static system are merged (else skipped)."""
+    from moorfsi.validation import bodies_oc4
+    if not bodies_oc4.AVAILABLE:
+        pytest.skip("moorfsi.mooring.cable / moorfsi.mooring.system not available")
+    metrics = run_validation("oc4-moored-static", tmp_path, quick=True)["metrics"]
+    for key in ("offset_rel_diff", "tension_rel_diff_max", "surge_period_rel_diff", "pitch_period_rel_diff"):
+        assert metrics[key]["met"] is True, (key, metrics[key])
