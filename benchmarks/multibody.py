@@ -1,11 +1,13 @@
 """Cost per step of a moored body in the implicit multibody system vs the lines alone.
 
-Stand-in for issue 5 item 5 until the ANCF cable (moorfsi.mooring.cable) is merged: the
-lines are ``LumpedMassLine`` components (same protocol), 3 taut lines x N segments from
-anchors to the fairleads of one free 6-DOF body.  Prints a table of the median wall time
-per step and writes JSON with ``--json PATH``.
+``--line ancf`` (issue 5 item 5; needs moorfsi.mooring.cable): the OC4-DeepCwind 1:50
+platform with 3 ANCF lines x N elements (moorfsi.validation.bodies_oc4), against the same
+lines with the fairleads held by a fixed (prescribed) platform.  ``--line lumped``: 3 taut
+``LumpedMassLine`` components (same protocol) on a generic platform.  Prints the median
+wall time per step and writes JSON with ``--json PATH``.
 
-    python benchmarks/multibody.py [--segments 100] [--steps 50] [--repeats 5] [--json out.json]
+    python benchmarks/multibody.py [--line ancf|lumped] [--segments 100] [--steps 50]
+                                   [--repeats 5] [--dt 1e-3] [--json out.json]
 """
 
 from __future__ import annotations
@@ -45,6 +47,18 @@ def build(segments: int, with_body: bool):
     return MultibodySystem([body] if with_body else [], components=lines, joints=joints)
 
 
+def build_ancf(segments: int, with_body: bool):
+    from moorfsi.bodies import rotations
+    from moorfsi.validation.bodies_oc4 import build_oc4
+    system, body, joints, *_ = build_oc4(segments)
+    if not with_body:          # hold the fairleads: the platform follows a fixed motion
+        position, orientation = body.position.copy(), body.orientation.copy()
+        body.prescribed_motion = lambda t: (position, orientation)
+        system = MultibodySystem([body], components=system.components, joints=joints,
+                                 gravity=system.gravity)
+    return system
+
+
 def time_steps(system, steps, dt):
     start = time.perf_counter()
     for _ in range(steps):
@@ -54,6 +68,7 @@ def time_steps(system, steps, dt):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--line", choices=("ancf", "lumped"), default="ancf")
     parser.add_argument("--segments", type=int, default=100)
     parser.add_argument("--steps", type=int, default=50)
     parser.add_argument("--repeats", type=int, default=5)
@@ -64,12 +79,13 @@ def main(argv=None):
     for label, with_body in (("lines alone (fairleads fixed)", False), ("body + lines", True)):
         samples = []
         for _ in range(args.repeats):
-            system = build(args.segments, with_body)
+            system = (build_ancf if args.line == "ancf" else build)(args.segments, with_body)
             system.step(args.dt)                                  # warm-up
             samples.append(time_steps(system, args.steps, args.dt))
         rows[label] = {"median_s_per_step": statistics.median(samples), "samples": samples,
                        "unknowns": system.n_unknowns}
     base = rows["lines alone (fairleads fixed)"]["median_s_per_step"]
+    print(f"{args.line} lines, 3 x {args.segments} elements, dt = {args.dt:g} s, median of {args.repeats}")
     print(f"{'case':32s} {'unknowns':>9s} {'ms/step':>9s} {'ratio':>7s}")
     for label, row in rows.items():
         print(f"{label:32s} {row['unknowns']:9d} {1e3 * row['median_s_per_step']:9.2f} "
@@ -78,7 +94,7 @@ def main(argv=None):
         with open(args.json, "w") as f:
             json.dump({"segments_per_line": args.segments, "lines": 3, "dt": args.dt,
                        "steps": args.steps, "repeats": args.repeats, "results": rows,
-                       "line_model": "LumpedMassLine (stand-in for the ANCF cable)"}, f, indent=2)
+                       "line_model": args.line}, f, indent=2)
 
 
 if __name__ == "__main__":

@@ -308,13 +308,15 @@ def _solve_saddle_point(H, G, residual, residual_c, G_force=None):
     if m == 0:
         return free, np.zeros(0)
     H_inv_GT = solved[:, 1:]
-    schur = G @ H_inv_GT
+    # einsum, not BLAS: these products are tiny (m x n x m) and threaded BLAS on a shared
+    # machine made them cost more than the sparse factorisation
+    schur = np.einsum("ij,jk->ik", G, H_inv_GT)
     schur[np.diag_indices(m)] += 1e-12 * max(np.max(np.abs(np.diag(schur))), 1e-300)
     try:
-        nu = np.linalg.solve(schur, residual_c + G @ free)
+        nu = np.linalg.solve(schur, residual_c + np.einsum("ij,j->i", G, free))
     except np.linalg.LinAlgError as error:
         raise RuntimeError("singular constraint system: a joint or lock acts on no free DOF") from error
-    return free - H_inv_GT @ nu, nu
+    return free - np.einsum("ij,j->i", H_inv_GT, nu), nu
 
 
 # ---------------------------------------------------------------------- the system
@@ -449,7 +451,7 @@ class MultibodySystem:
                 G, residual_c, joint_slices = self._constraints(t_end, U, h)
             if impulse is None:
                 impulse = np.zeros(len(residual_c))
-            residual = mass @ (U - U0) - h * (loads + force) - G_force.T @ impulse
+            residual = mass @ (U - U0) - h * (loads + force) - np.einsum("ij,i->j", G_force, impulse)
             dU, nu = _solve_saddle_point(H, G, residual, residual_c, G_force)
             U += dU
             impulse -= nu
