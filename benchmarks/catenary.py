@@ -17,11 +17,15 @@ import argparse
 import json
 import os
 import platform
-import statistics
-import time
+import sys
 import warnings
 
+from pathlib import Path
+
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _timing import time_it  # noqa: E402
 
 os.environ.setdefault("PYTHONBREAKPOINT", "0")
 
@@ -41,16 +45,6 @@ def make_lines(n: int, seed: int = 7):
                  (L - Z) * rng.uniform(0.0, 0.999, n))))
     mu = np.where(rng.random(n) < 0.5, 0.0, rng.uniform(0, 1, n))
     return X, Z, L, w, EA, mu
-
-
-def time_it(function, repeats: int) -> float:
-    """Median wall time (s) of ``function()`` over ``repeats`` runs."""
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def main() -> None:

@@ -24,20 +24,14 @@ import argparse
 import json
 import math
 import platform
-import statistics
-import time
+import sys
+
+from pathlib import Path
 
 import numpy as np
 
-
-def time_it(function, repeats: int) -> float:
-    """Median wall time (s) of ``function()`` over ``repeats`` runs."""
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _timing import time_it  # noqa: E402
 
 
 def numpy_velocity(wave, x, z, t, chunk=20_000):
