@@ -19,7 +19,6 @@ import os
 import platform
 import sys
 import warnings
-
 from pathlib import Path
 
 import numpy as np
