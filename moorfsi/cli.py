@@ -86,7 +86,11 @@ def command_run(args) -> int:
     try:
         console = _console()
         run_mooring_statics(case, case_path, out_dir, console=console)
-        if case.dynamics is not None:
+        if case.dynamics is not None and case.body.inertia is not None:
+            from moorfsi.io.moored_body_run import run_moored_body
+
+            run_moored_body(case, case_path, out_dir, console=console)
+        elif case.dynamics is not None:
             from moorfsi.io.dynamics_run import run_mooring_dynamics
 
             run_mooring_dynamics(case, case_path, out_dir, console=console)

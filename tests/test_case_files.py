@@ -211,3 +211,34 @@ def test_large_step_against_the_seabed_contact_period_warns(tmp_path, capsys):
     case.write_text(text)
     assert main(["run", str(case), "--out", str(tmp_path / "out")]) == 0
     assert "seabed contact period" in " ".join(capsys.readouterr().out.split())
+
+
+MOORED_BODY_CASE = default_case_path().parents[2] / "cases" / "moored_decay_oc4.toml"
+
+
+def test_cli_runs_a_free_moored_body(tmp_path):
+    import json
+
+    import numpy as np
+
+    text = MOORED_BODY_CASE.read_text().replace("duration = 30.0", "duration = 1.0")
+    case = tmp_path / "decay.toml"
+    case.write_text(text)
+    out = tmp_path / "out"
+    assert main(["run", str(case), "--out", str(out)]) == 0
+    series = np.loadtxt(out / "body_motion.csv", delimiter=",", skiprows=1)
+    statics = json.loads((out / "statics.json").read_text())
+    # released 5 cm off the quasi-static equilibrium: the lines pull it back
+    assert series[0, 1] == pytest.approx(0.05, abs=1e-3)  # no steady force: equilibrium at 0
+    assert series[-1, 1] < series[0, 1]
+    # ANCF fairlead tensions near the quasi-static ones of the offset pose
+    assert series[1, 7] > statics["lines"]["1"]["fairlead_tension_N"]
+    assert np.all(np.isfinite(series[1:, 7:]))
+    assert (out / "moored_body.png").is_file()
+
+
+def test_free_body_and_prescribed_motion_exclude_each_other():
+    text = MOORED_BODY_CASE.read_text().replace(
+        "element_length = 0.8", "element_length = 0.8\nmotion = { amplitude = 0.1, period = 2.0 }")
+    with pytest.raises(CaseError, match="not both"):
+        load_case_text(text)

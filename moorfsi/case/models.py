@@ -19,6 +19,9 @@ Vector3 = Annotated[list[FiniteFloat], Field(min_length=3, max_length=3)]
 Vector6 = Annotated[list[FiniteFloat], Field(min_length=6, max_length=6)]
 
 
+DOF = Literal["surge", "sway", "heave", "roll", "pitch", "yaw"]
+
+
 class Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", validate_default=True)
 
@@ -130,6 +133,15 @@ class Body(Strict):
     mass: PositiveFloat | None = None
     hydrostatics: Hydrostatics | None = None
     external_force: Vector6 = Field(default_factory=lambda: [0.0] * 6)
+    # a free body in [dynamics] (moored rigid body): inertia about the CoG in body axes
+    # (kg m^2), the CoG in the body frame (m, from the reference point), free DOFs, the
+    # release offset from ``pose`` (m, rad) and linear damping per DOF (N s/m, N m s/rad)
+    inertia: Annotated[list[PositiveFloat], Field(min_length=3, max_length=3)] | None = None
+    centre_of_gravity: Vector3 = Field(default_factory=lambda: [0.0, 0.0, 0.0])
+    free_dofs: list[DOF] = Field(default_factory=lambda: ["surge", "sway", "heave", "roll",
+                                                           "pitch", "yaw"])
+    initial_offset: Vector6 = Field(default_factory=lambda: [0.0] * 6)
+    damping: Annotated[list[NonNegativeFloat], Field(min_length=6, max_length=6)] | None = None
 
 
 class Statics(Strict):
@@ -138,9 +150,6 @@ class Statics(Strict):
     surge_sweep: Sweep | None = None
     solve_equilibrium: bool = False
     profile_points: Annotated[int, Field(ge=2, le=100000)] = 50
-
-
-DOF = Literal["surge", "sway", "heave", "roll", "pitch", "yaw"]
 
 
 class Motion(Strict):
@@ -226,6 +235,13 @@ class Case(Strict):
                 problems.append(f"{where}.segments: total length {length:.6g} m cannot reach "
                                 f"the fairlead {distance:.6g} m away even stretched to its "
                                 "line types' max_strain")
+        if self.dynamics is not None and self.body.inertia is not None:
+            if self.dynamics.motion is not None:
+                problems.append("dynamics.motion: a body with inertia moves freely under its "
+                                "loads; give either body.inertia (a free body) or "
+                                "dynamics.motion (prescribed motion), not both")
+            if self.body.mass is None or self.body.hydrostatics is None:
+                problems.append("body: a free body in [dynamics] needs mass and hydrostatics")
         if self.dynamics is not None:
             for k, line_type in enumerate(self.mooring.line_types):
                 if line_type.mass_per_length is None:
