@@ -1,0 +1,181 @@
+"""Free-surface representation: smoothed Heaviside, level-set transport, redistancing,
+global mass correction (thesis III.22-III.30, METHODS.md section 3).
+
+Sign convention of the thesis: phi < 0 in water, phi > 0 in air, H = 1 in air.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import ngsolve
+from ngsolve import IfPos, cos, sin
+from scipy.spatial import cKDTree
+
+
+# --- smoothed Heaviside and its integrals (CoefficientFunctions) -------------------------
+def heaviside(phi, eps: float):
+    """H_eps(phi) of thesis III.23 (0 in water, 1 in air); phi a CoefficientFunction."""
+    inner = 0.5 * (1 + phi / eps + sin(math.pi * phi / eps) / math.pi)
+    return IfPos(phi - eps, 1.0, IfPos(-eps - phi, 0.0, inner))
+
+
+def heaviside_derivative(phi, eps: float):
+    """dH_eps/dphi: (1 + cos(pi phi/eps)) / (2 eps) inside the band, 0 outside."""
+    return IfPos(eps - IfPos(phi, phi, -phi), 0.5 / eps * (1 + cos(math.pi * phi / eps)), 0.0)
+
+
+def heaviside_integral(phi, eps: float):
+    """G(phi) = integral_0^phi H_eps(s) ds, in closed form (m)."""
+    def from_minus_eps(s):  # integral_{-eps}^{s} H, for |s| <= eps
+        return 0.5 * ((s + eps) + (s * s - eps * eps) / (2 * eps)
+                      - eps / math.pi ** 2 * (cos(math.pi * s / eps) + 1))
+    at_zero = eps * (0.25 - 1 / math.pi ** 2)
+    return IfPos(phi - eps, eps + (phi - eps), IfPos(-eps - phi, 0.0, from_minus_eps(phi))) - at_zero
+
+
+def heaviside_numpy(phi: np.ndarray, eps: float) -> np.ndarray:
+    """H_eps on an array (for post-processing and tests)."""
+    inner = 0.5 * (1 + phi / eps + np.sin(np.pi * phi / eps) / np.pi)
+    return np.where(phi > eps, 1.0, np.where(phi < -eps, 0.0, inner))
+
+
+def hydrostatic_potential(phi, eps: float, rho_water: float, rho_air: float, gravity: float):
+    """P(phi) = -g integral_0^phi rho(s) ds (Pa), rho(s) = rho_w + (rho_a - rho_w) H_eps(s).
+
+    With p = p_d + P(phi) the chain rule gives exactly
+    -grad p + rho g_vec = -grad p_d + g rho(phi) (grad phi - e_z),
+    which vanishes for still water phi = z: the balanced-force form.
+    """
+    return -gravity * (rho_water * phi + (rho_air - rho_water) * heaviside_integral(phi, eps))
+
+
+# --- level set transport ------------------------------------------------------------------
+def transport_level_set(phi: ngsolve.GridFunction, velocity, dt: float, dx_rule) -> None:
+    """One backward-Euler SUPG step of d(phi)/dt + u . grad(phi) = 0 (thesis III.25), in place.
+
+    velocity: vector CoefficientFunction (m/s); dt in s.  No inflow boundary condition:
+    walls have u.n = 0 and the atmosphere top stays in air.
+    """
+    space = phi.space
+    trial, test = space.TnT()
+    h = ngsolve.specialcf.mesh_size
+    tau = 1.0 / ngsolve.sqrt((2.0 / dt) ** 2 + (2.0 * ngsolve.Norm(velocity) / h) ** 2)
+    weight = test + tau * velocity * ngsolve.grad(test)
+    a = ngsolve.BilinearForm(space)
+    a += (trial / dt + velocity * ngsolve.grad(trial)) * weight * dx_rule
+    f = ngsolve.LinearForm(space)
+    f += phi / dt * weight * dx_rule
+    a.Assemble()
+    f.Assemble()
+    phi.vec.data = a.mat.Inverse(space.FreeDofs(), inverse="umfpack") * f.vec
+
+
+# --- mass correction ------------------------------------------------------------------
+def water_volume(phi, eps: float, mesh: ngsolve.Mesh, order: int = 6) -> float:
+    """Water volume integral of 1 - H_eps(phi) (m^3 in 3D, m^2 per unit width in 2D)."""
+    return ngsolve.Integrate(1 - heaviside(phi, eps), mesh, order=order)
+
+
+def correct_mass(phi: ngsolve.GridFunction, target_volume: float, eps: float,
+                 tol: float = 1e-13, max_iterations: int = 20) -> float:
+    """Shift phi by a global constant c so the water volume equals target_volume.
+
+    Newton on V(c) = integral (1 - H(phi + c)), dV/dc = -integral H'(phi + c).  This is the
+    kappa_u -> infinity limit of the thesis's mass correction III.28 (phi' a global
+    constant).  Works for P1 level sets (a constant is exactly representable).
+    Returns the shift c (m).
+    """
+    mesh = phi.space.mesh
+    total = 0.0
+    for _ in range(max_iterations):
+        volume = water_volume(phi, eps, mesh)
+        residual = volume - target_volume
+        if abs(residual) <= tol * abs(target_volume):
+            break
+        slope = -ngsolve.Integrate(heaviside_derivative(phi, eps), mesh, order=6)
+        if slope == 0.0:
+            raise RuntimeError("correct_mass: no free surface in the mesh (dV/dc = 0)")
+        shift = -residual / slope
+        phi.vec.data += shift * _ones(phi)
+        total += shift
+    return total
+
+
+def _ones(phi: ngsolve.GridFunction):
+    ones = phi.vec.CreateVector()
+    ones.FV().NumPy()[:] = 1.0
+    return ones
+
+
+# --- redistancing ------------------------------------------------------------------------
+class GeometricRedistancer:
+    """Reset a P1 level set to the signed distance of its own zero contour.
+
+    2D: exact distance from every vertex to the piecewise-linear zero contour (segments
+    in the cut triangles).  3D: distance to the contour's edge-crossing points (an
+    approximation of the distance to the iso-surface, good to O(h^2/d) away from it).
+    Vertices farther than ``band`` from the contour are set to the distance too (with
+    the sign of phi); the zero contour is kept in place up to the P1 interpolation.
+    """
+
+    def __init__(self, mesh: ngsolve.Mesh, neighbours: int = 8):
+        self.mesh = mesh
+        self.dim = mesh.dim
+        self.points = np.array([v.point for v in mesh.vertices])
+        self.elements = np.array([[v.nr for v in el.vertices] for el in mesh.Elements(ngsolve.VOL)])
+        self.neighbours = neighbours
+        pairs = [(i, j) for i in range(self.dim + 1) for j in range(i + 1, self.dim + 1)]
+        self.edges = np.unique(np.sort(np.concatenate([self.elements[:, list(p)] for p in pairs]), axis=1), axis=0)
+
+    def crossing_points(self, values: np.ndarray) -> np.ndarray:
+        a, b = self.edges[:, 0], self.edges[:, 1]
+        cut = values[a] * values[b] < 0
+        a, b = a[cut], b[cut]
+        t = values[a] / (values[a] - values[b])
+        return self.points[a] + t[:, None] * (self.points[b] - self.points[a])
+
+    def segments(self, values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """2D: endpoints (n, 2) and (n, 2) of the zero-contour segments."""
+        el = self.elements
+        v = values[el]
+        starts, ends = [], []
+        crossings = []
+        for i, j in ((0, 1), (1, 2), (2, 0)):
+            vi, vj = v[:, i], v[:, j]
+            cut = (vi * vj < 0)
+            t = np.where(cut, vi / np.where(cut, vi - vj, 1.0), 0.0)
+            pts = self.points[el[:, i]] + t[:, None] * (self.points[el[:, j]] - self.points[el[:, i]])
+            crossings.append((cut, pts))
+        count = sum(c.astype(int) for c, _ in crossings)
+        two = count == 2
+        for k in np.nonzero(two)[0]:
+            pts = [p[k] for c, p in crossings if c[k]]
+            starts.append(pts[0])
+            ends.append(pts[1])
+        return np.array(starts).reshape(-1, 2), np.array(ends).reshape(-1, 2)
+
+    def __call__(self, phi: ngsolve.GridFunction) -> None:
+        values = phi.vec.FV().NumPy()[: len(self.points)].copy()
+        if self.dim == 2:
+            starts, ends = self.segments(values)
+            if len(starts) == 0:
+                return
+            mids = 0.5 * (starts + ends)
+            tree = cKDTree(mids)
+            k = min(self.neighbours, len(mids))
+            _, idx = tree.query(self.points, k=k)
+            idx = idx.reshape(len(self.points), k)
+            s, e = starts[idx], ends[idx]
+            d = e - s
+            rel = self.points[:, None, :] - s
+            t = np.clip(np.einsum("nkd,nkd->nk", rel, d) / np.maximum(np.einsum("nkd,nkd->nk", d, d), 1e-300), 0, 1)
+            nearest = s + t[..., None] * d
+            dist = np.sqrt(((self.points[:, None, :] - nearest) ** 2).sum(-1)).min(axis=1)
+        else:
+            crossings = self.crossing_points(values)
+            if len(crossings) == 0:
+                return
+            dist, _ = cKDTree(crossings).query(self.points)
+        phi.vec.FV().NumPy()[: len(self.points)] = np.sign(values) * dist

@@ -1,0 +1,131 @@
+"""Tank geometry and meshing (Netgen OCC) for the two-phase solver.
+
+Coordinates: x along the tank (waves travel along +x), vertical z up with the still-water
+level at z = 0 and the bottom at z = -depth.  In 2D NGSolve's second coordinate ``y`` is
+the vertical z; in 3D the tank spans y in [0, width] and z is vertical.
+
+Boundaries are named ``left`` (x = 0, the wave inlet side), ``right``, ``bottom``, ``top``
+(the atmosphere) and, in 3D, ``front`` (y = 0) and ``back`` (y = width).  Regions
+(materials) are named after the x-zones (e.g. ``generation``, ``tank``, ``absorption``);
+a horizontal band of half-width ``band_half_width`` around z = 0 is meshed with
+``h_surface``, the rest with ``h_far``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import ngsolve
+from netgen.occ import Box, Glue, OCCGeometry, Pnt, WorkPlane
+
+_TOL = 1e-9
+
+
+@dataclass
+class Tank:
+    """A rectangular tank.  All lengths in m.
+
+    length, height: extent in x and in z (bottom to top); depth: still-water depth;
+    width: extent in y (3D only, None for 2D); h_far, h_surface: element sizes away from
+    and around the free surface; band_half_width: half-height of the refined band
+    (default 3 h_surface); zones: list of (name, x_start, x_end) regions, the rest of the
+    tank is the region ``tank``.
+    """
+
+    length: float
+    height: float
+    depth: float
+    width: float | None = None
+    h_far: float = 0.01
+    h_surface: float | None = None
+    band_half_width: float | None = None
+    zones: list[tuple[str, float, float]] = field(default_factory=list)
+
+    def __post_init__(self):
+        for name in ("length", "height", "depth", "h_far"):
+            value = getattr(self, name)
+            if not value > 0:
+                raise ValueError(f"Tank.{name} must be > 0, got {value!r}")
+        if not self.depth < self.height:
+            raise ValueError(f"Tank.depth ({self.depth}) must be below Tank.height ({self.height})")
+        if self.width is not None and not self.width > 0:
+            raise ValueError(f"Tank.width must be > 0 or None (2D), got {self.width!r}")
+        if self.h_surface is None:
+            self.h_surface = self.h_far
+        if self.band_half_width is None:
+            self.band_half_width = 3.0 * self.h_surface
+        for name, x0, x1 in self.zones:
+            if not (0 <= x0 < x1 <= self.length):
+                raise ValueError(f"zone {name!r}: need 0 <= x_start < x_end <= length, got ({x0}, {x1})")
+
+    @property
+    def dim(self) -> int:
+        return 2 if self.width is None else 3
+
+    @property
+    def z_top(self) -> float:
+        return self.height - self.depth
+
+    def x_slabs(self) -> list[tuple[str, float, float]]:
+        """The x-intervals of the regions, left to right, gaps filled with ``tank``."""
+        slabs, x = [], 0.0
+        for name, x0, x1 in sorted(self.zones, key=lambda zone: zone[1]):
+            if x0 > x + _TOL:
+                slabs.append(("tank", x, x0))
+            slabs.append((name, x0, x1))
+            x = x1
+        if x < self.length - _TOL:
+            slabs.append(("tank", x, self.length))
+        return slabs
+
+    def z_slabs(self) -> list[tuple[float, float, float]]:
+        """(z_start, z_end, maxh) of the horizontal slabs: water, refined band, air."""
+        b = self.band_half_width
+        lo, hi = max(-self.depth, -b), min(self.z_top, b)
+        slabs = []
+        if lo > -self.depth + _TOL:
+            slabs.append((-self.depth, lo, self.h_far))
+        slabs.append((lo, hi, self.h_surface))
+        if hi < self.z_top - _TOL:
+            slabs.append((hi, self.z_top, self.h_far))
+        return slabs
+
+
+def _name_outer(shape, tank: Tank):
+    """Name the faces/edges of one slab that lie on the tank's outer boundary."""
+    vertical = 1 if tank.dim == 2 else 2
+    pieces = shape.edges if tank.dim == 2 else shape.faces
+    for piece in pieces:
+        c = piece.center
+        coords = (c.x, c.y, c.z)
+        if abs(coords[vertical] + tank.depth) < _TOL:
+            piece.name = "bottom"
+        elif abs(coords[vertical] - tank.z_top) < _TOL:
+            piece.name = "top"
+        elif abs(c.x) < _TOL:
+            piece.name = "left"
+        elif abs(c.x - tank.length) < _TOL:
+            piece.name = "right"
+        elif tank.dim == 3 and abs(c.y) < _TOL:
+            piece.name = "front"
+        elif tank.dim == 3 and abs(c.y - tank.width) < _TOL:
+            piece.name = "back"
+        else:
+            piece.name = "interior"
+
+
+def tank_mesh(tank: Tank) -> ngsolve.Mesh:
+    """Mesh the tank: named boundaries and regions, refined band at the free surface."""
+    slabs = []
+    for region, x0, x1 in tank.x_slabs():
+        for z0, z1, maxh in tank.z_slabs():
+            if tank.dim == 2:
+                shape = WorkPlane().MoveTo(x0, z0).Rectangle(x1 - x0, z1 - z0).Face()
+            else:
+                shape = Box(Pnt(x0, 0, z0), Pnt(x1, tank.width, z1))
+            shape.name = region
+            shape.maxh = maxh
+            _name_outer(shape, tank)
+            slabs.append(shape)
+    geometry = OCCGeometry(Glue(slabs), dim=tank.dim)
+    return ngsolve.Mesh(geometry.GenerateMesh(maxh=tank.h_far))

@@ -1,0 +1,257 @@
+"""Variable-density incompressible Navier-Stokes for air and water (thesis III.1, III.2.2).
+
+Discretisation (METHODS.md sections 2-7; choices documented in docs/fluid.md):
+- velocity P2 (VectorH1), pressure P1, level set P1 (phi < 0 water);
+- rho, mu = water + (air - water) H_eps(phi), eps = 1.5 h_surface (thesis III.23);
+- balanced-force pressure split p = p_d + P(phi), P(phi) = -g int_0^phi rho(s) ds, so the
+  momentum source is g rho (grad phi - e_z) (zero for still water, exactly);
+- incremental pressure-correction (Chorin-Temam-Goda) splitting, backward Euler:
+  1. level set: SUPG transport with the corrected velocity, mass correction, redistancing;
+  2. predictor: rho (u* - u~)/dt + rho (u~ . grad) u~ - div(2 mu eps(u*)) + relaxation
+     = -grad p_d^n + g rho (grad phi - e_z), with rho = rho(phi^{n+1});
+  3. pressure increment: (1/rho grad psi, grad q) = (u*/dt, grad q), psi = 0 at the
+     atmosphere; p_d^{n+1} = p_d^n + psi; u~^{n+1} = u* - dt grad(psi)/rho (kept as a
+     CoefficientFunction, not projected).
+  All rho-weighted forms use ONE quadrature rule: then the discrete pressure operator
+  dominates B^T M_rho^{-1} B (Cauchy-Schwarz per quadrature point) and the splitting is
+  stable; with the default rules (one point for the P1 Laplacian, several for the P2
+  mass) the pressure-increment iteration amplifies roundoff in the smoothing band.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+import ngsolve
+from ngsolve import CF, BND, GridFunction, Sym, InnerProduct, grad
+
+from moorfsi.fluid import interface
+from moorfsi.fluid.mesh import Tank
+
+
+@dataclass
+class FluidProperties:
+    """Thesis Table V.2 defaults: densities kg/m^3, kinematic viscosities m^2/s, g m/s^2."""
+
+    rho_water: float = 998.2
+    rho_air: float = 1.205
+    nu_water: float = 1.004e-6
+    nu_air: float = 1.5e-5
+    gravity: float = 9.81
+
+
+@dataclass
+class RelaxationZone:
+    """Momentum source -rho alpha_b alpha_0 (u - u_target) in x_start < x < x_end (thesis III.64-65).
+
+    boundary_side: "left" or "right", the end where d = 1 (full forcing);
+    alpha_0: strength (1/s), 30/T in the thesis;
+    target_velocity: callable t -> vector CoefficientFunction (m/s), None for absorption
+    (u_target = 0).  The generation zone's target comes from moorfsi.waves.
+    """
+
+    x_start: float
+    x_end: float
+    boundary_side: str
+    alpha_0: float
+    target_velocity: Callable[[float], ngsolve.CoefficientFunction] | None = None
+
+    def blending(self):
+        """alpha_b = (exp(d^3.5) - 1)/(e - 1) inside the zone, 0 outside (CoefficientFunction)."""
+        length = self.x_end - self.x_start
+        if self.boundary_side == "left":
+            d = (self.x_end - ngsolve.x) / length
+        elif self.boundary_side == "right":
+            d = (ngsolve.x - self.x_start) / length
+        else:
+            raise ValueError(f"RelaxationZone.boundary_side must be 'left' or 'right', got {self.boundary_side!r}")
+        tol = 1e-12 * length
+        inside = (ngsolve.IfPos(ngsolve.x - self.x_start + tol, 1.0, 0.0)
+                  * ngsolve.IfPos(self.x_end - ngsolve.x + tol, 1.0, 0.0))
+        dpos = ngsolve.IfPos(d, d, 0.0)
+        return inside * (ngsolve.exp(dpos ** 3.5) - 1) / (math.e - 1)
+
+
+@dataclass
+class StepInfo:
+    time: float
+    dt: float
+    cfl: float
+    max_velocity: float
+    water_volume: float
+    mass_shift: float
+
+
+class TwoPhaseSolver:
+    """Air-water flow in a tank with free-slip walls and an atmosphere top.
+
+    mesh: from moorfsi.fluid.mesh.tank_mesh (boundaries left/right/bottom/top, front/back
+    in 3D); h_surface: element size at the free surface (m), sets eps = epsilon_factor *
+    h_surface; redistance_every: steps between geometric redistancing (0: never);
+    air_artificial_viscosity (m^2/s): added to nu_air, weighted by H_eps(phi), so it acts
+    in the air and the air side of the smoothing band only.  Without it the air in the
+    band is accelerated by the water's pressure gradient (density ratio 830, P1 pressure)
+    and the flow goes unstable within 0.05 s on sloshing and slowly (x1.025 per step) on
+    still water; 1e-2 m^2/s damps it (docs/fluid.md gives the measurements).
+    """
+
+    def __init__(self, mesh: ngsolve.Mesh, h_surface: float,
+                 properties: FluidProperties | None = None, epsilon_factor: float = 1.5,
+                 redistance_every: int = 10, relaxation_zones: list[RelaxationZone] | None = None,
+                 quadrature_order: int | None = None, air_artificial_viscosity: float = 1e-2):
+        if not h_surface > 0:
+            raise ValueError(f"h_surface must be > 0, got {h_surface!r}")
+        self.mesh = mesh
+        self.dim = mesh.dim
+        self.props = properties or FluidProperties()
+        self.eps = epsilon_factor * h_surface
+        self.h_min = h_surface
+        self.redistance_every = redistance_every
+        self.relaxation_zones = relaxation_zones or []
+        element = ngsolve.TRIG if self.dim == 2 else ngsolve.TET
+        rule = ngsolve.IntegrationRule(element, quadrature_order or 4)
+        self.dx = ngsolve.dx(intrules={element: rule})
+        vertical = self.dim - 1
+        self.e_z = CF((0, 1)) if self.dim == 2 else CF((0, 0, 1))
+        self.z = ngsolve.y if self.dim == 2 else ngsolve.z
+        if self.dim == 2:
+            self.V = ngsolve.VectorH1(mesh, order=2, dirichletx="left|right|top", dirichlety="bottom")
+        else:
+            self.V = ngsolve.VectorH1(mesh, order=2, dirichletx="left|right|top",
+                                      dirichlety="front|back|top", dirichletz="bottom")
+        del vertical
+        self.Q = ngsolve.H1(mesh, order=1, dirichlet="top")
+        self.L = ngsolve.H1(mesh, order=1)
+        self.velocity = GridFunction(self.V)        # u* of the last step
+        self.pressure_d = GridFunction(self.Q)      # p_d = p - P(phi)
+        self.increment = GridFunction(self.Q)       # psi of the last step
+        self.phi = GridFunction(self.L)
+        self.rho_previous = GridFunction(ngsolve.L2(mesh, order=0))
+        self.time = 0.0
+        self.step_count = 0
+        self._dt = ngsolve.Parameter(1e-3)
+        self.redistancer = interface.GeometricRedistancer(mesh)
+        self.target_volume = None
+        p = self.props
+        H = interface.heaviside(self.phi, self.eps)
+        self.rho = p.rho_water + (p.rho_air - p.rho_water) * H
+        if air_artificial_viscosity < 0:
+            raise ValueError(f"air_artificial_viscosity must be >= 0, got {air_artificial_viscosity!r}")
+        nu_air = p.nu_air + air_artificial_viscosity
+        self.mu = p.rho_water * p.nu_water + (p.rho_air * nu_air - p.rho_water * p.nu_water) * H
+        self.P = interface.hydrostatic_potential(self.phi, self.eps, p.rho_water, p.rho_air, p.gravity)
+        self.gravity_force = p.gravity * self.rho * (grad(self.phi) - self.e_z)
+
+    # --- fields -------------------------------------------------------------------------
+    @property
+    def corrected_velocity(self):
+        """u~ = u* - dt grad(psi)/rho (the discretely divergence-free velocity), m/s."""
+        return self.velocity - self._dt * grad(self.increment) / self.rho
+
+    @property
+    def pressure(self):
+        """Physical pressure p = p_d + P(phi) (Pa), a CoefficientFunction."""
+        return self.pressure_d + self.P
+
+    def water_volume(self) -> float:
+        return interface.water_volume(self.phi, self.eps, self.mesh)
+
+    # --- initial state ------------------------------------------------------------------
+    def set_initial(self, level_set, velocity=None) -> None:
+        """Set phi (CF, < 0 in water), u (vector CF, default 0); then the pressure p_d
+        from the projection of the initial acceleration (hydrostatic for still water)."""
+        self.phi.Set(level_set)
+        self.velocity.Set(velocity if velocity is not None else CF((0,) * self.dim))
+        self.increment.vec[:] = 0.0
+        self.target_volume = self.water_volume()
+        p, q = self.Q.TnT()
+        a = ngsolve.BilinearForm(self.Q, symmetric=True)
+        a += 1 / self.rho * grad(p) * grad(q) * self.dx
+        f = ngsolve.LinearForm(self.Q)
+        f += self.gravity_force / self.rho * grad(q) * self.dx
+        a.Assemble()
+        f.Assemble()
+        self._set_atmosphere_pressure()
+        r = f.vec.CreateVector()
+        r.data = f.vec - a.mat * self.pressure_d.vec
+        self.pressure_d.vec.data += a.mat.Inverse(self.Q.FreeDofs(), inverse="sparsecholesky") * r
+
+    def _set_atmosphere_pressure(self) -> None:
+        """Dirichlet p_d = -P(phi) on the top, so the physical pressure there is 0."""
+        if not hasattr(self, "_top_dofs"):
+            self._top_dofs = np.array(~self.Q.FreeDofs(), dtype=bool)
+            self._top_values = GridFunction(self.Q)
+        self._top_values.Set(-self.P, BND, definedon=self.mesh.Boundaries("top"))
+        self.pressure_d.vec.FV().NumPy()[self._top_dofs] = self._top_values.vec.FV().NumPy()[self._top_dofs]
+
+    # --- forms (built once; they read the GridFunctions and Parameters) -------------
+    def _build_forms(self) -> None:
+        dt = self._dt
+        rho, rho_old = self.rho, self.rho_previous
+        u, v = self.V.TnT()
+        p, q = self.Q.TnT()
+        self._advecting = GridFunction(self.V)
+        self._previous_dt = ngsolve.Parameter(1e-3)
+        self._time_new = ngsolve.Parameter(0.0)
+        self._m = ngsolve.BilinearForm(self.V, symmetric=True)
+        self._m += (rho / dt * u * v + 2 * self.mu * InnerProduct(Sym(grad(u)), Sym(grad(v)))) * self.dx
+        self._f = ngsolve.LinearForm(self.V)
+        old_correction = self._previous_dt * grad(self.increment) / rho_old   # u~n = u*n - correction
+        self._f += (rho / dt * (self.velocity - old_correction)
+                    - rho * (grad(self._advecting) * self._advecting)
+                    - grad(self.pressure_d) + self.gravity_force) * v * self.dx
+        for zone in self.relaxation_zones:
+            alpha = rho * zone.alpha_0 * zone.blending()
+            self._m += alpha * u * v * self.dx
+            if zone.target_velocity is not None:
+                zone._target = GridFunction(self.V)
+                self._f += alpha * zone._target * v * self.dx
+        self._a = ngsolve.BilinearForm(self.Q, symmetric=True)
+        self._a += 1 / rho * grad(p) * grad(q) * self.dx
+        self._g = ngsolve.LinearForm(self.Q)
+        self._g += self.velocity / dt * grad(q) * self.dx
+        self._predicted = self.velocity.vec.CreateVector()
+
+    # --- one step -----------------------------------------------------------------------
+    def step(self, dt: float) -> StepInfo:
+        """Advance by dt (s): level set, predictor, pressure increment."""
+        if not hasattr(self, "_m"):
+            self._build_forms()
+        if self.target_volume is None:
+            raise RuntimeError("TwoPhaseSolver.step: call set_initial first")
+        # 1. free surface at t + dt, moved by the corrected velocity u~n
+        self._advecting.Set(self.corrected_velocity)
+        self.rho_previous.Set(self.rho)
+        interface.transport_level_set(self.phi, self._advecting, dt, self.dx)
+        self.step_count += 1
+        if self.redistance_every and self.step_count % self.redistance_every == 0:
+            self.redistancer(self.phi)
+        shift = interface.correct_mass(self.phi, self.target_volume, self.eps)
+        self._set_atmosphere_pressure()
+        # 2. velocity predictor with rho^{n+1}
+        self._previous_dt.Set(self._dt.Get())
+        self._dt.Set(dt)
+        t_new = self.time + dt
+        for zone in self.relaxation_zones:
+            if zone.target_velocity is not None:
+                zone._target.Set(zone.target_velocity(t_new))
+        self._m.Assemble()
+        self._f.Assemble()
+        solver = ngsolve.CGSolver(self._m.mat, self._m.mat.CreateSmoother(self.V.FreeDofs()),
+                                  tol=1e-11, maxiter=2000)
+        self._predicted.data = solver * self._f.vec
+        self.velocity.vec.data = self._predicted
+        # 3. pressure increment (same quadrature rule), psi = 0 at the atmosphere
+        self._a.Assemble()
+        self._g.Assemble()
+        self.increment.vec.data = self._a.mat.Inverse(self.Q.FreeDofs(), inverse="sparsecholesky") * self._g.vec
+        self.pressure_d.vec.data += self.increment.vec
+        self.time = t_new
+        umax = float(np.abs(self.velocity.vec.FV().NumPy()).max())
+        if not np.isfinite(umax):
+            raise FloatingPointError(f"TwoPhaseSolver.step: non-finite velocity at t = {t_new:.6g} s")
+        return StepInfo(time=self.time, dt=dt, cfl=umax * dt / self.h_min, max_velocity=umax,
+                        water_volume=self.water_volume(), mass_shift=shift)

@@ -1,0 +1,98 @@
+"""Unit tests of the free-surface pieces and the balanced-force identity."""
+
+import math
+
+import numpy as np
+import pytest
+
+ngsolve = pytest.importorskip("ngsolve")
+
+from moorfsi.fluid import interface  # noqa: E402
+from moorfsi.fluid.mesh import Tank, tank_mesh  # noqa: E402
+from moorfsi.fluid.sloshing import LinearSloshingMode, correlation_error, mean_period  # noqa: E402
+
+EPS = 0.01
+
+
+@pytest.fixture(scope="module")
+def mesh():
+    return tank_mesh(Tank(length=0.2, height=0.1, depth=0.05, h_far=0.01, h_surface=0.004))
+
+
+def _values(cf, mesh, zs, x=0.1):
+    return np.array([cf(mesh(x, z)) for z in zs])
+
+
+def test_heaviside_integral_is_antiderivative(mesh):
+    phi = ngsolve.GridFunction(ngsolve.H1(mesh, order=1))
+    phi.Set(ngsolve.y)
+    zs = np.linspace(-0.03, 0.03, 121)
+    G = _values(interface.heaviside_integral(phi, EPS), mesh, zs)
+    H = _values(interface.heaviside(phi, EPS), mesh, zs)
+    dG = np.gradient(G, zs)
+    assert np.max(np.abs(dG - H)[1:-1]) < 2e-3          # central differences, dz = 5e-4
+    assert abs(_values(interface.heaviside_integral(phi, EPS), mesh, [0.0])[0]) < 1e-12
+    np.testing.assert_allclose(H, interface.heaviside_numpy(zs, EPS), atol=1e-12)
+
+
+def test_balanced_force_identity(mesh):
+    """-dP/dphi = g rho(phi): so -grad p + rho g_vec = -grad p_d + g rho (grad phi - e_z)."""
+    rho_w, rho_a, g = 998.2, 1.205, 9.81
+    phi = ngsolve.GridFunction(ngsolve.H1(mesh, order=1))
+    phi.Set(ngsolve.y)
+    zs = np.linspace(-0.03, 0.03, 241)
+    P = _values(interface.hydrostatic_potential(phi, EPS, rho_w, rho_a, g), mesh, zs)
+    rho = rho_w + (rho_a - rho_w) * interface.heaviside_numpy(zs, EPS)
+    dP = np.gradient(P, zs)
+    rel = np.abs(dP + g * rho)[1:-1] / (g * rho_w)
+    assert rel.max() < 1e-3
+    # far from the band P is the exact hydrostatic pressure of each phase (up to a constant)
+    assert abs((P[0] - P[10]) - rho_w * g * (zs[10] - zs[0])) < 1e-9 * rho_w
+    assert abs((P[-1] - P[-11]) + rho_a * g * (zs[-1] - zs[-11])) < 1e-9 * rho_w
+
+
+def test_mass_correction_restores_volume(mesh):
+    phi = ngsolve.GridFunction(ngsolve.H1(mesh, order=1))
+    phi.Set(ngsolve.y - 0.004 * ngsolve.cos(math.pi * ngsolve.x / 0.2))
+    target = interface.water_volume(phi, EPS, mesh)
+    phi.vec.data += 0.003 * interface._ones(phi)
+    assert abs(interface.water_volume(phi, EPS, mesh) - target) > 1e-4
+    shift = interface.correct_mass(phi, target, EPS)
+    assert abs(shift + 0.003) < 1e-9
+    assert abs(interface.water_volume(phi, EPS, mesh) - target) < 1e-12 * target
+
+
+def test_redistancing_recovers_signed_distance(mesh):
+    space = ngsolve.H1(mesh, order=1)
+    phi = ngsolve.GridFunction(space)
+    phi.Set(3.0 * (ngsolve.y - 0.01))                 # right contour, wrong slope
+    interface.GeometricRedistancer(mesh)(phi)
+    exact = ngsolve.GridFunction(space)
+    exact.Set(ngsolve.y - 0.01)
+    assert np.max(np.abs(phi.vec.FV().NumPy() - exact.vec.FV().NumPy())) < 1e-12
+    # a circle of radius 0.02: distance to the polygonal contour, error O(h^2 / R)
+    r = ngsolve.sqrt((ngsolve.x - 0.1) ** 2 + (ngsolve.y + 0.01) ** 2)
+    phi.Set(5 * (r ** 2 - 0.02 ** 2))
+    interface.GeometricRedistancer(mesh)(phi)
+    pts = np.array([v.point for v in mesh.vertices])
+    d = np.hypot(pts[:, 0] - 0.1, pts[:, 1] + 0.01) - 0.02
+    near = np.abs(d) < 0.02
+    assert np.max(np.abs(phi.vec.FV().NumPy()[near] - d[near])) < 1e-3
+
+
+def test_linear_sloshing_mode_satisfies_free_surface_conditions():
+    mode = LinearSloshingMode(tank_length=0.1, depth=0.05, amplitude=0.005)
+    assert abs(mode.period - 0.3739) < 1e-3          # CASES.md V.2.1: T ~ 0.374 s
+    t, x = 0.37 * mode.period, np.linspace(0, 0.1, 11)
+    # kinematic condition at z = 0: d eta / dt = w (finite differences in t)
+    dt = 1e-6
+    deta = (mode.elevation(x, t + dt) - mode.elevation(x, t - dt)) / (2 * dt)
+    np.testing.assert_allclose(deta, mode.velocity(x, 0.0, t)[1], atol=1e-6)
+    # dynamic condition (linearised): p(x, 0, t) = rho g eta
+    np.testing.assert_allclose(mode.pressure(x, 0.0, t), mode.rho_water * 9.81 * mode.elevation(x, t), atol=1e-9)
+    # walls: u = 0 at x = 0 and x = L
+    assert abs(mode.velocity(0.0, -0.02, t)[0]) < 1e-15 and abs(mode.velocity(0.1, -0.02, t)[0]) < 1e-12
+    tt = np.linspace(0, 5 * mode.period, 5001)
+    signal = mode.pressure(0.0, -0.025, tt)
+    assert abs(mean_period(tt, signal) - mode.period) < 1e-6
+    assert correlation_error(signal, signal) < 1e-12
