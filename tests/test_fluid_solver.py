@@ -66,3 +66,19 @@ def test_relaxation_zone_blending_and_errors():
         RelaxationZone(0.0, 1.0, "top", alpha_0=1.0).blending()
     with pytest.raises(ValueError, match="h_surface"):
         TwoPhaseSolver(mesh, 0.0)
+
+
+def test_simulate_records_gauges_and_writes_vtk(tmp_path):
+    from moorfsi.fluid.run import simulate, stable_time_step
+    h = 0.01
+    mesh = tank_mesh(Tank(length=0.2, height=0.1, depth=0.05, h_far=h, h_surface=h))
+    solver = TwoPhaseSolver(mesh, h, FluidProperties())
+    solver.set_initial(ngsolve.y)
+    assert stable_time_step(solver, 1.0) == pytest.approx(0.11 / np.sqrt(9.81 * np.pi / h))
+    gauge = mesh(0.1, -0.02)
+    result = simulate(solver, 0.02, 5e-3, gauges={"p": lambda s: s.pressure(gauge)},
+                      vtk_path=tmp_path / "tank", vtk_every=2)
+    assert result.stopped_early is None
+    assert solver.time == pytest.approx(0.02)
+    assert len(result.gauges["p"]) == len(result.time) >= 4
+    assert list(tmp_path.glob("tank*.pvd")) and list(tmp_path.glob("tank*.vtu"))

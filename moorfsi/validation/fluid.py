@@ -15,7 +15,6 @@ def _solver(length, height, depth, h, **kwargs):
     import ngsolve
     from moorfsi.fluid.mesh import Tank, tank_mesh
     from moorfsi.fluid.twophase import TwoPhaseSolver
-    ngsolve.SetNumThreads(2)
     mesh = tank_mesh(Tank(length=length, height=height, depth=depth, h_far=h, h_surface=h))
     return TwoPhaseSolver(mesh, h, **kwargs)
 
@@ -25,9 +24,10 @@ def _solver(length, height, depth, h, **kwargs):
 def still_water(ctx: ValidationContext) -> dict[str, Metric]:
     import ngsolve
     from moorfsi.fluid.twophase import FluidProperties
-    h, dt = (1e-2, 1e-2) if ctx.quick else (4e-3, 5e-3)
+    # quick: 0.2 m x 0.1 m tank, h = 1 cm; full: 0.4 m x 0.2 m, h = 4 mm
+    length, height, h, dt = (0.2, 0.1, 1e-2, 2e-3) if ctx.quick else (0.4, 0.2, 4e-3, 1e-3)
     duration = 5.0
-    solver = _solver(0.4, 0.2, 0.1, h, properties=FluidProperties())
+    solver = _solver(length, height, 0.5 * height, h, properties=FluidProperties())
     solver.set_initial(ngsolve.y)
     volume0 = solver.target_volume
     rows = []
@@ -48,7 +48,7 @@ def still_water(ctx: ValidationContext) -> dict[str, Metric]:
     plt.close(fig)
     umax = float(rows[:, 1].max())
     dv = float(np.abs(rows[:, 2]).max())
-    ctx.note(f"Tank 0.4 m x 0.2 m, depth 0.1 m, h = {h} m ({solver.mesh.ne} triangles), dt = {dt} s, "
+    ctx.note(f"Tank {length} m x {height} m, depth {0.5 * height} m, h = {h} m ({solver.mesh.ne} triangles), dt = {dt} s, "
              f"{len(rows)} steps, thesis default densities and viscosities plus the air artificial "
              f"viscosity 1e-2 m^2/s; wall time {wall:.1f} s. The balanced-force split p = p_d + P(phi) "
              "makes the still-water force vanish identically; the velocity is roundoff.")
@@ -85,9 +85,9 @@ def sloshing(ctx: ValidationContext) -> dict[str, Metric]:
     periods = 5
     duration = periods * mode.period
     if ctx.quick:
-        h, steps = 5e-3, [4e-3, 2e-3, 1e-3]
+        h, steps = 5e-3, [2e-3, 1e-3, 5e-4]
     else:
-        h, steps = 2e-3, [2e-3, 1e-3, 5e-4]
+        h, steps = 2e-3, [1e-3, 5e-4, 2.5e-4]
     runs = {}
     for dt in steps:
         start = time.perf_counter()
