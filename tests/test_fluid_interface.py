@@ -96,3 +96,20 @@ def test_linear_sloshing_mode_satisfies_free_surface_conditions():
     signal = mode.pressure(0.0, -0.025, tt)
     assert abs(mean_period(tt, signal) - mode.period) < 1e-6
     assert correlation_error(signal, signal) < 1e-12
+
+
+def test_fluid_case_section_parses_and_rejects_bad_input():
+    import tomllib
+    from pathlib import Path
+
+    from pydantic import ValidationError
+
+    from moorfsi.case.fluid import Fluid
+    data = tomllib.loads((Path(__file__).parents[1] / "cases" / "fluid_sloshing.toml").read_text())
+    fluid = Fluid(**data["fluid"])
+    assert fluid.tank.length == 0.1 and fluid.initial.kind == "sloshing_linear"
+    bad = dict(data["fluid"], tank=dict(data["fluid"]["tank"], depth=0.2))
+    with pytest.raises(ValidationError, match="depth"):
+        Fluid(**bad)
+    with pytest.raises(ValidationError, match="unknown_key|Extra inputs"):
+        Fluid(**dict(data["fluid"], unknown_key=1))

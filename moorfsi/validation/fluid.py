@@ -85,9 +85,9 @@ def sloshing(ctx: ValidationContext) -> dict[str, Metric]:
     periods = 5
     duration = periods * mode.period
     if ctx.quick:
-        h, steps = 5e-3, [2e-3, 1e-3, 5e-4]
+        h, steps = 5e-3, [1e-3, 5e-4, 2.5e-4]
     else:
-        h, steps = 2e-3, [1e-3, 5e-4, 2.5e-4]
+        h, steps = 2e-3, [5e-4, 2.5e-4, 1.25e-4]   # the thesis's finest dt is 1.25e-4 s
     runs = {}
     for dt in steps:
         start = time.perf_counter()
