@@ -198,6 +198,10 @@ class TwoPhaseSolver:
         self._time_new = ngsolve.Parameter(0.0)
         self._m = ngsolve.BilinearForm(self.V, symmetric=True)
         self._m += (rho / dt * u * v + 2 * self.mu * InnerProduct(Sym(grad(u)), Sym(grad(v)))) * self.dx
+        # Taylor-Galerkin streamline diffusion (dt/2)(u.grad u*, u.grad v): keeps the
+        # explicit convection stable (forward Euler alone amplifies by 1 + (|u| k dt)^2
+        # per step: sloshing grew x2 per 0.25 s without it) and the matrix symmetric
+        self._m += rho * dt / 2 * (grad(u) * self._advecting) * (grad(v) * self._advecting) * self.dx
         self._f = ngsolve.LinearForm(self.V)
         old_correction = self._previous_dt * grad(self.increment) / rho_old   # u~n = u*n - correction
         self._f += (rho / dt * (self.velocity - old_correction)

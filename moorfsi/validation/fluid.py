@@ -85,7 +85,7 @@ def sloshing(ctx: ValidationContext) -> dict[str, Metric]:
     periods = 5
     duration = periods * mode.period
     if ctx.quick:
-        h, steps = 5e-3, [1e-3, 5e-4, 2.5e-4]
+        h, steps = 5e-3, [1.2e-3, 8.5e-4, 6e-4]
     else:
         h, steps = 2e-3, [5e-4, 2.5e-4, 1.25e-4]   # the thesis's finest dt is 1.25e-4 s
     runs = {}
