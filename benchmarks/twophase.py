@@ -45,7 +45,7 @@ def sloshing_solver(h):
     return solver
 
 
-def tank3d_solver(h=2.5e-3):
+def tank3d_solver(h=2.2e-3):   # about 200k tetrahedra (2.5e-3 gave 138k)
     mesh = tank_mesh(Tank(length=0.1, height=0.1, depth=0.05, width=0.05, h_far=h, h_surface=h))
     solver = TwoPhaseSolver(mesh, h, FluidProperties(nu_water=0.0, nu_air=0.0))
     solver.set_initial(ngsolve.z - 0.005 * ngsolve.cos(np.pi / 0.1 * ngsolve.x))
