@@ -21,10 +21,10 @@ def test_sloshing_quick(tmp_path):
     from moorfsi.validation.registry import run_validation
     run_validation("sloshing", tmp_path, quick=True)
     metrics = json.loads((tmp_path / "sloshing" / "metrics.json").read_text())["metrics"]
-    assert metrics["period_rel_error"]["value"] < 0.02        # measured 0.0076 (quick)
-    assert metrics["correlation_error"]["value"] < 0.05       # measured 0.018 (quick)
+    assert metrics["period_rel_error"]["value"] < 0.02        # measured 0.0078 (quick)
+    assert metrics["correlation_error"]["value"] < 0.05       # measured 0.0196 (quick)
     assert metrics["volume_change_rel"]["value"] < 1e-4
     if metrics["temporal_order"]["value"] < 0.8:
-        # measured -0.11 on the quick mesh: the gauge signal does not self-converge in dt
-        # (spatial/band error dominates; redistancing every 10 steps is not dt-consistent)
+        # measured 0.30 on the quick mesh: the three dt give nearly the same signal, the
+        # spatial/band error and the air noise dominate (docs/fluid.md)
         pytest.xfail(f"temporal_order {metrics['temporal_order']['value']:.3f} < 0.8 (known, docs/fluid.md)")

@@ -59,11 +59,15 @@ def still_water(ctx: ValidationContext) -> dict[str, Metric]:
     }
 
 
+REDISTANCE_INTERVAL = 0.012  # s: the same physical interval for every dt
+
+
 def _run_sloshing(h, dt, duration, mode):
     import ngsolve
     from moorfsi.fluid.twophase import FluidProperties
     solver = _solver(mode.tank_length, 0.1, mode.depth, h,
-                     properties=FluidProperties(nu_water=0.0, nu_air=0.0), redistance_every=10)
+                     properties=FluidProperties(nu_water=0.0, nu_air=0.0),
+                     redistance_every=max(1, round(REDISTANCE_INTERVAL / dt)))
     k = mode.wavenumber
     solver.set_initial(ngsolve.y - mode.amplitude * ngsolve.cos(k * ngsolve.x))
     gauge = solver.mesh(0.0, -0.5 * mode.depth)
