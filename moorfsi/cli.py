@@ -77,9 +77,18 @@ def command_run(args) -> int:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     out_dir = Path(args.out) if args.out else Path("results") / case.name
+    if case.fluid is not None:
+        from moorfsi.io.fluid_run import run_fluid
+
+        try:
+            summary = run_fluid(case, case_path, out_dir, console=_console())
+        except (ValueError, RuntimeError) as exc:
+            print(f"error: {case_path}: {exc}", file=sys.stderr)
+            return 1
+        return 1 if summary["stopped_early"] else 0
     if case.mooring is None:
-        print(f"error: {case_path}: nothing to run: the case has no [mooring] section",
-              file=sys.stderr)
+        print(f"error: {case_path}: nothing to run: the case has no [mooring] or [fluid] "
+              "section", file=sys.stderr)
         return 2
     from moorfsi.io.statics_run import run_mooring_statics
 

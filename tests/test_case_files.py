@@ -242,3 +242,20 @@ def test_free_body_and_prescribed_motion_exclude_each_other():
         "element_length = 0.8", "element_length = 0.8\nmotion = { amplitude = 0.1, period = 2.0 }")
     with pytest.raises(CaseError, match="not both"):
         load_case_text(text)
+
+
+def test_cli_runs_a_fluid_case(tmp_path):
+    import numpy as np
+
+    source = default_case_path().parents[2] / "cases" / "fluid_sloshing.toml"
+    case = tmp_path / "slosh.toml"
+    case.write_text(source.read_text().replace("duration = 1.87 ", "duration = 0.004 ")
+                    .replace("h_far = 2e-3", "h_far = 5e-3"))
+    out = tmp_path / "out"
+    assert main(["run", str(case), "--out", str(out)]) == 0
+    data = np.loadtxt(out / "gauges.csv", delimiter=",", skiprows=1, ndmin=2)
+    assert data[-1, 0] == pytest.approx(0.004)
+    # water volume conserved, left-wall crest at +a: the gauge reads about rho g (d/2 + a)
+    assert np.ptp(data[:, 3]) < 1e-10 * data[0, 3]
+    assert data[0, 4] == pytest.approx(998.2 * 9.81 * (0.025 + 0.005), rel=0.1)
+    assert data[0, 5] == pytest.approx(0.005, abs=5e-4)

@@ -1,6 +1,6 @@
 """The ``[fluid]`` case-file section (pydantic), and the solver built from it.
 
-Units SI.  The lead hooks ``Fluid`` into the root Case model as ``fluid: Fluid | None``.
+Units SI.  The root Case model holds it as ``fluid: Fluid | None``.
 """
 
 from __future__ import annotations
@@ -9,7 +9,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
-from moorfsi.case.models import FiniteFloat, NonNegativeFloat, PositiveFloat, Strict
+from moorfsi.case.types import FiniteFloat, NonNegativeFloat, PositiveFloat, Strict
 
 
 class FluidTank(Strict):

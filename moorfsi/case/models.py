@@ -6,25 +6,14 @@ Units are SI throughout: m, kg, s, N.  z is up, still water at z = 0, seabed at 
 from __future__ import annotations
 
 import math
-from typing import Annotated, Literal
+from typing import Annotated
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import Field, model_validator
 
+from moorfsi.case.fluid import Fluid
+from moorfsi.case.types import (DOF, FiniteFloat, NonNegativeFloat, PositiveFloat,  # noqa: F401
+                                Strict, Vector3, Vector6)
 from moorfsi.case.waves import WavesSection
-
-PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
-NonNegativeFloat = Annotated[float, Field(ge=0, allow_inf_nan=False)]
-FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
-Vector3 = Annotated[list[FiniteFloat], Field(min_length=3, max_length=3)]
-Vector6 = Annotated[list[FiniteFloat], Field(min_length=6, max_length=6)]
-
-
-DOF = Literal["surge", "sway", "heave", "roll", "pitch", "yaw"]
-
-
-class Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", validate_default=True)
-
 
 class Environment(Strict):
     """Water depth (m), gravity (m/s^2) and water density (kg/m^3)."""
@@ -191,6 +180,7 @@ class Case(Strict):
     environment: Environment = Field(default_factory=Environment)
     mooring: Mooring | None = None
     waves: WavesSection | None = None
+    fluid: Fluid | None = None
     body: Body = Field(default_factory=Body)
     statics: Statics = Field(default_factory=Statics)
     dynamics: Dynamics | None = None

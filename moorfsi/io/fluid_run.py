@@ -1,0 +1,87 @@
+"""``moorfsi run`` for a case with ``[fluid]``: the two-phase tank, stepped with the CFL and
+gravity-wave limits, gauges written as the run goes, VTK fields, a clean stop."""
+
+from __future__ import annotations
+
+import csv
+import shutil
+from pathlib import Path
+
+import numpy as np
+
+from moorfsi.io.results import prepare_folder, pyplot, write_json
+
+
+def run_fluid(case, case_path: Path, out_dir: Path, console) -> dict:
+    """Run the ``[fluid]`` section; returns a summary (also in ``fluid.json``)."""
+    from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+    from moorfsi.case.fluid import build_solver
+    from moorfsi.fluid.probes import ElevationGauge
+    from moorfsi.fluid.run import simulate
+
+    fluid = case.fluid
+    out = prepare_folder(out_dir)
+    shutil.copyfile(case_path, out / "case.toml")
+    with console.status("meshing and initialising the tank ..."):
+        solver = build_solver(fluid)
+    tank = fluid.tank
+    gauges = {}
+    for k, point in enumerate(fluid.pressure_gauges):
+        mapped = solver.mesh(*point)
+        if mapped.nr < 0:
+            raise ValueError(f"fluid.pressure_gauges.{k} = {point}: outside the tank")
+        gauges[f"pressure_{k}_Pa"] = lambda s, mapped=mapped: s.pressure(mapped)
+    if fluid.elevation_gauges:
+        elevation = ElevationGauge(solver.mesh, fluid.elevation_gauges, -tank.depth + 1e-9,
+                                   tank.height - tank.depth - 1e-9)
+        for k, x in enumerate(fluid.elevation_gauges):
+            gauges[f"elevation_{k}_m"] = lambda s, k=k: elevation(s.phi)[k]
+    series_path = out / "gauges.csv"
+    handle = series_path.open("w", newline="")
+    writer = csv.writer(handle)
+    writer.writerow(["t_s", "dt_s", "cfl", "water_volume_m3"] + list(gauges))
+    with Progress(TextColumn("two-phase flow"), BarColumn(),
+                  TextColumn("t = {task.completed:.4f} / {task.total:.4f} s"),
+                  TextColumn("dt {task.fields[dt]:.2e} s  CFL {task.fields[cfl]:.2f}"),
+                  TimeRemainingColumn(), console=console) as progress:
+        task = progress.add_task("run", total=fluid.duration, dt=0.0, cfl=0.0)
+
+        def report(t, dt, cfl):
+            # written and flushed every step: a crash loses nothing already computed
+            writer.writerow([f"{t:.10g}", f"{dt:.6g}", f"{cfl:.4g}",
+                             f"{solver.water_volume():.12g}"]
+                            + [f"{gauge(solver):.10g}" for gauge in gauges.values()])
+            handle.flush()
+            progress.update(task, completed=t, dt=dt, cfl=cfl)
+
+        try:
+            result = simulate(solver, fluid.duration, fluid.dt_max, cfl_max=fluid.cfl_max,
+                              vtk_path=out / "fields" if fluid.output_every else None,
+                              vtk_every=fluid.output_every, progress=report)
+        finally:
+            handle.close()
+    volumes = np.asarray(result.water_volume)
+    summary = {"case": case.name, "steps": len(result.time),
+               "end_time_s": result.time[-1] if result.time else 0.0,
+               "stopped_early": result.stopped_early,
+               "water_volume_change_rel": float(abs(volumes[-1] / solver.target_volume - 1))
+               if len(volumes) else 0.0}
+    write_json(out / "fluid.json", summary)
+    if gauges and result.time:
+        data = np.loadtxt(series_path, delimiter=",", skiprows=1, ndmin=2)
+        plt = pyplot()
+        fig, axes = plt.subplots(len(gauges), 1, figsize=(8, 2.2 * len(gauges)), sharex=True,
+                                 squeeze=False)
+        for ax, (k, name) in zip(axes[:, 0], enumerate(gauges)):
+            ax.plot(data[:, 0], data[:, 4 + k])
+            ax.set_ylabel(name)
+        axes[-1, 0].set_xlabel("t (s)")
+        fig.tight_layout()
+        fig.savefig(out / "gauges.png", dpi=110)
+        plt.close(fig)
+    if result.stopped_early:
+        console.print(f"[red]stopped early[/red]: {result.stopped_early}")
+    console.print(f"{summary['steps']} steps to t = {summary['end_time_s']:.6g} s; water volume "
+                  f"change {summary['water_volume_change_rel']:.2e}; wrote {series_path}")
+    return summary
