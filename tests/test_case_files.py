@@ -172,16 +172,26 @@ def test_cli_runs_a_moordyn_file_statics(tmp_path):
 DYNAMICS_CASE = default_case_path().parents[2] / "cases" / "mooring_dynamics_oc4.toml"
 
 
+def run_modified_case(source, tmp_path, *replacements):
+    """Write ``source`` with each (old, new) text replacement into tmp_path, run it with
+    ``moorfsi run``; return the output folder (the exit status must be 0)."""
+    text = source.read_text()
+    for old, new in replacements:
+        assert old in text, old
+        text = text.replace(old, new)
+    case = tmp_path / "case.toml"
+    case.write_text(text)
+    out = tmp_path / "out"
+    assert main(["run", str(case), "--out", str(out)]) == 0
+    return out
+
+
 def test_cli_runs_ancf_dynamics_case(tmp_path):
     import json
 
     import numpy as np
 
-    text = DYNAMICS_CASE.read_text().replace("duration = 10.0", "duration = 1.0")
-    case = tmp_path / "dyn.toml"
-    case.write_text(text)
-    out = tmp_path / "out"
-    assert main(["run", str(case), "--out", str(out)]) == 0
+    out = run_modified_case(DYNAMICS_CASE, tmp_path, ("duration = 10.0", "duration = 1.0"))
     series = np.loadtxt(out / "fairlead_tension.csv", delimiter=",", skiprows=1)
     assert series[-1, 0] == pytest.approx(1.0)
     summary = json.loads((out / "dynamics.json").read_text())
@@ -205,11 +215,8 @@ def test_dynamics_needs_line_mass(tmp_path):
 
 
 def test_large_step_against_the_seabed_contact_period_warns(tmp_path, capsys):
-    text = DYNAMICS_CASE.read_text().replace("duration = 10.0", "duration = 0.05").replace(
-        "time_step = 0.002 ", "time_step = 0.01 ")
-    case = tmp_path / "dyn.toml"
-    case.write_text(text)
-    assert main(["run", str(case), "--out", str(tmp_path / "out")]) == 0
+    run_modified_case(DYNAMICS_CASE, tmp_path, ("duration = 10.0", "duration = 0.05"),
+                      ("time_step = 0.002 ", "time_step = 0.01 "))
     assert "seabed contact period" in " ".join(capsys.readouterr().out.split())
 
 
@@ -221,11 +228,7 @@ def test_cli_runs_a_free_moored_body(tmp_path):
 
     import numpy as np
 
-    text = MOORED_BODY_CASE.read_text().replace("duration = 30.0", "duration = 1.0")
-    case = tmp_path / "decay.toml"
-    case.write_text(text)
-    out = tmp_path / "out"
-    assert main(["run", str(case), "--out", str(out)]) == 0
+    out = run_modified_case(MOORED_BODY_CASE, tmp_path, ("duration = 30.0", "duration = 1.0"))
     series = np.loadtxt(out / "body_motion.csv", delimiter=",", skiprows=1)
     statics = json.loads((out / "statics.json").read_text())
     # released 5 cm off the quasi-static equilibrium: the lines pull it back
@@ -248,11 +251,8 @@ def test_cli_runs_a_fluid_case(tmp_path):
     import numpy as np
 
     source = default_case_path().parents[2] / "cases" / "fluid_sloshing.toml"
-    case = tmp_path / "slosh.toml"
-    case.write_text(source.read_text().replace("duration = 1.87 ", "duration = 0.004 ")
-                    .replace("h_far = 2e-3", "h_far = 5e-3"))
-    out = tmp_path / "out"
-    assert main(["run", str(case), "--out", str(out)]) == 0
+    out = run_modified_case(source, tmp_path, ("duration = 1.87 ", "duration = 0.004 "),
+                            ("h_far = 2e-3", "h_far = 5e-3"))
     data = np.loadtxt(out / "gauges.csv", delimiter=",", skiprows=1, ndmin=2)
     assert data[-1, 0] == pytest.approx(0.004)
     # water volume conserved, left-wall crest at +a: the gauge reads about rho g (d/2 + a)
