@@ -30,6 +30,16 @@ STRAIN_ENGINEERING = 0
 STRAIN_GREEN_LAGRANGE = 1
 
 
+@njit(cache=True, inline="always")
+def _saturate(ratio):
+    """Regularised Coulomb factor: (clip(ratio, -1, 1), 1 where it is linear else 0)."""
+    if ratio > 1.0:
+        return 1.0, 0.0
+    if ratio < -1.0:
+        return -1.0, 0.0
+    return ratio, 1.0
+
+
 @njit(cache=True)
 def hermite(x, length, s, ds, dds):
     """Cubic Hermite shapes at xi_bar = x: values s, d/ds (1/m), d2/ds2 (1/m^2)."""
@@ -194,22 +204,8 @@ def assemble_cable(q, v, acc, length, EA, EI, damping, no_compression, strain_me
                         tb[2] = seabed_normal[0] * ta[1] - seabed_normal[1] * ta[0]
                         va = rv[0] * ta[0] + rv[1] * ta[1] + rv[2] * ta[2]
                         vb = rv[0] * tb[0] + rv[1] * tb[1] + rv[2] * tb[2]
-                        sa = va / friction_velocity
-                        lin_a = 1.0
-                        if sa > 1.0:
-                            sa = 1.0
-                            lin_a = 0.0
-                        elif sa < -1.0:
-                            sa = -1.0
-                            lin_a = 0.0
-                        sb = vb / friction_velocity
-                        lin_b = 1.0
-                        if sb > 1.0:
-                            sb = 1.0
-                            lin_b = 0.0
-                        elif sb < -1.0:
-                            sb = -1.0
-                            lin_b = 0.0
+                        sa, lin_a = _saturate(va / friction_velocity)
+                        sb, lin_b = _saturate(vb / friction_velocity)
                         for c in range(3):
                             fvec[c] -= fn * (mu_axial * sa * ta[c] + mu_transverse * sb * tb[c])
                         for k in range(4):
