@@ -11,6 +11,7 @@ compared in the slow validation case ``fenton-raschii``.
 import math
 
 import numpy as np
+from wave_checks import assert_derivatives_match_finite_differences
 import pytest
 
 from moorfsi.waves import Airy, Fenton, fenton_breaking_height
@@ -77,14 +78,7 @@ def test_fenton_local_and_material_acceleration_by_finite_differences():
     y = np.linspace(-5, 5, 9)
     z = np.linspace(-20, -1, 9)
     t = np.linspace(0, 4, 9)
-    dt = 1e-5
-    fd = (wave.velocity(x, y, z, t + dt) - wave.velocity(x, y, z, t - dt)) / (2 * dt)
-    assert np.allclose(wave.acceleration(x, y, z, t, kind="local"), fd, atol=1e-7)
-    h = 1e-4
-    gradient = wave.velocity_gradient(x, y, z, t)
-    for axis, (ex, ey, ez) in enumerate([(h, 0, 0), (0, h, 0), (0, 0, h)]):
-        fd = (wave.velocity(x + ex, y + ey, z + ez, t) - wave.velocity(x - ex, y - ey, z - ez, t)) / (2 * h)
-        assert np.allclose(gradient[..., axis], fd, atol=1e-7)
+    gradient = assert_derivatives_match_finite_differences(wave, x, y, z, t, atol=1e-7)
     assert np.allclose(np.trace(gradient, axis1=-2, axis2=-1), 0.0, atol=1e-12)
 
 

@@ -7,6 +7,7 @@ set from that (h = 1e-3 wavelength-relative, errors ~1e-6 relative) with margin.
 import math
 
 import numpy as np
+from wave_checks import assert_derivatives_match_finite_differences
 import pytest
 
 from moorfsi.waves import Airy, LinearWaveSum, wavenumber
@@ -172,11 +173,4 @@ def test_wheeler_stretching_surface_value_and_chain_rule():
     assert np.all(sum_wave.velocity(x, y, eta + 0.01, t) == 0.0)
     # chain rule: local acceleration and gradient against finite differences
     z = 0.5 * eta - 3.0
-    dt = 1e-5
-    fd_t = (sum_wave.velocity(x, y, z, t + dt) - sum_wave.velocity(x, y, z, t - dt)) / (2 * dt)
-    assert np.allclose(sum_wave.acceleration(x, y, z, t, kind="local"), fd_t, atol=1e-8)
-    h = 1e-4
-    gradient = sum_wave.velocity_gradient(x, y, z, t)
-    for axis, (ex, ey, ez) in enumerate([(h, 0, 0), (0, h, 0), (0, 0, h)]):
-        fd = (sum_wave.velocity(x + ex, y + ey, z + ez, t) - sum_wave.velocity(x - ex, y - ey, z - ez, t)) / (2 * h)
-        assert np.allclose(gradient[..., axis], fd, atol=1e-8)
+    assert_derivatives_match_finite_differences(sum_wave, x, y, z, t, atol=1e-8)
