@@ -7,6 +7,9 @@ Sign convention of the thesis: phi < 0 in water, phi > 0 in air, H = 1 in air.
 from __future__ import annotations
 
 import math
+import os
+import shutil
+import sys
 import warnings
 
 import numpy as np
@@ -61,11 +64,21 @@ def compile_cf(cf, real: bool = False):
     compiled and loaded (real=True: ~3x faster assembly, ~5-10 s of compiler time per
     expression).  Falls back to the non-real compile if the compiler fails."""
     if real:
+        _put_compiler_on_path()
         try:
             return cf.Compile(realcompile=True, wait=True)
         except Exception as error:   # no compiler / headers: same numbers, slower
             warnings.warn(f"compile_cf: realcompile failed ({error}); using Compile(realcompile=False)")
     return cf.Compile()
+
+
+def _put_compiler_on_path() -> None:
+    """NGSolve calls its compiler wrapper ``ngscxx`` through the shell: when Python runs
+    from a virtual environment that is not activated (``.venv/bin/python ...``) the wrapper
+    is beside the interpreter but not on PATH, and every compile would fall back."""
+    bin_dir = os.path.dirname(sys.executable)
+    if shutil.which("ngscxx") is None and os.path.exists(os.path.join(bin_dir, "ngscxx")):
+        os.environ["PATH"] = bin_dir + os.pathsep + os.environ.get("PATH", "")
 
 
 # --- level set transport ------------------------------------------------------------------

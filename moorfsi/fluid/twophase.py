@@ -52,6 +52,7 @@ class RelaxationZone:
     alpha_0: strength (1/s), 30/T in the thesis;
     target_velocity: callable t -> vector CoefficientFunction (m/s), None for absorption
     (u_target = 0).  The generation zone's target comes from moorfsi.waves.
+    water_only: weight the source by 1 - H_eps(phi) (the air in the zone is not relaxed).
     """
 
     x_start: float
@@ -59,6 +60,9 @@ class RelaxationZone:
     boundary_side: str
     alpha_0: float
     target_velocity: Callable[[float], ngsolve.CoefficientFunction] | None = None
+    #: relax the water only: the source is weighted by 1 - H_eps(phi) of the solver's
+    #: level set, so the air in the zone is left free (moorfsi.fluid.wavemaker air="free")
+    water_only: bool = False
 
     def blending(self):
         """alpha_b = (exp(d^3.5) - 1)/(e - 1) inside the zone, 0 outside (CoefficientFunction)."""
@@ -219,24 +223,37 @@ class TwoPhaseSolver:
         self._previous_dt = ngsolve.Parameter(1e-3)
         self._time_new = ngsolve.Parameter(0.0)
         compiled = lambda cf: interface.compile_cf(cf, self.realcompile)   # noqa: E731
+        # relaxation zones (III.64): -rho alpha_b alpha_0 (u - u_target), summed over zones
+        relaxation_rate, relaxation_target = CF(0.0), CF((0.0,) * self.dim)
+        for zone in self.relaxation_zones:
+            rate = zone.alpha_0 * zone.blending()
+            if zone.water_only:
+                rate = rate * (1 - interface.heaviside(self.phi, self.eps))
+            relaxation_rate = relaxation_rate + rate
+            if zone.target_velocity is not None:
+                # a GridFunction target updated in place (moorfsi.fluid.wavemaker's P1
+                # field) enters the form directly; any other CF is interpolated each step
+                first = zone.target_velocity(0.0)
+                zone._target_in_place = isinstance(first, GridFunction)
+                zone._target = first if zone._target_in_place else GridFunction(self.V)
+                relaxation_target = relaxation_target + rate * zone._target
         self._m = ngsolve.BilinearForm(self.V, symmetric=True)
         # mass + viscosity + the Taylor-Galerkin streamline diffusion (dt/2)(u.grad u*,
         # u.grad v): it keeps the explicit convection stable (forward Euler alone amplifies
         # by 1 + (|u| k dt)^2 per step: sloshing grew x2 per 0.25 s without it) and the
         # matrix symmetric
-        self._m += compiled(rho / dt * u * v + 2 * self.mu * InnerProduct(Sym(grad(u)), Sym(grad(v)))
-                            + rho * dt / 2 * (grad(u) * self._advecting) * (grad(v) * self._advecting)) * self.dx
+        matrix = (rho / dt * u * v + 2 * self.mu * InnerProduct(Sym(grad(u)), Sym(grad(v)))
+                  + rho * dt / 2 * (grad(u) * self._advecting) * (grad(v) * self._advecting))
+        if self.relaxation_zones:
+            matrix = matrix + rho * relaxation_rate * u * v
+        self._m += compiled(matrix) * self.dx
         self._f = ngsolve.LinearForm(self.V)
         old_correction = self._previous_dt * grad(self.increment) / rho_old   # u~n = u*n - correction
-        self._f += compiled((rho / dt * (self.velocity - old_correction)
-                             - rho * (grad(self._advecting) * self._advecting)
-                             - grad(self.pressure_d) + self.gravity_force) * v) * self.dx
-        for zone in self.relaxation_zones:
-            alpha = rho * zone.alpha_0 * zone.blending()
-            self._m += alpha * u * v * self.dx
-            if zone.target_velocity is not None:
-                zone._target = GridFunction(self.V)
-                self._f += alpha * zone._target * v * self.dx
+        force = (rho / dt * (self.velocity - old_correction) - rho * (grad(self._advecting) * self._advecting)
+                 - grad(self.pressure_d) + self.gravity_force)
+        if any(zone.target_velocity is not None for zone in self.relaxation_zones):
+            force = force + rho * relaxation_target
+        self._f += compiled(force * v) * self.dx
         self._a = ngsolve.BilinearForm(self.Q, symmetric=True)
         self._a += compiled(1 / rho * grad(p) * grad(q)) * self.dx
         self._g = ngsolve.LinearForm(self.Q)
@@ -279,7 +296,12 @@ class TwoPhaseSolver:
         t_new = self.time + dt
         for zone in self.relaxation_zones:
             if zone.target_velocity is not None:
-                zone._target.Set(zone.target_velocity(t_new))
+                target = zone.target_velocity(t_new)
+                if not zone._target_in_place:
+                    zone._target.Set(target)
+                elif target is not zone._target:
+                    raise RuntimeError("RelaxationZone.target_velocity returned a new GridFunction; "
+                                       "update the first one in place")
         self._m.Assemble()
         self._f.Assemble()
         if self.inlet_velocity is not None:   # lift the inlet values, solve for the rest

@@ -101,6 +101,10 @@ def surface_signed_distance(wave: Wave | None, x, z, t, slope_step: float = 1e-4
 
 
 AIR_TARGETS = ("zero", "surface")
+#: WaveMaker's treatment of the air in a generation zone: relaxed to zero, relaxed to the
+#: wave's surface velocity continued upward, or not relaxed at all (the source weighted
+#: by 1 - H_eps(phi); the inlet's air velocity is then zero)
+AIR_MODES = ("zero", "surface", "free")
 
 
 def wave_velocity_2d(wave: Wave | None, x, z, t, air: str = "zero", smoothing: float = 0.0):
@@ -145,8 +149,8 @@ class WaveMaker:
         if any(zone.kind == "generation" for zone in zones) and wave is None:
             raise ValueError("WaveMaker: a generation zone needs a wave")
         self.mesh = mesh
-        if air not in AIR_TARGETS:
-            raise ValueError(f"WaveMaker.air must be one of {AIR_TARGETS}, got {air!r}")
+        if air not in AIR_MODES:
+            raise ValueError(f"WaveMaker.air must be one of {AIR_MODES}, got {air!r}")
         self.wave = wave
         self.air = air
         self.smoothing = 0.0    # the solver's eps, set by attach
@@ -164,13 +168,16 @@ class WaveMaker:
             inside = np.nonzero((self.x >= zone.x_start - 1e-12) & (self.x <= zone.x_end + 1e-12))[0]
             self._inside.append(inside)
             self._alpha_b.append(zone.blending(self.x[inside]))
-            target = self._velocity_target(zone, inside) if zone.kind == "generation" else None
+            generation = zone.kind == "generation"
+            zone_air = "surface" if air == "free" else air
+            target = self._velocity_target(inside, zone_air) if generation else None
             if target is not None and self.inlet and zone.boundary_side == "left" and self._inlet_target is None:
-                self._inlet_target = target
+                self._inlet_target = target if air != "free" else self._velocity_target(inside, "zero")
             self.relaxation_zones.append(
-                RelaxationZone(zone.x_start, zone.x_end, zone.boundary_side, zone.alpha_0, target))
+                RelaxationZone(zone.x_start, zone.x_end, zone.boundary_side, zone.alpha_0, target,
+                               water_only=generation and air == "free"))
 
-    def _velocity_target(self, zone: WaveZone, inside: np.ndarray):
+    def _velocity_target(self, inside: np.ndarray, air: str):
         field = ngsolve.GridFunction(self._p1)
         ux = field.components[0].vec.FV().NumPy()
         uz = field.components[1].vec.FV().NumPy()
@@ -180,7 +187,7 @@ class WaveMaker:
         def target_velocity(t: float):
             if last[0] != t:   # the zone source and the inlet ask for the same time
                 velocity = wave_velocity_2d(self.wave, self.x[inside], self.z[inside], t,
-                                            self.air, self.smoothing)
+                                            air, self.smoothing)
                 ux[inside] = velocity[:, 0]
                 uz[inside] = velocity[:, 1]
                 last[0] = t

@@ -54,6 +54,8 @@ class WaveTankSetup:
     n_fourier: int = 20
     redistance_every: int = 10
     air_artificial_viscosity: float = 0.1
+    air: str = "zero"                    # generation zone's air: moorfsi.fluid.wavemaker.AIR_MODES
+    compile_forms: bool | None = True    # C++ integrands: ~1 min of compiler, then ~2x faster steps
 
 
 def fenton_target(setup: WaveTankSetup):
@@ -105,10 +107,12 @@ def run_wave_tank(setup: WaveTankSetup, progress=None) -> dict:
     ramped = Ramp(wave, setup.ramp_periods * T)
     maker = WaveMaker(mesh, ramped, [
         WaveZone("generation", 0.0, x_gen, "left", alpha_0, setup.relax_level_set_generation),
-        WaveZone("absorption", x_abs, length, "right", alpha_0, setup.relax_level_set_absorption)])
+        WaveZone("absorption", x_abs, length, "right", alpha_0, setup.relax_level_set_absorption)],
+        air=setup.air)
     solver = TwoPhaseSolver(mesh, dz, redistance_every=setup.redistance_every,
                             relaxation_zones=maker.relaxation_zones,
-                            air_artificial_viscosity=setup.air_artificial_viscosity)
+                            air_artificial_viscosity=setup.air_artificial_viscosity,
+                            compile_forms=setup.compile_forms)
     maker.attach(solver)
     solver.set_initial(ngsolve.y)
     gauges = VerticalLineGauge(mesh, [x_gen + s * L for s in setup.gauge_offsets])
