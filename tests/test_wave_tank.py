@@ -121,7 +121,7 @@ def test_wave_zone_checks_and_blending():
         WaveZone("absorption", 0.0, 1.0, "right", 0.0)
 
 
-def _small_tank(relax=True, inlet=True):
+def _small_tank(relax=True, inlet=True, air="zero", wrap_target=False):
     from moorfsi.fluid.twophase import TwoPhaseSolver
     from moorfsi.waves import Ramp
     wave = Ramp(Airy(0.01, 0.6, 0.2), 0.6)
@@ -131,7 +131,11 @@ def _small_tank(relax=True, inlet=True):
                                     ("absorption", 2 * wave.wavelength, length)])
     zones = [WaveZone("generation", 0.0, wave.wavelength, "left", 50.0, relax),
              WaveZone("absorption", 2 * wave.wavelength, length, "right", 50.0, relax)]
-    maker = WaveMaker(mesh, wave, zones, inlet=inlet)
+    maker = WaveMaker(mesh, wave, zones, inlet=inlet, air=air)
+    if wrap_target:   # a CF, not the GridFunction: the solver interpolates it into P2 each step
+        zone = maker.relaxation_zones[0]
+        field_of = zone.target_velocity
+        zone.target_velocity = lambda t: 1.0 * field_of(t)
     solver = TwoPhaseSolver(mesh, 0.004, relaxation_zones=maker.relaxation_zones)
     maker.attach(solver)
     solver.set_initial(ngsolve.y)
@@ -201,3 +205,41 @@ def test_quick_wave_tank_reflection_below_5_percent(quick_wave_tank):
 def test_quick_wave_tank_mean_level_steady(quick_wave_tank):
     metric = quick_wave_tank["mean_level_drift_m"]
     assert metric["value"] < metric["reference"]
+
+
+def test_in_place_p1_target_equals_the_interpolated_one():
+    """The P1 target used directly in the form = the same target interpolated into P2."""
+    _, _, direct = _small_tank(relax=False)
+    _, _, wrapped = _small_tank(relax=False, wrap_target=True)
+    for _ in range(3):
+        direct.step(2e-3)
+        wrapped.step(2e-3)
+    assert direct.relaxation_zones[0]._target_in_place
+    assert not wrapped.relaxation_zones[0]._target_in_place
+    a, b = direct.velocity.vec.FV().NumPy(), wrapped.velocity.vec.FV().NumPy()
+    assert np.max(np.abs(a - b)) < 1e-9 * np.max(np.abs(a))   # roundoff of the P2 Set
+    assert np.max(np.abs(a)) > 1e-5      # the ramped wave has started (8e-5 m/s)
+
+
+def test_free_air_leaves_the_air_of_the_generation_zone_unforced():
+    """air="free": the zone source is weighted by 1 - H_eps(phi), the inlet's air is still."""
+    wave, free_maker, free = _small_tank(relax=False, air="free")
+    _, _, surface = _small_tank(relax=False, air="surface")
+    assert free_maker.relaxation_zones[0].water_only and not free_maker.relaxation_zones[1].water_only
+    with pytest.raises(ValueError, match="air"):
+        WaveMaker(free_maker.mesh, wave, free_maker.zones, air="wind")
+    for _ in range(3):
+        free.step(2e-3)
+        surface.step(2e-3)
+    mesh = free.mesh
+    zone = free_maker.relaxation_zones[0]
+    in_zone = ngsolve.IfPos(zone.x_end - ngsolve.x, 1.0, 0.0)
+    air = in_zone * ngsolve.IfPos(ngsolve.y - 2 * free.eps, 1.0, 0.0)
+    water = in_zone * ngsolve.IfPos(-ngsolve.y - 2 * free.eps, 1.0, 0.0)
+    rate = lambda solver, region: ngsolve.Integrate(solver.relaxation_rate * region, mesh)  # noqa: E731
+    assert rate(free, air) == 0.0 < rate(surface, air)           # the air is not relaxed
+    assert rate(free, water) == pytest.approx(rate(surface, water), rel=1e-12)
+    # the inlet: the wave's velocity in the water, zero in the air
+    assert free.velocity(mesh(0.0, 0.08))[0] == pytest.approx(0.0, abs=1e-12)
+    expected = wave_velocity_2d(wave, 0.0, -0.05, free.time, "zero", free.eps)[0]
+    assert free.velocity(mesh(0.0, -0.05))[0] == pytest.approx(expected, rel=1e-3, abs=1e-7)

@@ -237,6 +237,7 @@ class TwoPhaseSolver:
                 zone._target_in_place = isinstance(first, GridFunction)
                 zone._target = first if zone._target_in_place else GridFunction(self.V)
                 relaxation_target = relaxation_target + rate * zone._target
+        self.relaxation_rate = relaxation_rate     # alpha_0 alpha_b (1/s), summed over zones
         self._m = ngsolve.BilinearForm(self.V, symmetric=True)
         # mass + viscosity + the Taylor-Galerkin streamline diffusion (dt/2)(u.grad u*,
         # u.grad v): it keeps the explicit convection stable (forward Euler alone amplifies
