@@ -179,3 +179,23 @@ def test_3d_tank_same_on_1_and_3_processes(tmp_path):
     np.testing.assert_allclose(three["elevation_0"], one["elevation_0"], rtol=0, atol=1e-9)
     np.testing.assert_allclose(three["elevation_1"], one["elevation_1"], rtol=0, atol=1e-9)
     np.testing.assert_allclose(three["volume"], one["volume"], rtol=1e-12)
+
+
+_FAIL_ON_RANK_1 = """
+import sys
+from mpi4py import MPI
+from moorfsi.fluid import parallel
+with parallel.abort_on_error():
+    if MPI.COMM_WORLD.rank == 1:
+        raise ValueError("only rank 1 fails")
+    MPI.COMM_WORLD.barrier()     # the others wait here: without the abort, for ever
+"""
+
+
+@pytest.mark.skipif(shutil.which("mpirun") is None or importlib.util.find_spec("mpi4py") is None,
+                    reason="needs mpirun and mpi4py")
+def test_an_error_on_one_rank_stops_all_ranks():
+    command = [shutil.which("mpirun"), "-n", "3", sys.executable, "-c", _FAIL_ON_RANK_1]
+    done = subprocess.run(command, env=_mpi_env(), capture_output=True, text=True, timeout=120)
+    assert done.returncode != 0
+    assert "error on MPI rank 1 of 3" in done.stderr and "only rank 1 fails" in done.stderr

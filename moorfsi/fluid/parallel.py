@@ -16,8 +16,10 @@ mesh (all ranks call it, in the same order); files and console output only where
 
 from __future__ import annotations
 
+import contextlib
 import os
 import sys
+import traceback
 import weakref
 from typing import Callable
 
@@ -96,6 +98,25 @@ def distributed_mesh(generate: Callable[[], object]) -> ngsolve.Mesh:
     else:
         ngmesh = netgen.meshing.Mesh.Receive(comm)
     return ngsolve.Mesh(ngmesh)
+
+
+@contextlib.contextmanager
+def abort_on_error():
+    """Under MPI, an exception on one process stops all of them (``MPI.Abort``) instead of
+    leaving the others waiting in the next collective call; the traceback is printed
+    first, with the rank.  Serial: nothing (the exception propagates as usual)."""
+    try:
+        yield
+    except BaseException:
+        comm = world()
+        if comm is None:
+            raise
+        print(f"error on MPI rank {comm.rank} of {comm.size}; stopping all processes:",
+              file=sys.stderr, flush=True)
+        traceback.print_exc()
+        sys.stderr.flush()
+        comm.Abort(1)
+        raise   # not reached: Abort ends the process
 
 
 # --- linear solvers ---------------------------------------------------------------------

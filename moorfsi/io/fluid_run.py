@@ -28,7 +28,7 @@ def run_fluid(case, case_path: Path, out_dir: Path, console) -> dict:
 
     threads = case.fluid.threads or (1 if parallel.launched_size() > 1 else os.cpu_count() or 1)
     ngsolve.SetNumThreads(threads)
-    with ngsolve.TaskManager():
+    with parallel.abort_on_error(), ngsolve.TaskManager():
         return _run_fluid(case, case_path, out_dir, console, threads)
 
 
