@@ -60,7 +60,18 @@ def row_levels(depth: float, z_top: float, dz_surface: float, band_half_width: f
 def layered_tank_mesh(length: float, height: float, depth: float, dx: float, dz_surface: float,
                       band_half_width: float, zones: list[tuple[str, float, float]] = (),
                       growth: float = 1.3, dz_far: float | None = None) -> ngsolve.Mesh:
-    """The structured mesh described in the module docstring (2D only)."""
+    """The structured mesh described in the module docstring (2D only); under ``mpirun``
+    rank 0 builds it and distributes the pieces (``moorfsi.fluid.parallel``)."""
+    from moorfsi.fluid import parallel
+
+    return parallel.distributed_mesh(lambda: layered_netgen_mesh(
+        length, height, depth, dx, dz_surface, band_half_width, zones, growth, dz_far))
+
+
+def layered_netgen_mesh(length: float, height: float, depth: float, dx: float, dz_surface: float,
+                        band_half_width: float, zones: list[tuple[str, float, float]] = (),
+                        growth: float = 1.3, dz_far: float | None = None) -> Mesh:
+    """The netgen mesh of ``layered_tank_mesh`` (one process)."""
     if not (length > 0 and height > depth > 0):
         raise ValueError(f"need length > 0 and height > depth > 0 (m), got {length}, {height}, {depth}")
     if not dx > 0:
@@ -103,4 +114,4 @@ def layered_tank_mesh(length: float, height: float, depth: float, dx: float, dz_
     for j in range(nz - 1):
         mesh.Add(Element1D([point_ids[-1, j], point_ids[-1, j + 1]], index=boundaries["right"]))
         mesh.Add(Element1D([point_ids[0, j + 1], point_ids[0, j]], index=boundaries["left"]))
-    return ngsolve.Mesh(mesh)
+    return mesh

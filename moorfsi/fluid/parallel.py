@@ -189,6 +189,15 @@ def max_abs(vector, mesh: ngsolve.Mesh) -> float:
     return float(world().allreduce(local, op=MPI.MAX))
 
 
+def global_min(value: float, mesh: ngsolve.Mesh) -> float:
+    """The smallest of ``value`` over all processes (serial: value)."""
+    if not is_distributed(mesh):
+        return float(value)
+    from mpi4py import MPI
+
+    return float(world().allreduce(float(value), op=MPI.MIN))
+
+
 def allgather_rows(array: np.ndarray, mesh: ngsolve.Mesh) -> np.ndarray:
     """Rows of ``array`` (n_local, k) from all processes, in rank order (serial: array)."""
     if not is_distributed(mesh):

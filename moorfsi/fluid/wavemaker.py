@@ -155,12 +155,15 @@ class WaveMaker:
         self.air = air
         self.smoothing = 0.0    # the solver's eps, set by attach
         self.zones = list(zones)
-        points = np.array([v.point for v in mesh.vertices])
+        # this process's vertices (none on rank 0 of a distributed mesh)
+        points = np.array([v.point for v in mesh.vertices]).reshape(-1, 2)
         self.x, self.z = points[:, 0], points[:, 1]
+        from moorfsi.fluid import parallel
+        x_min = parallel.global_min(self.x.min(initial=np.inf), mesh)
         self._p1 = ngsolve.VectorH1(mesh, order=1)
         self.relaxation_zones = []
         self.inlet = inlet and any(z.kind == "generation" and z.boundary_side == "left"
-                                   and abs(z.x_start - self.x.min()) < 1e-9 for z in zones)
+                                   and abs(z.x_start - x_min) < 1e-9 for z in zones)
         self._inlet_target = None
         self._inside = []      # vertex indices of each zone
         self._alpha_b = []     # blending at those vertices
