@@ -243,3 +243,22 @@ def test_free_air_leaves_the_air_of_the_generation_zone_unforced():
     assert free.velocity(mesh(0.0, 0.08))[0] == pytest.approx(0.0, abs=1e-12)
     expected = wave_velocity_2d(wave, 0.0, -0.05, free.time, "zero", free.eps)[0]
     assert free.velocity(mesh(0.0, -0.05))[0] == pytest.approx(expected, rel=1e-3, abs=1e-7)
+
+
+def test_inlet_inflow_reaches_the_level_set_and_the_volume_target():
+    """The projection keeps the inlet's normal flux, so the transported level set gains
+    the inflowing water, and the mass correction's target follows the inflow (it does
+    not take the wavemaker's water away again)."""
+    wave, _, solver = _small_tank(relax=False)
+    start = solver.target_volume
+    inflow, shifts = 0.0, []
+    for _ in range(60):    # 0.12 s of the ramp: water flows in at the left wall
+        inflow += 2e-3 * solver.inlet_water_flux
+        shifts.append(solver.step(2e-3).mass_shift)
+    assert inflow > 5e-6                                         # m^2 (per unit width)
+    assert solver.target_volume - start == pytest.approx(inflow, rel=1e-12)
+    # the uniform shifts the correction still makes, against the inflow spread over the
+    # tank: measured 0.6 %; 113 % without the boundary term in the projection (the level
+    # set then gained nothing and the correction added all of it)
+    length = 3 * wave.wavelength
+    assert abs(sum(shifts)) < 0.1 * inflow / length

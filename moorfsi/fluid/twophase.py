@@ -155,6 +155,10 @@ class TwoPhaseSolver:
         self._dt = ngsolve.Parameter(1e-3)
         self.redistancer = interface.GeometricRedistancer(mesh)
         self.target_volume = None
+        #: water volume flux in through the wave inlet (m^3/s; m^2/s in 2D), from the last
+        #: step: the mass correction's target grows by dt times it (a wavemaker's inflow is
+        #: not a loss of mass to be corrected)
+        self.inlet_water_flux = 0.0
         p = self.props
         H = interface.heaviside(self.phi, self.eps)
         self.rho = p.rho_water + (p.rho_air - p.rho_water) * H
@@ -259,8 +263,13 @@ class TwoPhaseSolver:
         self._a += compiled(1 / rho * grad(p) * grad(q)) * self.dx
         self._g = ngsolve.LinearForm(self.Q)
         self._g += compiled(self.velocity / dt * grad(q)) * self.dx
-        self._predicted = self.velocity.vec.CreateVector()
         self._inlet_lift = GridFunction(self.V)
+        if self.inlet_velocity is not None:
+            # the projection keeps the inlet's normal flux: (u~, grad q) = int_left q u~.n ds
+            # with u~.n = -u_inlet_x; without this term (u~, grad q) = 0 makes the left wall
+            # impermeable for u~ and the level set never receives the inflowing water
+            self._g += 1 / dt * self._inlet_lift[0] * q * ngsolve.ds(definedon=self.mesh.Boundaries("left"))
+        self._predicted = self.velocity.vec.CreateVector()
         self._scaled_rhs = self.velocity.vec.CreateVector()
         self._velocity_older = self.velocity.vec.CreateVector()   # u*^{n-1}, for the first guess
         self._velocity_older.data = self.velocity.vec
@@ -289,6 +298,8 @@ class TwoPhaseSolver:
         self.step_count += 1
         if self.redistance_every and self.step_count % self.redistance_every == 0:
             self.redistancer(self.phi)
+        # the water that came in through the wave inlet (u~n's boundary values) during dt
+        self.target_volume += dt * self.inlet_water_flux
         shift, volume = self._mass_correction(self.target_volume)
         self._set_atmosphere_pressure()
         # 2. velocity predictor with rho^{n+1}
@@ -307,6 +318,9 @@ class TwoPhaseSolver:
         self._f.Assemble()
         if self.inlet_velocity is not None:   # lift the inlet values, solve for the rest
             self._inlet_lift.Set(self.inlet_velocity(t_new), BND, definedon=self.mesh.Boundaries("left"))
+            self.inlet_water_flux = ngsolve.Integrate(
+                (1 - interface.heaviside(self.phi, self.eps)) * self._inlet_lift[0], self.mesh, BND,
+                definedon=self.mesh.Boundaries("left"))
             self._f.vec.data -= self._m.mat * self._inlet_lift.vec
         self._solve_predictor()
         if self.inlet_velocity is not None:
