@@ -35,6 +35,10 @@ def test_wave_tank_case_builds_a_generating_solver():
     assert [z.target_velocity is not None for z in zones] == [True, False]
     assert zones[0].alpha_0 == pytest.approx(30 / 0.8)
     assert set(solver.mesh.GetMaterials()) == {"generation", "tank", "absorption"}
+    assert zones[0].water_only and not zones[1].water_only     # generation_air = "free" (default)
+    solver = build_solver(load_case_text(mutate(('generation_air = "free"', 'generation_air = "zero"'))).fluid,
+                          case.waves, case.environment)
+    assert not solver.relaxation_zones[0].water_only
 
 
 def test_cli_runs_the_wave_tank_case(tmp_path):
@@ -58,6 +62,7 @@ def test_cli_runs_the_wave_tank_case(tmp_path):
     ((("relax_level_set = false", "relax_level_set = 1.5"),),
      ["relax_level_set"]),
     ((("[fluid.tank]", "[fluid.tank]\nwidth = 0.2"),), ["2D only"]),
+    ((('generation_air = "free"', 'generation_air = "wind"'),), ["generation_air", "free"]),
 ])
 def test_bad_wave_tank_keys(replacements, expected):
     with pytest.raises(CaseError) as info:

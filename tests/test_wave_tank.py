@@ -189,9 +189,6 @@ def quick_wave_tank(tmp_path_factory):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="measured 2026-12-13 (quick, 3,040 triangles, dt = T/400): zero-crossing "
-                   "heights 0.0452/0.0453/0.0480 m vs H = 0.0501 m, max error 0.098 (goal 0.03): the "
-                   "generated wave is 8 % low in its fundamental and decays in the last periods", strict=False)
 def test_quick_wave_tank_heights_within_3_percent(quick_wave_tank):
     assert quick_wave_tank["height_rel_error_max"]["value"] < 0.03
 

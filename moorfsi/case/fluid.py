@@ -98,6 +98,10 @@ class Fluid(Strict):
     threads: Annotated[int, Field(ge=1)] | None = None   # NGSolve threads; default: all cores
     zones: list[FluidZone] = []
     wave_inlet: bool = True
+    #: the air in generation zones (moorfsi.fluid.wavemaker.AIR_MODES): "free" (not
+    #: relaxed; the inlet's air is still), "zero" (relaxed to rest), "surface" (to the
+    #: wave's surface velocity continued upward)
+    generation_air: Literal["free", "zero", "surface"] = "free"
     initial: FluidInitial = FluidInitial()
     pressure_gauges: list[list[FiniteFloat]] = []
     elevation_gauges: list[FiniteFloat] = []
@@ -189,7 +193,8 @@ def build_solver(fluid: Fluid, waves=None, environment=None, base_dir=None):
                       z.alpha_0 if z.alpha_0 is not None else 30.0 / wave_period(waves),
                       z.relax_level_set) for z in fluid.zones]
     if any(z.kind == "generation" for z in zones) or any(z.relax_level_set for z in zones):
-        maker = WaveMaker(mesh, wave, zones, inlet=fluid.wave_inlet) if tank.dim == 2 else None
+        maker = (WaveMaker(mesh, wave, zones, inlet=fluid.wave_inlet, air=fluid.generation_air)
+                 if tank.dim == 2 else None)
     else:
         maker = None
     if maker is not None:

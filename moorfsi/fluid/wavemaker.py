@@ -10,18 +10,26 @@ the exact solution over dt of d(phi)/dt = -alpha_b alpha_0 (phi - phi_target), t
 relaxation applied to phi (as Jacobsen et al.'s waves2Foam blends the solution; the thesis
 relaxes the velocity only).  Targets:
 
-- generation zone: the wave's velocity below its surface, blended with the solver's
-  smoothed Heaviside H_eps(z - eta) to zero in the air (``air="zero"``, default; or the
-  surface velocity continued upward, ``air="surface"``), and the signed distance phi_target = (z - eta(x, t)) / sqrt(1 + (d eta/dx)^2) of the wave's surface;
+- generation zone: the wave's velocity below its surface and the signed distance
+  phi_target = (z - eta(x, t)) / sqrt(1 + (d eta/dx)^2) of the wave's surface.  The air
+  (``air``): ``"free"`` (default) relaxes the water only (the source is weighted by
+  1 - H_eps(phi) of the solver's level set) and leaves the air to follow; ``"zero"``
+  relaxes the air to rest (the target blended with H_eps(z - eta) to zero above the
+  surface), ``"surface"`` to the surface velocity continued upward.  Measured on the quick
+  wave tank (docs/wave_tank.md): "zero" holds the air above the generated wave still and
+  the wave loses 6-10 % of its height; "surface" pushes a mean wind along the tank;
+  "free" gives heights within 1 %;
 - absorption zone: u = 0 and the still level phi_target = z.
 
 Both targets are evaluated with numpy at the mesh vertices (any ``moorfsi.waves`` wave,
 ramped or not) and handed to the solver as a P1 field: the level set is P1 (its DOFs are
 the vertex values) and the velocity target is a P1 vector field that the solver
 interpolates exactly into its P2 space.  With ``inlet=True`` (default) and a generation
-zone at the left wall, the same target is the Dirichlet value of u_x on ``left`` (the wave
-inlet of Table III.2; the wall is otherwise free-slip, u_x = 0, which contradicts the zone's
-target where the forcing is strongest).  2D tanks only (x, z); waves travel along +x.
+zone at the left wall, the same target (its air at rest for ``air="free"``) is the
+Dirichlet value of u_x on ``left`` (the wave inlet of Table III.2; the wall is otherwise
+free-slip, u_x = 0, which contradicts the zone's target where the forcing is strongest);
+the solver keeps the inlet's flux through its projection and adds the inflowing water to
+the mass correction's target.  2D tanks only (x, z); waves travel along +x.
 """
 
 from __future__ import annotations
@@ -143,7 +151,7 @@ class WaveMaker:
     """
 
     def __init__(self, mesh: ngsolve.Mesh, wave: Wave | None, zones: list[WaveZone],
-                 inlet: bool = True, air: str = "zero"):
+                 inlet: bool = True, air: str = "free"):
         if mesh.dim != 2:
             raise ValueError(f"WaveMaker: 2D meshes only, got dimension {mesh.dim}")
         if any(zone.kind == "generation" for zone in zones) and wave is None:

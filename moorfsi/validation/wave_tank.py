@@ -54,7 +54,7 @@ class WaveTankSetup:
     n_fourier: int = 20
     redistance_every: int = 10
     air_artificial_viscosity: float = 0.1
-    air: str = "zero"                    # generation zone's air: moorfsi.fluid.wavemaker.AIR_MODES
+    air: str = "free"                    # generation zone's air: moorfsi.fluid.wavemaker.AIR_MODES
     compile_forms: bool | None = True    # C++ integrands: ~1 min of compiler, then ~2x faster steps
 
 
@@ -70,9 +70,9 @@ def fenton_target(setup: WaveTankSetup):
 
 
 def quick_setup() -> WaveTankSetup:
-    """--quick: lambda/16 x H/4 (3,040 triangles), dt = T/400 = 2 ms, 12 periods, the last 3
-    analysed (about 4,800 steps: 20 minutes alone on one core, 30-45 shared)."""
-    return WaveTankSetup(cells_per_wavelength=16, cells_per_height=4.0, steps_per_period=400,
+    """--quick: lambda/16 x H/6 (4,160 triangles), dt = T/400 = 2 ms, 12 periods, the last 3
+    analysed (4,800 steps: about 15 minutes on one core, compiler included)."""
+    return WaveTankSetup(cells_per_wavelength=16, cells_per_height=6.0, steps_per_period=400,
                          periods=12.0, analysis_periods=3)
 
 
@@ -178,8 +178,14 @@ def analyse_wave_tank(run: dict, setup: WaveTankSetup) -> dict:
 @validation_case("wave-tank", "Issue 6 item 3: regular Fenton wave (H/lambda = 0.05) in a 2D "
                  "relaxation-zone tank: gauge heights, reflection (two-gauge), mean level")
 def wave_tank(ctx: ValidationContext) -> dict[str, Metric]:
+    import os
+
+    import ngsolve
+
     setup = quick_setup() if ctx.quick else full_setup()
-    run = run_wave_tank(setup)
+    ngsolve.SetNumThreads(os.cpu_count() or 1)
+    with ngsolve.TaskManager():
+        run = run_wave_tank(setup)
     if run["stopped_early"]:
         raise RuntimeError(f"wave-tank: the run stopped early: {run['stopped_early']}")
     result = analyse_wave_tank(run, setup)
@@ -213,7 +219,8 @@ def wave_tank(ctx: ValidationContext) -> dict[str, Metric]:
         f"{setup.air_height} m. Layered mesh: dx = lambda/{setup.cells_per_wavelength}, dz = "
         f"H/{setup.cells_per_height:g} in |z| <= {setup.band_heights:g} H, graded x{setup.growth} "
         f"outside; {run['triangles']} triangles. dt = T/{setup.steps_per_period}, "
-        f"{setup.periods:g} periods, ramp {setup.ramp_periods:g} T; level set relaxed in the zones: "
+        f"{setup.periods:g} periods, ramp {setup.ramp_periods:g} T; generation zone's air: "
+        f"{setup.air!r}; level set relaxed in the zones: "
         f"generation {setup.relax_level_set_generation}, absorption {setup.relax_level_set_absorption}. Wall time {run['wall_s']:.0f} s. Analysis over the last "
         f"{setup.analysis_periods} periods from t = {result['window_start_s']:.3f} s. Gauges at x = "
         f"{', '.join(f'{x:.4f}' for x in run['gauge_x'])} m: zero-crossing heights "
