@@ -109,7 +109,10 @@ def test_predictor_iterative_solve_matches_direct_solve():
     solver.step(0.002)
     direct, iterative = captured["direct"], captured["iterative"]
     assert np.abs(direct).max() > 1e-3
-    assert np.abs(iterative - direct).max() < 1e-6 * np.abs(direct).max()
+    # CG stops at a preconditioned residual of VELOCITY_TOLERANCE (1e-6) times that of the
+    # rhs: measured max error 7.2e-5 of max |u*| (in the air, where the artificial
+    # viscosity makes the block Laplacian-like); 1e-8 gave < 1e-6
+    assert np.abs(iterative - direct).max() < 300 * solver.VELOCITY_TOLERANCE * np.abs(direct).max()
     assert 0 < solver.velocity_iterations < 2000
 
 

@@ -107,7 +107,11 @@ class TwoPhaseSolver:
     """
 
     REALCOMPILE_ELEMENTS = 20000
-    VELOCITY_TOLERANCE = 1e-8    # CG stop: preconditioned residual / that of the rhs
+    #: CG stop: preconditioned residual / that of the rhs.  1e-6 changed the sloshing gauge
+    #: signal by 1.2 % of its dt-halving difference (1e-7: 0.08 %; docs/fluid.md, Speed)
+    VELOCITY_TOLERANCE = 1e-6
+    #: velocities u*^n, u*^{n-1}, ... extrapolated in time for the CG's first guess
+    EXTRAPOLATION_STATES = 3
 
     def __init__(self, mesh: ngsolve.Mesh, h_surface: float,
                  properties: FluidProperties | None = None, epsilon_factor: float = 1.5,
@@ -152,6 +156,7 @@ class TwoPhaseSolver:
         self._phi_previous = GridFunction(self.L)     # phi^n during a step
         self.time = 0.0
         self.step_count = 0
+        self._velocity_history: list = []     # (time s, u* vector), newest last
         self._dt = ngsolve.Parameter(1e-3)
         self.redistancer = interface.GeometricRedistancer(mesh)
         self.target_volume = None
@@ -188,6 +193,7 @@ class TwoPhaseSolver:
         self.phi.Set(level_set)
         self.velocity.Set(velocity if velocity is not None else CF((0,) * self.dim))
         self.increment.vec[:] = 0.0
+        self._velocity_history = []
         self.target_volume = self.water_volume()
         p, q = self.Q.TnT()
         a = ngsolve.BilinearForm(self.Q, symmetric=True)
@@ -258,11 +264,11 @@ class TwoPhaseSolver:
         self._a += compiled(1 / rho * grad(p) * grad(q)) * self.dx
         self._g = ngsolve.LinearForm(self.Q)
         self._g += compiled(self.velocity / dt * grad(q)) * self.dx
+        # u~n for the Set of the advecting velocity, compiled (~25 % cheaper Set, same values)
+        self._corrected_velocity_compiled = compiled(self.corrected_velocity)
         self._predicted = self.velocity.vec.CreateVector()
         self._inlet_lift = GridFunction(self.V)
         self._scaled_rhs = self.velocity.vec.CreateVector()
-        self._velocity_older = self.velocity.vec.CreateVector()   # u*^{n-1}, for the first guess
-        self._velocity_older.data = self.velocity.vec
         self._velocity_free = self.V.FreeDofs()
         self._velocity_fixed = ~np.array(self._velocity_free, dtype=bool)
         self._pressure_inverse = None
@@ -278,7 +284,7 @@ class TwoPhaseSolver:
         if self.target_volume is None:
             raise RuntimeError("TwoPhaseSolver.step: call set_initial first")
         # 1. free surface at t + dt, moved by the corrected velocity u~n
-        self._advecting_interleaved.Set(self.corrected_velocity)
+        self._advecting_interleaved.Set(self._corrected_velocity_compiled)
         interleaved = self._advecting_interleaved.vec.FV().NumPy()
         self._advecting.vec.FV().NumPy()[:] = interleaved.reshape(-1, self.dim).T.ravel()
         self._phi_previous.vec.data = self.phi.vec
@@ -329,16 +335,14 @@ class TwoPhaseSolver:
                         water_volume=volume, mass_shift=shift)
 
     def _solve_predictor(self) -> None:
-        """u*: CG + Jacobi from the extrapolation 2 u*^n - u*^{n-1}, stopped at
-        VELOCITY_TOLERANCE times the preconditioned norm of the rhs (the stop of CG from
-        zero, reached in ~45 % fewer iterations on M1)."""
+        """u*: CG + Jacobi from the extrapolated first guess (_extrapolate_velocity), stopped
+        at VELOCITY_TOLERANCE times the preconditioned norm of the rhs (the stop of CG from
+        zero; the good guess makes it 2-3x fewer iterations)."""
         jacobi = parallel.jacobi(self._m, self.V)
         self._scaled_rhs.data = jacobi * self._f.vec
         threshold = self.VELOCITY_TOLERANCE * math.sqrt(abs(ngsolve.InnerProduct(self._scaled_rhs, self._f.vec)))
         guess = self.velocity.vec
-        self._scaled_rhs.data = guess                     # u*^n (scratch)
-        guess.data = 2 * self._scaled_rhs - self._velocity_older
-        self._velocity_older.data = self._scaled_rhs
+        self._extrapolate_velocity(self.time + self._dt.Get())
         guess.FV().NumPy()[self._velocity_fixed] = 0.0    # Dirichlet (u.n = 0) entries
         if threshold == 0.0:
             guess[:] = 0.0
@@ -346,3 +350,26 @@ class TwoPhaseSolver:
         solver = ngsolve.krylovspace.CGSolver(self._m.mat, jacobi, tol=None, atol=threshold, maxiter=2000)
         solver.Solve(rhs=self._f.vec, sol=guess, initialize=False)
         self.velocity_iterations = solver.iterations
+
+    def _extrapolate_velocity(self, t_new: float) -> None:
+        """Store u*^n (at self.time) and overwrite self.velocity with the Lagrange
+        extrapolation to t_new (s) of the last EXTRAPOLATION_STATES stored u* (fewer after
+        set_initial: constant, then linear, then quadratic in time).  Quadratic rather than
+        linear: 24 % fewer CG iterations over 30 sloshing steps (a redistancing every 10
+        steps included) on 10k triangles."""
+        history = self._velocity_history
+        if len(history) >= self.EXTRAPOLATION_STATES:
+            _, stored = history.pop(0)             # reuse the oldest vector
+        else:
+            stored = self.velocity.vec.CreateVector()
+        stored.data = self.velocity.vec
+        history.append((self.time, stored))
+        times = [t for t, _ in history]
+        if any(later <= earlier for earlier, later in zip(times, times[1:])):
+            del history[:-1]                        # times not increasing: restart from u*^n
+            times = times[-1:]
+        guess = self.velocity.vec
+        guess[:] = 0.0
+        for i, (time_i, state) in enumerate(history):
+            weight = math.prod((t_new - t_j) / (time_i - t_j) for j, t_j in enumerate(times) if j != i)
+            guess.data += weight * state

@@ -1,0 +1,92 @@
+"""The speed-ups of TwoPhaseSolver.step against the slower paths they replace (coarse meshes)."""
+
+import numpy as np
+import pytest
+
+ngsolve = pytest.importorskip("ngsolve")
+
+from moorfsi.fluid.mesh import Tank, tank_mesh  # noqa: E402
+from moorfsi.fluid.twophase import FluidProperties, TwoPhaseSolver  # noqa: E402
+
+
+def sloshing_solver(h: float = 0.005) -> TwoPhaseSolver:
+    """Inviscid first-mode sloshing (0.1 m tank, 5 mm amplitude), at rest."""
+    mesh = tank_mesh(Tank(length=0.1, height=0.1, depth=0.05, h_far=h, h_surface=h))
+    solver = TwoPhaseSolver(mesh, h, FluidProperties(nu_water=0, nu_air=0))
+    solver.set_initial(ngsolve.y - 0.005 * ngsolve.cos(np.pi / 0.1 * ngsolve.x))
+    return solver
+
+
+def test_compiled_corrected_velocity_gives_the_same_advecting_velocity():
+    """The Set of u~ = u* - dt grad(psi)/rho uses a compiled CF: same values (1e-13)."""
+    solver = sloshing_solver()
+    for _ in range(3):
+        solver.step(0.002)
+    space = solver._advecting_interleaved.space
+    symbolic, compiled = ngsolve.GridFunction(space), ngsolve.GridFunction(space)
+    symbolic.Set(solver.corrected_velocity)
+    compiled.Set(solver._corrected_velocity_compiled)
+    reference = symbolic.vec.FV().NumPy()
+    assert np.abs(reference).max() > 1e-3
+    assert np.abs(compiled.vec.FV().NumPy() - reference).max() <= 1e-13 * np.abs(reference).max()
+
+
+def test_velocity_extrapolation_is_exact_for_quadratics_in_time():
+    """The CG's first guess: constant, linear, then quadratic Lagrange extrapolation of the
+    stored u* (uneven steps), exact (roundoff) for u* quadratic in t; vectors reused."""
+    solver = sloshing_solver(0.02)
+    solver._build_forms()
+    rng = np.random.default_rng(1)
+    coefficients = rng.normal(size=(3, solver.V.ndof))
+
+    def state(t):
+        return coefficients[0] + coefficients[1] * t + coefficients[2] * t * t
+
+    times = [0.0, 1e-3, 2.5e-3, 3e-3, 4.2e-3]
+    guesses = []
+    for t, t_new in zip(times, times[1:]):
+        solver.time = t
+        solver.velocity.vec.FV().NumPy()[:] = state(t)
+        solver._extrapolate_velocity(t_new)
+        guesses.append(solver.velocity.vec.FV().NumPy().copy())
+    scale = np.abs(state(times[-1])).max()
+    assert np.abs(guesses[0] - state(times[0])).max() < 1e-15 * scale           # constant
+    t0, t1, t2 = times[:3]
+    linear = state(t1) + (state(t1) - state(t0)) * (t2 - t1) / (t1 - t0)
+    assert np.abs(guesses[1] - linear).max() < 1e-12 * scale
+    for k in (2, 3):                                                              # quadratic
+        assert np.abs(guesses[k] - state(times[k + 1])).max() < 1e-11 * scale
+    assert len(solver._velocity_history) == solver.EXTRAPOLATION_STATES
+    # a time that does not increase (e.g. a reset clock) restarts from u*^n
+    solver.time = 0.0
+    solver.velocity.vec.FV().NumPy()[:] = state(0.0)
+    solver._extrapolate_velocity(1e-3)
+    assert np.abs(solver.velocity.vec.FV().NumPy() - state(0.0)).max() == 0.0
+    assert len(solver._velocity_history) == 1
+    solver.set_initial(ngsolve.y)
+    assert solver._velocity_history == []
+
+
+def gauge_signal(dt: float, steps: int, velocity_tolerance: float | None = None) -> np.ndarray:
+    solver = sloshing_solver()
+    if velocity_tolerance is not None:
+        solver.VELOCITY_TOLERANCE = velocity_tolerance
+    gauge = solver.mesh(0.0, -0.025)
+    signal = []
+    for _ in range(steps):
+        solver.step(dt)
+        signal.append(solver.pressure(gauge))
+    return np.array(signal)
+
+
+def test_velocity_tolerance_error_is_small_against_the_time_step_error():
+    """The CG stop VELOCITY_TOLERANCE (1e-6) against 1e-10: the left-wall gauge pressure
+    over 0.05 s moves by under 1 % of the change from halving dt (measured 0.1 %; over 5
+    periods at h = 5 mm, dt = 1.2 ms: 1.2 %, docs/fluid.md)."""
+    default = gauge_signal(2e-3, 25)
+    tight = gauge_signal(2e-3, 25, velocity_tolerance=1e-10)
+    halved = gauge_signal(1e-3, 50, velocity_tolerance=1e-10)[1::2]
+    time_step_difference = np.sqrt(np.mean((tight - halved) ** 2))
+    tolerance_difference = np.sqrt(np.mean((default - tight) ** 2))
+    assert time_step_difference > 1e-3       # Pa: the comparison is not against zero
+    assert tolerance_difference < 0.01 * time_step_difference
