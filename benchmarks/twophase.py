@@ -6,14 +6,18 @@ threads; and a 3D tank of about 200k tetrahedra.  Medians over the timed steps (
 warm-up steps that also build the forms; on these meshes the forms are compiled to C++,
 TwoPhaseSolver(compile_forms=None), and the first step's wall time, compiler included,
 is reported as "first_step_s").  --profile H: single-thread CPU-time profile of 4 steps
-on the sloshing tank with element size H (m), grouped by NGSolve call.
+on the sloshing tank with element size H (m), grouped by NGSolve call.  --parts H:
+single-thread CPU time (process time) of each part of the step (the form assemblies, the
+level-set transport, the velocity CG, ...), medians over --steps steps after 2 warm-up
+steps.
 
-    python benchmarks/twophase.py [--json PATH] [--steps N] [--skip-3d] [--profile H]
+    python benchmarks/twophase.py [--json PATH] [--steps N] [--skip-3d] [--profile H] [--parts H]
 """
 
 from __future__ import annotations
 
 import argparse
+import collections
 import cProfile
 import json
 import pstats
@@ -68,6 +72,79 @@ def profile(h, steps=4):
         print(f"  {seconds:8.4f} s/step  {100 * seconds / total:5.1f} %  {name}")
 
 
+class _TimedForm:
+    """A form whose Assemble() adds its process time to timers[name]; the rest delegated."""
+
+    def __init__(self, form, name, timers):
+        self._form, self._name, self._timers = form, name, timers
+
+    def Assemble(self):   # noqa: N802 (NGSolve's name)
+        start = time.process_time()
+        self._form.Assemble()
+        self._timers[self._name].append(time.process_time() - start)
+
+    def __getattr__(self, name):
+        return getattr(self._form, name)
+
+
+def _timed(function, name, timers):
+    def timed(*args, **kwargs):
+        start = time.process_time()
+        result = function(*args, **kwargs)
+        timers[name].append(time.process_time() - start)
+        return result
+    return timed
+
+
+def parts(h, steps=8):
+    """CPU time (1 thread) per part of TwoPhaseSolver.step on the sloshing tank, s/step."""
+    ngsolve.SetNumThreads(1)
+    timers = collections.defaultdict(list)
+    iterations = []
+    with ngsolve.TaskManager():
+        solver = sloshing_solver(h)
+        for _ in range(2):
+            solver.step(1e-3)
+        transport = solver._transport
+        for name in ("_m", "_f", "_a", "_g"):
+            setattr(solver, name, _TimedForm(getattr(solver, name), name, timers))
+        transport.matrix = _TimedForm(transport.matrix, "level-set matrix", timers)
+        transport.rhs = _TimedForm(transport.rhs, "level-set rhs", timers)
+        solver._transport = _timed(transport, "level-set transport (all)", timers)
+        solver._solve_predictor = _timed(solver._solve_predictor, "velocity CG", timers)
+        solver._mass_correction = _timed(solver._mass_correction, "mass correction", timers)
+        solver.redistancer = _timed(solver.redistancer, "redistancing (when done)", timers)
+        advecting = solver._advecting_interleaved
+        solver._advecting_interleaved = _TimedSet(advecting, timers)
+        for _ in range(steps):
+            start = time.process_time()
+            solver.step(1e-3)
+            timers["step"].append(time.process_time() - start)
+            iterations.append(solver.velocity_iterations)
+    names = {"_m": "velocity matrix", "_f": "velocity rhs", "_a": "pressure matrix", "_g": "pressure rhs"}
+    print(f"h = {h} m, {solver.mesh.ne} triangles, {solver.V.ndof} velocity dofs, realcompile "
+          f"{solver.realcompile}; CPU s (1 thread), median over {steps} steps")
+    for name, values in timers.items():
+        print(f"  {names.get(name, name):28s} {statistics.median(values):8.4f}  ({len(values)} calls)")
+    print(f"  velocity CG iterations {iterations}, level-set GMRES {transport.iterations}")
+    return {names.get(k, k): statistics.median(v) for k, v in timers.items()}
+
+
+class _TimedSet:
+    """The advecting-velocity GridFunction with a timed Set(); the rest delegated."""
+
+    def __init__(self, gridfunction, timers):
+        self._gridfunction, self._timers = gridfunction, timers
+
+    def Set(self, *args, **kwargs):   # noqa: N802
+        start = time.process_time()
+        self._gridfunction.Set(*args, **kwargs)
+        self._timers["advecting-velocity Set"].append(time.process_time() - start)
+
+    def __getattr__(self, name):
+        return getattr(self._gridfunction, name)
+
+
 def sloshing_solver(h):
     mesh = tank_mesh(Tank(length=0.1, height=0.1, depth=0.05, h_far=h, h_surface=h))
     solver = TwoPhaseSolver(mesh, h, FluidProperties(nu_water=0.0, nu_air=0.0))
@@ -88,9 +165,17 @@ def main():
     parser.add_argument("--steps", type=int, default=5, help="timed steps per configuration")
     parser.add_argument("--skip-3d", action="store_true")
     parser.add_argument("--profile", type=float, metavar="H", help="only profile one mesh of element size H (m)")
+    parser.add_argument("--parts", type=float, metavar="H",
+                        help="only time the parts of the step on one mesh of element size H (m), 1 thread CPU")
     args = parser.parse_args()
     if args.profile:
         profile(args.profile)
+        return
+    if args.parts:
+        result = parts(args.parts, max(args.steps, 3))
+        if args.json:
+            with open(args.json, "w") as handle:
+                json.dump({"h": args.parts, "cpu_s_per_step_1thread": result}, handle, indent=2)
         return
     results, elements, first_step, iterations = {}, {}, {}, {}
     for name, threads_list in (("M1", (1, 2)), ("M2", (2,))):

@@ -90,3 +90,32 @@ def test_velocity_tolerance_error_is_small_against_the_time_step_error():
     tolerance_difference = np.sqrt(np.mean((default - tight) ** 2))
     assert time_step_difference > 1e-3       # Pa: the comparison is not against zero
     assert tolerance_difference < 0.01 * time_step_difference
+
+
+def test_element_mean_tau_transport_is_close_to_the_pointwise_one():
+    """The solver's level-set transport takes the element mean of the SUPG tau.  With a
+    velocity of Courant number up to 0.2 (h = 5 mm, dt = 2 ms, |u| <= 0.5 m/s) one step
+    moves phi to within 1e-5 of the pointwise-tau step's displacement (measured 8e-8)."""
+    from moorfsi.fluid import interface
+    solver = sloshing_solver()
+    solver._build_forms()
+    assert solver._transport.element_tau is not None
+    x, y = ngsolve.x, ngsolve.y
+    velocity = ngsolve.GridFunction(solver.V)
+    velocity.Set(ngsolve.CF((0.5 * ngsolve.sin(np.pi * x / 0.1) * ngsolve.cos(20 * y),
+                             0.3 * ngsolve.cos(np.pi * x / 0.1))))
+    start = solver.phi.vec.FV().NumPy().copy()
+    results, taus = [], []
+    for element_tau in (False, True):
+        solver.phi.vec.FV().NumPy()[:] = start
+        transport = interface.LevelSetTransport(solver.phi, velocity, solver.dx, element_tau=element_tau)
+        transport(0.002)
+        results.append(solver.phi.vec.FV().NumPy().copy())
+        taus.append(transport.element_tau)
+    pointwise, element = results
+    displacement = np.abs(pointwise - start).max()
+    assert displacement > 1e-4
+    assert np.abs(element - pointwise).max() < 1e-5 * displacement
+    tau = taus[1].vec.FV().NumPy()                   # dt/2 / sqrt(1 + C^2), C <= 0.2
+    assert np.all(tau > 0.001 / np.sqrt(1 + 0.25 ** 2)) and np.all(tau <= 0.001 + 1e-15)
+    assert tau.min() < 0.999 * 0.001                 # the velocity enters tau

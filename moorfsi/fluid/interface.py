@@ -93,10 +93,17 @@ class LevelSetTransport:
     preconditioned residual of ``tol`` times that of the right-hand side; a direct solve
     (UMFPACK) is the fallback if GMRES does not get there.  No inflow boundary
     condition: walls have u.n = 0 and the atmosphere top stays in air.
+
+    element_tau: use the element mean of the SUPG tau (an L2 order-0 ``Set`` at every
+    call) instead of its value at each quadrature point: the pointwise tau makes the
+    compiled matrix integrand ~2x costlier; tau = (dt/2) / sqrt(1 + C^2), C = |u| dt / h
+    the Courant number, varies within an element by less than C^2 / 2 relative (0.5 % at
+    C = 0.1), so the mean changes phi by little (measured in tests/test_fluid_speed.py
+    and docs/fluid.md, Speed).
     """
 
     def __init__(self, phi: ngsolve.GridFunction, velocity, dx_rule, tol: float = 1e-12,
-                 maxiter: int = 200, realcompile: bool = False):
+                 maxiter: int = 200, realcompile: bool = False, element_tau: bool = False):
         self.phi = phi
         self.tol = tol
         self.maxiter = maxiter
@@ -107,6 +114,11 @@ class LevelSetTransport:
         h = ngsolve.specialcf.mesh_size
         dt = self.dt
         tau = 1.0 / ngsolve.sqrt((2.0 / dt) ** 2 + (2.0 * ngsolve.Norm(velocity) / h) ** 2)
+        self.element_tau = None
+        if element_tau:
+            self._tau_pointwise = compile_cf(tau, realcompile)
+            self.element_tau = ngsolve.GridFunction(ngsolve.L2(space.mesh, order=0))
+            tau = self.element_tau
         weight = test + tau * velocity * ngsolve.grad(test)
         self.matrix = ngsolve.BilinearForm(space)
         self.matrix += compile_cf((trial / dt + velocity * ngsolve.grad(trial)) * weight, realcompile) * dx_rule
@@ -116,6 +128,8 @@ class LevelSetTransport:
 
     def __call__(self, dt: float) -> None:
         self.dt.Set(dt)
+        if self.element_tau is not None:
+            self.element_tau.Set(self._tau_pointwise)
         self.matrix.Assemble()
         self.rhs.Assemble()
         jacobi = parallel.jacobi(self.matrix, self.phi.space)

@@ -274,7 +274,7 @@ class TwoPhaseSolver:
         self._pressure_inverse = None
         self._mass_correction = interface.MassCorrection(self.phi, self.eps)
         self._transport = interface.LevelSetTransport(self.phi, self._advecting, self.dx,
-                                                      realcompile=self.realcompile)
+                                                      realcompile=self.realcompile, element_tau=True)
 
     # --- one step -----------------------------------------------------------------------
     def step(self, dt: float) -> StepInfo:
