@@ -119,3 +119,21 @@ def test_element_mean_tau_transport_is_close_to_the_pointwise_one():
     tau = taus[1].vec.FV().NumPy()                   # dt/2 / sqrt(1 + C^2), C <= 0.2
     assert np.all(tau > 0.001 / np.sqrt(1 + 0.25 ** 2)) and np.all(tau <= 0.001 + 1e-15)
     assert tau.min() < 0.999 * 0.001                 # the velocity enters tau
+
+
+def test_heaviside_polynomial_sine_equals_sin():
+    """H_eps uses a Taylor-polynomial sine on [-pi, pi]: equal to sin (and H to the
+    formula with sin, and to heaviside_numpy) within 1e-15 over and beyond the band."""
+    import math
+    from moorfsi.fluid import interface
+    mesh = tank_mesh(Tank(length=0.1, height=0.1, depth=0.05, h_far=0.02, h_surface=0.02))
+    point = mesh(0.05, -0.01)
+    eps = 0.003
+    for value in np.linspace(-2 * eps, 2 * eps, 401):
+        x = math.pi * value / eps
+        if abs(x) <= math.pi:
+            assert abs(interface.sine_on_half_period(ngsolve.CF(x))(point) - math.sin(x)) < 1e-15
+        else:
+            assert abs(interface.sine_on_half_period(ngsolve.CF(x))(point) - math.sin(math.copysign(math.pi, x))) < 1e-15
+        h = interface.heaviside(ngsolve.CF(value), eps)(point)
+        assert abs(h - interface.heaviside_numpy(np.array([value]), eps)[0]) < 1e-15
