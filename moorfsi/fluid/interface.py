@@ -15,7 +15,7 @@ import warnings
 import numpy as np
 import ngsolve
 import ngsolve.krylovspace
-from ngsolve import IfPos, cos, sin
+from ngsolve import IfPos, cos
 from scipy.spatial import cKDTree
 
 from moorfsi.fluid import parallel

@@ -337,7 +337,7 @@ class TwoPhaseSolver:
     def _solve_predictor(self) -> None:
         """u*: CG + Jacobi from the extrapolated first guess (_extrapolate_velocity), stopped
         at VELOCITY_TOLERANCE times the preconditioned norm of the rhs (the stop of CG from
-        zero; the good guess makes it 2-3x fewer iterations)."""
+        a zero guess, so a better guess means fewer iterations)."""
         jacobi = parallel.jacobi(self._m, self.V)
         self._scaled_rhs.data = jacobi * self._f.vec
         threshold = self.VELOCITY_TOLERANCE * math.sqrt(abs(ngsolve.InnerProduct(self._scaled_rhs, self._f.vec)))
