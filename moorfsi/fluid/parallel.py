@@ -16,8 +16,10 @@ mesh (all ranks call it, in the same order); files and console output only where
 
 from __future__ import annotations
 
+import contextlib
 import os
 import sys
+import traceback
 import weakref
 from typing import Callable
 
@@ -98,6 +100,25 @@ def distributed_mesh(generate: Callable[[], object]) -> ngsolve.Mesh:
     return ngsolve.Mesh(ngmesh)
 
 
+@contextlib.contextmanager
+def abort_on_error():
+    """Under MPI, an exception on one process stops all of them (``MPI.Abort``) instead of
+    leaving the others waiting in the next collective call; the traceback is printed
+    first, with the rank.  Serial: nothing (the exception propagates as usual)."""
+    try:
+        yield
+    except BaseException:
+        comm = world()
+        if comm is None:
+            raise
+        print(f"error on MPI rank {comm.rank} of {comm.size}; stopping all processes:",
+              file=sys.stderr, flush=True)
+        traceback.print_exc()
+        sys.stderr.flush()
+        comm.Abort(1)
+        raise   # not reached: Abort ends the process
+
+
 # --- linear solvers ---------------------------------------------------------------------
 # the solver used in parallel where the serial code factorises (see inverse()):
 # "iterative" (Krylov with the parallel Jacobi preconditioner) or "masterinverse"
@@ -166,6 +187,15 @@ def max_abs(vector, mesh: ngsolve.Mesh) -> float:
     if not np.isfinite(local):
         local = np.inf   # MPI's MAX is undefined for nan; inf keeps "not finite" global
     return float(world().allreduce(local, op=MPI.MAX))
+
+
+def global_min(value: float, mesh: ngsolve.Mesh) -> float:
+    """The smallest of ``value`` over all processes (serial: value)."""
+    if not is_distributed(mesh):
+        return float(value)
+    from mpi4py import MPI
+
+    return float(world().allreduce(float(value), op=MPI.MIN))
 
 
 def allgather_rows(array: np.ndarray, mesh: ngsolve.Mesh) -> np.ndarray:
