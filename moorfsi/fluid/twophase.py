@@ -277,6 +277,8 @@ class TwoPhaseSolver:
             # with u~.n = -u_inlet_x; without this term (u~, grad q) = 0 makes the left wall
             # impermeable for u~ and the level set never receives the inflowing water
             self._g += 1 / dt * self._inlet_lift[0] * q * ngsolve.ds(definedon=self.mesh.Boundaries("left"))
+            # the water part of the inlet's flux (m^2/s in 2D), integrated over `left`
+            self._inlet_flux_integrand = (1 - interface.heaviside(self.phi, self.eps)) * self._inlet_lift[0]
         self._predicted = self.velocity.vec.CreateVector()
         self._scaled_rhs = self.velocity.vec.CreateVector()
         self._velocity_free = self.V.FreeDofs()
@@ -323,10 +325,12 @@ class TwoPhaseSolver:
         self._m.Assemble()
         self._f.Assemble()
         if self.inlet_velocity is not None:   # lift the inlet values, solve for the rest
+            if not hasattr(self, "_inlet_flux_integrand"):
+                raise RuntimeError("TwoPhaseSolver.inlet_velocity was set after the first step; "
+                                   "set it before (the projection's inlet term is built then)")
             self._inlet_lift.Set(self.inlet_velocity(t_new), BND, definedon=self.mesh.Boundaries("left"))
-            self.inlet_water_flux = ngsolve.Integrate(
-                (1 - interface.heaviside(self.phi, self.eps)) * self._inlet_lift[0], self.mesh, BND,
-                definedon=self.mesh.Boundaries("left"))
+            self.inlet_water_flux = ngsolve.Integrate(self._inlet_flux_integrand, self.mesh, BND,
+                                                      definedon=self.mesh.Boundaries("left"))
             self._f.vec.data -= self._m.mat * self._inlet_lift.vec
         self._solve_predictor()
         if self.inlet_velocity is not None:

@@ -23,8 +23,8 @@ relaxes the velocity only).  Targets:
 
 Both targets are evaluated with numpy at the mesh vertices (any ``moorfsi.waves`` wave,
 ramped or not) and handed to the solver as a P1 field: the level set is P1 (its DOFs are
-the vertex values) and the velocity target is a P1 vector field that the solver
-interpolates exactly into its P2 space.  With ``inlet=True`` (default) and a generation
+the vertex values) and the velocity target is a P1 vector field, updated in place and
+used by the solver's forms as it is.  With ``inlet=True`` (default) and a generation
 zone at the left wall, the same target (its air at rest for ``air="free"``) is the
 Dirichlet value of u_x on ``left`` (the wave inlet of Table III.2; the wall is otherwise
 free-slip, u_x = 0, which contradicts the zone's target where the forcing is strongest);
