@@ -40,6 +40,7 @@ from dataclasses import dataclass
 import numpy as np
 import ngsolve
 
+from moorfsi.fluid import parallel
 from moorfsi.fluid.twophase import RelaxationZone
 from moorfsi.waves.base import Wave
 from moorfsi.waves.relaxation import blending_function
@@ -166,7 +167,6 @@ class WaveMaker:
         # this process's vertices (none on rank 0 of a distributed mesh)
         points = np.array([v.point for v in mesh.vertices]).reshape(-1, 2)
         self.x, self.z = points[:, 0], points[:, 1]
-        from moorfsi.fluid import parallel
         x_min = parallel.global_min(self.x.min(initial=np.inf), mesh)
         self._p1 = ngsolve.VectorH1(mesh, order=1)
         self.relaxation_zones = []
@@ -183,7 +183,9 @@ class WaveMaker:
             zone_air = "surface" if air == "free" else air
             target = self._velocity_target(inside, zone_air) if generation else None
             if target is not None and self.inlet and zone.boundary_side == "left" and self._inlet_target is None:
-                self._inlet_target = target if air != "free" else self._velocity_target(inside, "zero")
+                # free air: a field of its own, needed on the inlet wall's vertices only
+                wall = inside[np.abs(self.x[inside] - x_min) < 1e-9]
+                self._inlet_target = target if air != "free" else self._velocity_target(wall, "zero")
             self.relaxation_zones.append(
                 RelaxationZone(zone.x_start, zone.x_end, zone.boundary_side, zone.alpha_0, target,
                                water_only=generation and air == "free"))
