@@ -5,13 +5,16 @@ of the 0.1 m x 0.1 m sloshing tank, dt = 1e-3 s, with NGSolve's TaskManager on 1
 threads; and a 3D tank of about 200k tetrahedra.  Medians over the timed steps (after
 warm-up steps that also build the forms; on these meshes the forms are compiled to C++,
 TwoPhaseSolver(compile_forms=None), and the first step's wall time, compiler included,
-is reported as "first_step_s").  --profile H: single-thread CPU-time profile of 4 steps
+is reported as "first_step_s").  The coupled implicit stress form that the default split
+one replaced (TwoPhaseSolver(viscous_form="full")) is timed beside it on M1 with 2 threads
+("baseline_full_viscous_form"; --skip-baseline leaves it out).  --profile H: single-thread CPU-time profile of 4 steps
 on the sloshing tank with element size H (m), grouped by NGSolve call.  --parts H:
 single-thread CPU time (process time) of each part of the step (the form assemblies, the
 level-set transport, the velocity CG, ...), medians over --steps steps after 2 warm-up
 steps.
 
-    python benchmarks/twophase.py [--json PATH] [--steps N] [--skip-3d] [--profile H] [--parts H]
+    python benchmarks/twophase.py [--json PATH] [--steps N] [--skip-3d] [--skip-baseline]
+                                  [--profile H] [--parts H]
 """
 
 from __future__ import annotations
@@ -145,9 +148,9 @@ class _TimedSet:
         return getattr(self._gridfunction, name)
 
 
-def sloshing_solver(h):
+def sloshing_solver(h, viscous_form="split"):
     mesh = tank_mesh(Tank(length=0.1, height=0.1, depth=0.05, h_far=h, h_surface=h))
-    solver = TwoPhaseSolver(mesh, h, FluidProperties(nu_water=0.0, nu_air=0.0))
+    solver = TwoPhaseSolver(mesh, h, FluidProperties(nu_water=0.0, nu_air=0.0), viscous_form=viscous_form)
     solver.set_initial(ngsolve.y - 0.005 * ngsolve.cos(np.pi / 0.1 * ngsolve.x))
     return solver
 
@@ -164,6 +167,8 @@ def main():
     parser.add_argument("--json", help="write the results as JSON to this path")
     parser.add_argument("--steps", type=int, default=5, help="timed steps per configuration")
     parser.add_argument("--skip-3d", action="store_true")
+    parser.add_argument("--skip-baseline", action="store_true",
+                        help="do not time the coupled (viscous_form='full') predictor beside the split one")
     parser.add_argument("--profile", type=float, metavar="H", help="only profile one mesh of element size H (m)")
     parser.add_argument("--parts", type=float, metavar="H",
                         help="only time the parts of the step on one mesh of element size H (m), 1 thread CPU")
@@ -193,6 +198,14 @@ def main():
                                "level_set_gmres": solver._transport.iterations}
             print(f"{key:22s} {elements[name]:8d} triangles {results[key]:8.3f} s/step "
                   f"(thesis serial {THESIS[name]} s/step)", flush=True)
+    baseline = {}
+    if not args.skip_baseline:
+        with ngsolve.TaskManager():
+            solver = sloshing_solver(MAXH["M1"], viscous_form="full")
+        baseline["M1_2cores"] = time_steps(solver, 1e-3, 2, args.steps, 2)
+        baseline["M1_2cores_ratio_full_to_split"] = baseline["M1_2cores"] / results["M1_2cores"]
+        print(f"{'M1_2cores, full form':22s} {elements['M1']:8d} triangles {baseline['M1_2cores']:8.3f} s/step "
+              f"({baseline['M1_2cores_ratio_full_to_split']:.2f}x the split form's)", flush=True)
     if not args.skip_3d:
         with ngsolve.TaskManager():
             solver = tank3d_solver()
@@ -206,8 +219,10 @@ def main():
     print("first step (form build, compiler) s:", {k: round(v, 1) for k, v in first_step.items()})
     out = {"s_per_step": results, "thesis_s_per_step": THESIS, "elements": elements,
            "first_step_s": first_step, "iterations_last_step": iterations,
+           "baseline_full_viscous_form": baseline,
            "notes": "incremental projection, P2/P1/P1, dt = 1e-3 s, median of timed steps; "
-                    "forms compiled to C++ (compile_forms=None: meshes >= 20000 elements)"}
+                    "forms compiled to C++ (compile_forms=None: meshes >= 20000 elements); split stress "
+                    "form (viscous_form='split'), the coupled one in baseline_full_viscous_form"}
     if args.json:
         with open(args.json, "w") as handle:
             json.dump(out, handle, indent=2)

@@ -84,36 +84,49 @@ def test_simulate_records_gauges_and_writes_vtk(tmp_path):
     assert list(tmp_path.glob("tank*.pvd")) and list(tmp_path.glob("tank*.vtu"))
 
 
-def stepped_sloshing_solver(steps: int, h: float = 0.005):
+def stepped_sloshing_solver(steps: int, h: float = 0.005, viscous_form: str = "split"):
     """Inviscid first-mode sloshing (0.1 m tank, 5 mm amplitude) after `steps` steps of 2 ms."""
     mesh = tank_mesh(Tank(length=0.1, height=0.1, depth=0.05, h_far=h, h_surface=h))
-    solver = TwoPhaseSolver(mesh, h, FluidProperties(nu_water=0, nu_air=0))
+    solver = TwoPhaseSolver(mesh, h, FluidProperties(nu_water=0, nu_air=0), viscous_form=viscous_form)
     solver.set_initial(ngsolve.y - 0.005 * ngsolve.cos(np.pi / 0.1 * ngsolve.x))
     for _ in range(steps):
         solver.step(0.002)
     return solver
 
 
-def test_predictor_iterative_solve_matches_direct_solve():
-    """CG + Jacobi from the extrapolated guess reaches the direct solution of the predictor."""
-    solver = stepped_sloshing_solver(3)
+@pytest.mark.parametrize("viscous_form", ["split", "full"])
+def test_predictor_iterative_solve_matches_direct_solve(viscous_form):
+    """CG + Jacobi from the extrapolated guess reaches the direct solution of the predictor
+    (split: of each component's system with the shared scalar matrix)."""
+    solver = stepped_sloshing_solver(3, viscous_form=viscous_form)
     captured = {}
     solve = solver._solve_predictor
 
     def capture():
         solve()
-        inverse = solver._m.mat.Inverse(solver.V.FreeDofs(), inverse="sparsecholesky")
-        captured["direct"] = (inverse * solver._f.vec).Evaluate().FV().NumPy().copy()
+        if viscous_form == "full":
+            inverse = solver._m.mat.Inverse(solver.V.FreeDofs(), inverse="sparsecholesky")
+            captured["direct"] = (inverse * solver._f.vec).Evaluate().FV().NumPy().copy()
+        else:
+            captured["direct"] = np.concatenate([
+                (solver._m.mat.Inverse(free, inverse="sparsecholesky") * rhs).Evaluate().FV().NumPy()
+                for free, rhs in zip(solver._component_free, solver._component_rhs)])
         captured["iterative"] = solver.velocity.vec.FV().NumPy().copy()
     solver._solve_predictor = capture
     solver.step(0.002)
     direct, iterative = captured["direct"], captured["iterative"]
     assert np.abs(direct).max() > 1e-3
     # CG stops at a preconditioned residual of VELOCITY_TOLERANCE (1e-6) times that of the
-    # rhs: measured max error 7.2e-5 of max |u*| (in the air, where the artificial
+    # rhs: measured max error 7.2e-5 of max |u*| (full; in the air, where the artificial
     # viscosity makes the block Laplacian-like); 1e-8 gave < 1e-6
     assert np.abs(iterative - direct).max() < 300 * solver.VELOCITY_TOLERANCE * np.abs(direct).max()
     assert 0 < solver.velocity_iterations < 2000
+
+
+def test_bad_viscous_form_is_a_clear_error():
+    mesh = tank_mesh(Tank(length=0.1, height=0.1, depth=0.05, h_far=0.02, h_surface=0.02))
+    with pytest.raises(ValueError, match="viscous_form must be one of .*'split'.*got 'lagged'"):
+        TwoPhaseSolver(mesh, 0.02, viscous_form="lagged")
 
 
 @pytest.mark.slow

@@ -9,10 +9,10 @@ from moorfsi.fluid.mesh import Tank, tank_mesh  # noqa: E402
 from moorfsi.fluid.twophase import FluidProperties, TwoPhaseSolver  # noqa: E402
 
 
-def sloshing_solver(h: float = 0.005) -> TwoPhaseSolver:
-    """Inviscid first-mode sloshing (0.1 m tank, 5 mm amplitude), at rest."""
+def sloshing_solver(h: float = 0.005, viscous_form: str = "split", nu: float = 0.0) -> TwoPhaseSolver:
+    """First-mode sloshing (0.1 m tank, 5 mm amplitude; inviscid by default), at rest."""
     mesh = tank_mesh(Tank(length=0.1, height=0.1, depth=0.05, h_far=h, h_surface=h))
-    solver = TwoPhaseSolver(mesh, h, FluidProperties(nu_water=0, nu_air=0))
+    solver = TwoPhaseSolver(mesh, h, FluidProperties(nu_water=nu, nu_air=nu), viscous_form=viscous_form)
     solver.set_initial(ngsolve.y - 0.005 * ngsolve.cos(np.pi / 0.1 * ngsolve.x))
     return solver
 
@@ -67,8 +67,9 @@ def test_velocity_extrapolation_is_exact_for_quadratics_in_time():
     assert solver._velocity_history == []
 
 
-def gauge_signal(dt: float, steps: int, velocity_tolerance: float | None = None) -> np.ndarray:
-    solver = sloshing_solver()
+def gauge_signal(dt: float, steps: int, velocity_tolerance: float | None = None,
+                 viscous_form: str = "split") -> np.ndarray:
+    solver = sloshing_solver(viscous_form=viscous_form)
     if velocity_tolerance is not None:
         solver.VELOCITY_TOLERANCE = velocity_tolerance
     gauge = solver.mesh(0.0, -0.025)
@@ -90,6 +91,34 @@ def test_velocity_tolerance_error_is_small_against_the_time_step_error():
     tolerance_difference = np.sqrt(np.mean((default - tight) ** 2))
     assert time_step_difference > 1e-3       # Pa: the comparison is not against zero
     assert tolerance_difference < 0.01 * time_step_difference
+
+
+def test_split_viscous_form_is_close_to_the_full_one():
+    """The split stress form (one scalar matrix, the skew part lagged) against the coupled
+    implicit one: the left-wall gauge pressure over 0.05 s differs by under 10 % of the
+    change from halving dt (measured 1.3 %; over 0.4 s: 2.2 %).  The lagged part vanishes
+    for irrotational flow, the water here; the air has the artificial viscosity."""
+    full = gauge_signal(2e-3, 25, viscous_form="full")
+    split = gauge_signal(2e-3, 25, viscous_form="split")
+    halved = gauge_signal(1e-3, 50, viscous_form="full")[1::2]
+    time_step_difference = np.sqrt(np.mean((full - halved) ** 2))
+    assert time_step_difference > 1e-3       # Pa: the comparison is not against zero
+    assert np.sqrt(np.mean((split - full) ** 2)) < 0.1 * time_step_difference
+
+
+def test_split_viscous_form_is_stable_when_viscosity_dominates():
+    """nu = 1 m^2/s in both phases, dt nu / h^2 = 80: the split step stays bounded and the
+    flow dies away (measured: max |u*| peaks at 5.0 mm/s and falls to 1.9 mm/s after 30
+    steps; the full form: 0.7 mm/s).  The split with only the transposed part lagged grew
+    to 55 m/s in the same 30 steps (and at nu = 1e-2 too), which this test would catch."""
+    solver = sloshing_solver(viscous_form="split", nu=1.0)
+    peaks = []
+    for _ in range(30):
+        solver.step(2e-3)
+        peaks.append(np.abs(solver.velocity.vec.FV().NumPy()).max())
+    assert max(peaks) < 0.02
+    assert peaks[-1] < 0.6 * max(peaks)
+    assert all(later <= earlier for earlier, later in zip(peaks[-10:], peaks[-9:]))
 
 
 def test_element_mean_tau_transport_is_close_to_the_pointwise_one():

@@ -130,21 +130,60 @@ SYMMETRIC_POSITIVE_DEFINITE_SOLVERS = ("sparsecholesky", "pardisospd")
 _JACOBI = weakref.WeakKeyDictionary()
 
 
-def jacobi(form: ngsolve.BilinearForm, space: ngsolve.FESpace):
-    """Jacobi preconditioner of an assembled form on the free dofs of ``space``.
+def jacobi(form: ngsolve.BilinearForm, space: ngsolve.FESpace, freedofs: ngsolve.BitArray | None = None):
+    """Jacobi preconditioner of an assembled form on the free dofs of ``space`` (or on
+    ``freedofs``, a BitArray of the space's dofs, when given).
 
-    Serial: ``form.mat.CreateSmoother(space.FreeDofs())`` (as before).  Parallel
+    Serial: ``form.mat.CreateSmoother(freedofs)`` (as before).  Parallel
     (ParallelMatrix has no CreateSmoother): NGSolve's "local" preconditioner, whose
     diagonal is the cumulated (global) one; created once per form, it is registered with
-    the form and updated by every later ``form.Assemble()``.
+    the form and updated by every later ``form.Assemble()``; with ``freedofs`` it acts on
+    the input with its other entries zeroed (the "local" one inverts the space's free
+    dofs and is diagonal, so this is Jacobi on ``freedofs``), by _MaskedInput: NGSolve's
+    own product with a ``Projector`` loses the parallel status of the vector in between
+    (measured: CG converged to a wrong solution, 16 % off; the other order segfaults).
     """
     if not is_distributed(space.mesh):
-        return form.mat.CreateSmoother(space.FreeDofs())
+        return form.mat.CreateSmoother(space.FreeDofs() if freedofs is None else freedofs)
     if form not in _JACOBI:
         preconditioner = ngsolve.Preconditioner(form, "local")
         preconditioner.Update()
         _JACOBI[form] = preconditioner
-    return _JACOBI[form].mat
+    if freedofs is None:
+        return _JACOBI[form].mat
+    return _MaskedInput(_JACOBI[form].mat, freedofs, form.mat.CreateColVector())
+
+
+class _MaskedInput(ngsolve.BaseMatrix):
+    """y = operator * x with the entries of x outside ``freedofs`` taken as zero, for
+    parallel vectors (the zeroed copy keeps x's parallel status)."""
+
+    def __init__(self, operator, freedofs: ngsolve.BitArray, template):
+        super().__init__()
+        self.operator = operator
+        self.fixed = ~np.array(freedofs, dtype=bool)
+        self.masked = template
+
+    def IsComplex(self):   # noqa: N802 (NGSolve's names)
+        return False
+
+    def Height(self):   # noqa: N802
+        return self.masked.size
+
+    def Width(self):   # noqa: N802
+        return self.masked.size
+
+    def CreateColVector(self):   # noqa: N802
+        return self.masked.CreateVector()
+
+    def CreateRowVector(self):   # noqa: N802
+        return self.masked.CreateVector()
+
+    def Mult(self, x, y):   # noqa: N802
+        self.masked.data = x
+        self.masked.SetParallelStatus(x.GetParallelStatus())
+        self.masked.FV().NumPy()[self.fixed] = 0.0
+        y.data = self.operator * self.masked
 
 
 def inverse(form: ngsolve.BilinearForm, space: ngsolve.FESpace, serial: str):

@@ -8,7 +8,11 @@ Discretisation (METHODS.md sections 2-7; choices documented in docs/fluid.md):
 - incremental pressure-correction (Chorin-Temam-Goda) splitting, backward Euler:
   1. level set: SUPG transport with the corrected velocity, mass correction, redistancing;
   2. predictor: rho (u* - u~)/dt + rho (u~ . grad) u~ - div(2 mu eps(u*)) + relaxation
-     = -grad p_d^n + g rho (grad phi - e_z), with rho = rho(phi^{n+1});
+     = -grad p_d^n + g rho (grad phi - e_z), with rho = rho(phi^{n+1}); by default
+     (viscous_form="split") the stress form 2 mu eps(u*) : eps(v) is written
+     2 mu grad u* : grad v - 2 mu skew(grad u) : grad v with the second part (zero for
+     irrotational flow) taken at u~n, so one scalar matrix serves every velocity
+     component (see TwoPhaseSolver);
   3. pressure increment: (1/rho grad psi, grad q) = (u*/dt, grad q), psi = 0 at the
      atmosphere; p_d^{n+1} = p_d^n + psi; u~^{n+1} = u* - dt grad(psi)/rho (kept as a
      CoefficientFunction, not projected).
@@ -104,7 +108,23 @@ class TwoPhaseSolver:
     compile_forms: compile the form integrands to C++ (``Compile(realcompile=True)``:
     about 3x faster assembly, 5-10 s of compiler time per form, once); None (default)
     does so for meshes of REALCOMPILE_ELEMENTS elements and more, where it pays off.
+    viscous_form: "split" (default): the predictor's stress form 2 mu eps(u):eps(v) is
+    written 2 mu grad u : grad v - 2 mu skew(grad u) : grad v.  The first part is
+    implicit and acts on each component alone; the second, the only coupling of the
+    components, is taken at the corrected velocity u~n of the last step.  It vanishes
+    for irrotational flow (the water of a wave or a sloshing mode), so there the split is
+    the implicit form.  The predictor matrix is one scalar P2 matrix shared by the
+    components, each solved by its own CG: a quarter of the assembly and half the matrix
+    entries read per CG iteration.  Stability: with D the stress form and A = mu grad :
+    grad, 0 <= D <= 2A pointwise (D - 2A is minus 2 mu |skew grad u|^2), so the viscous
+    step alone, (M/dt + 2A) u^{n+1} = (M/dt + 2A - D) u^n with mu frozen, has
+    amplification factors in (0, 1] at any viscosity.  Implicit A with the transposed part lagged (D = A + B, -A <= B <= A) would
+    be only marginally stable (factors down to -1 for pure-strain modes) and did blow up
+    on sloshing at dt nu / h^2 = 0.8 (docs/fluid.md).  "full": the coupled implicit form
+    (vector matrix, one CG).
     """
+
+    VISCOUS_FORMS = ("split", "full")
 
     REALCOMPILE_ELEMENTS = 20000
     #: CG stop: preconditioned residual / that of the rhs.  1e-6 changed the sloshing gauge
@@ -117,9 +137,12 @@ class TwoPhaseSolver:
                  properties: FluidProperties | None = None, epsilon_factor: float = 1.5,
                  redistance_every: int = 10, relaxation_zones: list[RelaxationZone] | None = None,
                  quadrature_order: int | None = None, air_artificial_viscosity: float = 1e-2,
-                 compile_forms: bool | None = None):
+                 compile_forms: bool | None = None, viscous_form: str = "split"):
         if not h_surface > 0:
             raise ValueError(f"h_surface must be > 0, got {h_surface!r}")
+        if viscous_form not in self.VISCOUS_FORMS:
+            raise ValueError(f"viscous_form must be one of {self.VISCOUS_FORMS}, got {viscous_form!r}")
+        self.viscous_form = viscous_form
         self.mesh = mesh
         self.dim = mesh.dim
         self.props = properties or FluidProperties()
@@ -248,23 +271,37 @@ class TwoPhaseSolver:
                 zone._target = first if zone._target_in_place else GridFunction(self.V)
                 relaxation_target = relaxation_target + rate * zone._target
         self.relaxation_rate = relaxation_rate     # alpha_0 alpha_b (1/s), summed over zones
-        self._m = ngsolve.BilinearForm(self.V, symmetric=True)
         # mass + viscosity + the Taylor-Galerkin streamline diffusion (dt/2)(u.grad u*,
         # u.grad v): it keeps the explicit convection stable (forward Euler alone amplifies
         # by 1 + (|u| k dt)^2 per step: sloshing grew x2 per 0.25 s without it) and the
         # matrix symmetric
-        matrix = (rho / dt * u * v + 2 * self.mu * InnerProduct(Sym(grad(u)), Sym(grad(v)))
-                  + rho * dt / 2 * (grad(u) * self._advecting) * (grad(v) * self._advecting))
-        if self.relaxation_zones:
-            matrix = matrix + rho * relaxation_rate * u * v
-        self._m += compiled(matrix) * self.dx
-        self._f = ngsolve.LinearForm(self.V)
         old_correction = self._previous_dt * grad(self.increment) / rho_old   # u~n = u*n - correction
         force = (rho / dt * (self.velocity - old_correction) - rho * (grad(self._advecting) * self._advecting)
                  - grad(self.pressure_d) + self.gravity_force)
         if any(zone.target_velocity is not None for zone in self.relaxation_zones):
             force = force + rho * relaxation_target
-        self._f += compiled(force * v) * self.dx
+        rhs = force * v
+        if self.viscous_form == "split":
+            # one scalar P2 space for every component (the VectorH1 component numbering);
+            # no Dirichlet dofs here: each component's CG masks its own (_solve_components)
+            self._component_space = ngsolve.H1(self.mesh, order=2)
+            u, v_component = self._component_space.TnT()
+            viscous = 2 * self.mu * grad(u) * grad(v_component)
+            # 2 mu eps(u):eps(v) - 2 mu grad u : grad v = -2 mu skew(grad u) : grad v, at u~n
+            gradient = grad(self._advecting)
+            rhs = rhs + self.mu * InnerProduct(gradient - gradient.trans, grad(v))
+            self._m = ngsolve.BilinearForm(self._component_space, symmetric=True)
+        else:
+            v_component = v
+            viscous = 2 * self.mu * InnerProduct(Sym(grad(u)), Sym(grad(v)))
+            self._m = ngsolve.BilinearForm(self.V, symmetric=True)
+        matrix = (rho / dt * u * v_component + viscous
+                  + rho * dt / 2 * (grad(u) * self._advecting) * (grad(v_component) * self._advecting))
+        if self.relaxation_zones:
+            matrix = matrix + rho * relaxation_rate * u * v_component
+        self._m += compiled(matrix) * self.dx
+        self._f = ngsolve.LinearForm(self.V)
+        self._f += compiled(rhs) * self.dx
         self._a = ngsolve.BilinearForm(self.Q, symmetric=True)
         self._a += compiled(1 / rho * grad(p) * grad(q)) * self.dx
         self._g = ngsolve.LinearForm(self.Q)
@@ -279,10 +316,19 @@ class TwoPhaseSolver:
             self._g += 1 / dt * self._inlet_lift[0] * q * ngsolve.ds(definedon=self.mesh.Boundaries("left"))
             # the water part of the inlet's flux (m^2/s in 2D), integrated over `left`
             self._inlet_flux_integrand = (1 - interface.heaviside(self.phi, self.eps)) * self._inlet_lift[0]
-        self._predicted = self.velocity.vec.CreateVector()
         self._scaled_rhs = self.velocity.vec.CreateVector()
-        self._velocity_free = self.V.FreeDofs()
-        self._velocity_fixed = ~np.array(self._velocity_free, dtype=bool)
+        self._velocity_fixed = ~np.array(self.V.FreeDofs(), dtype=bool)
+        if self.viscous_form == "split":
+            count = self._component_space.ndof
+            if self.V.ndof != self.dim * count:
+                raise RuntimeError(f"VectorH1 has {self.V.ndof} dofs, not {self.dim} x {count}")
+            # component i of the velocity vector: entries i*count ... (i+1)*count - 1
+            self._component_slices = [slice(i * count, (i + 1) * count) for i in range(self.dim)]
+            self._component_free = [ngsolve.BitArray(list(~self._velocity_fixed[part]))
+                                    for part in self._component_slices]
+            component = GridFunction(self._component_space).vec   # the space's (parallel) dofs
+            self._component_rhs = [component.CreateVector() for _ in range(self.dim)]
+            self._component_work = {name: component.CreateVector() for name in ("scaled", "solution", "lift")}
         self._pressure_inverse = None
         self._mass_correction = interface.MassCorrection(self.phi, self.eps)
         self._transport = interface.LevelSetTransport(self.phi, self._advecting, self.dx,
@@ -331,7 +377,8 @@ class TwoPhaseSolver:
             self._inlet_lift.Set(self.inlet_velocity(t_new), BND, definedon=self.mesh.Boundaries("left"))
             self.inlet_water_flux = ngsolve.Integrate(self._inlet_flux_integrand, self.mesh, BND,
                                                       definedon=self.mesh.Boundaries("left"))
-            self._f.vec.data -= self._m.mat * self._inlet_lift.vec
+            if self.viscous_form == "full":   # split: per component in _solve_components
+                self._f.vec.data -= self._m.mat * self._inlet_lift.vec
         self._solve_predictor()
         if self.inlet_velocity is not None:
             self.velocity.vec.data += self._inlet_lift.vec
@@ -356,19 +403,60 @@ class TwoPhaseSolver:
     def _solve_predictor(self) -> None:
         """u*: CG + Jacobi from the extrapolated first guess (_extrapolate_velocity), stopped
         at VELOCITY_TOLERANCE times the preconditioned norm of the rhs (the stop of CG from
-        a zero guess, so a better guess means fewer iterations)."""
-        jacobi = parallel.jacobi(self._m, self.V)
-        self._scaled_rhs.data = jacobi * self._f.vec
-        threshold = self.VELOCITY_TOLERANCE * math.sqrt(abs(ngsolve.InnerProduct(self._scaled_rhs, self._f.vec)))
+        a zero guess, so a better guess means fewer iterations).  Split viscous form: one CG
+        per component with the shared scalar matrix (_solve_components)."""
         guess = self.velocity.vec
         self._extrapolate_velocity(self.time + self._dt.Get())
         guess.FV().NumPy()[self._velocity_fixed] = 0.0    # Dirichlet (u.n = 0) entries
+        if self.viscous_form == "split":
+            self._solve_components()
+            return
+        jacobi = parallel.jacobi(self._m, self.V)
+        self._scaled_rhs.data = jacobi * self._f.vec
+        threshold = self.VELOCITY_TOLERANCE * math.sqrt(abs(ngsolve.InnerProduct(self._scaled_rhs, self._f.vec)))
         if threshold == 0.0:
             guess[:] = 0.0
             return
         solver = ngsolve.krylovspace.CGSolver(self._m.mat, jacobi, tol=None, atol=threshold, maxiter=2000)
         solver.Solve(rhs=self._f.vec, sol=guess, initialize=False)
         self.velocity_iterations = solver.iterations
+
+    def _solve_components(self) -> None:
+        """The split predictor: for each component i, K u*_i = f_i - K lift_i on its free
+        dofs, K the scalar matrix (mass, 2 mu grad : grad, streamline diffusion, relaxation).  The stop is that of the coupled CG: the preconditioned
+        residual of all components together below VELOCITY_TOLERANCE times that of the rhs
+        (each component gets 1/sqrt(dim) of it).  velocity_iterations: summed over the
+        components (the matrix-vector products)."""
+        matrix = self._m.mat
+        jacobi = [parallel.jacobi(self._m, self._component_space, free) for free in self._component_free]
+        rhs_all, velocity_all = self._f.vec.FV().NumPy(), self.velocity.vec.FV().NumPy()
+        lift_all = self._inlet_lift.vec.FV().NumPy()
+        rhs_status, velocity_status = self._f.vec.GetParallelStatus(), self.velocity.vec.GetParallelStatus()
+        scaled, solution, lift = (self._component_work[name] for name in ("scaled", "solution", "lift"))
+        # the components' right-hand sides (inlet lift subtracted) and their norms first
+        squared_norm = 0.0
+        for part, preconditioner, rhs in zip(self._component_slices, jacobi, self._component_rhs):
+            rhs.FV().NumPy()[:] = rhs_all[part]
+            rhs.SetParallelStatus(rhs_status)
+            if self.inlet_velocity is not None:
+                lift.FV().NumPy()[:] = lift_all[part]
+                lift.SetParallelStatus(velocity_status)
+                rhs.data -= matrix * lift
+            scaled.data = preconditioner * rhs
+            squared_norm += abs(ngsolve.InnerProduct(scaled, rhs))
+        threshold = self.VELOCITY_TOLERANCE * math.sqrt(squared_norm / self.dim)
+        if threshold == 0.0:
+            velocity_all[:] = 0.0
+            return
+        self.velocity_iterations = 0
+        for part, preconditioner, rhs in zip(self._component_slices, jacobi, self._component_rhs):
+            solution.FV().NumPy()[:] = velocity_all[part]
+            solution.SetParallelStatus(velocity_status)
+            solver = ngsolve.krylovspace.CGSolver(matrix, preconditioner, tol=None, atol=threshold, maxiter=2000)
+            solver.Solve(rhs=rhs, sol=solution, initialize=False)
+            solution.Cumulate()
+            velocity_all[part] = solution.FV().NumPy()
+            self.velocity_iterations += solver.iterations
 
     def _extrapolate_velocity(self, t_new: float) -> None:
         """Store u*^n (at self.time) and overwrite self.velocity with the Lagrange
