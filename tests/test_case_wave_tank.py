@@ -39,6 +39,9 @@ def test_wave_tank_case_builds_a_generating_solver():
     solver = build_solver(load_case_text(mutate(('generation_air = "free"', 'generation_air = "zero"'))).fluid,
                           case.waves, case.environment)
     assert not solver.relaxation_zones[0].water_only
+    assert solver.viscous_form == "split"                     # the default
+    text = mutate(('generation_air = "free"', 'generation_air = "free"\nviscous_form = "full"'))
+    assert build_solver(load_case_text(text).fluid, case.waves, case.environment).viscous_form == "full"
 
 
 def test_cli_runs_the_wave_tank_case(tmp_path):
@@ -63,6 +66,8 @@ def test_cli_runs_the_wave_tank_case(tmp_path):
      ["relax_level_set"]),
     ((("[fluid.tank]", "[fluid.tank]\nwidth = 0.2"),), ["2D only"]),
     ((('generation_air = "free"', 'generation_air = "wind"'),), ["generation_air", "free"]),
+    ((('generation_air = "free"', 'generation_air = "free"\nviscous_form = "lagged"'),),
+     ["viscous_form", "split", "full", "lagged"]),
 ])
 def test_bad_wave_tank_keys(replacements, expected):
     with pytest.raises(CaseError) as info:

@@ -102,6 +102,10 @@ class Fluid(Strict):
     #: relaxed; the inlet's air is still), "zero" (relaxed to rest), "surface" (to the
     #: wave's surface velocity continued upward)
     generation_air: Literal["free", "zero", "surface"] = "free"
+    #: the predictor's stress form (TwoPhaseSolver.viscous_form): "split" (one scalar
+    #: matrix for all components, the skew part lagged; exact for irrotational flow) or
+    #: "full" (coupled implicit; for viscosity-dominated rotational flows)
+    viscous_form: Literal["split", "full"] = "split"
     initial: FluidInitial = FluidInitial()
     pressure_gauges: list[list[FiniteFloat]] = []
     elevation_gauges: list[FiniteFloat] = []
@@ -206,7 +210,8 @@ def build_solver(fluid: Fluid, waves=None, environment=None, base_dir=None):
                             FluidProperties(fluid.rho_water, fluid.rho_air, fluid.nu_water, fluid.nu_air,
                                             environment.gravity),
                             epsilon_factor=fluid.epsilon_factor, redistance_every=fluid.redistance_every,
-                            relaxation_zones=relaxation, air_artificial_viscosity=fluid.air_artificial_viscosity)
+                            relaxation_zones=relaxation, air_artificial_viscosity=fluid.air_artificial_viscosity,
+                            viscous_form=fluid.viscous_form)
     if maker is not None:
         maker.attach(solver)
     vertical = ngsolve.y if tank.dim == 2 else ngsolve.z

@@ -114,14 +114,16 @@ class TwoPhaseSolver:
     components, is taken at the corrected velocity u~n of the last step.  It vanishes
     for irrotational flow (the water of a wave or a sloshing mode), so there the split is
     the implicit form.  The predictor matrix is one scalar P2 matrix shared by the
-    components, each solved by its own CG: a quarter of the assembly and half the matrix
-    entries read per CG iteration.  Stability: with D the stress form and A = mu grad :
+    components, each solved by its own CG: a quarter of the element-matrix entries to
+    assemble (the assembly measured 2.3x faster on M1) and half the matrix entries read
+    per CG iteration.  Stability: with D the stress form and A = mu grad :
     grad, 0 <= D <= 2A pointwise (D - 2A is minus 2 mu |skew grad u|^2), so the viscous
     step alone, (M/dt + 2A) u^{n+1} = (M/dt + 2A - D) u^n with mu frozen, has
-    amplification factors in (0, 1] at any viscosity.  Implicit A with the transposed part lagged (D = A + B, -A <= B <= A) would
-    be only marginally stable (factors down to -1 for pure-strain modes) and did blow up
-    on sloshing at dt nu / h^2 = 0.8 (docs/fluid.md).  "full": the coupled implicit form
-    (vector matrix, one CG).
+    amplification factors in (0, 1] at any viscosity.  Implicit A with the transposed
+    part lagged (D = A + B, -A <= B <= A) would be only marginally stable (factors down
+    to -1 for pure-strain modes) and did blow up on sloshing at dt nu / h^2 = 0.8
+    (docs/fluid.md).  "full": the coupled implicit form (vector matrix, one CG), for
+    viscosity-dominated rotational flows, where the lag costs accuracy.
     """
 
     VISCOUS_FORMS = ("split", "full")
@@ -423,9 +425,10 @@ class TwoPhaseSolver:
 
     def _solve_components(self) -> None:
         """The split predictor: for each component i, K u*_i = f_i - K lift_i on its free
-        dofs, K the scalar matrix (mass, 2 mu grad : grad, streamline diffusion, relaxation).  The stop is that of the coupled CG: the preconditioned
-        residual of all components together below VELOCITY_TOLERANCE times that of the rhs
-        (each component gets 1/sqrt(dim) of it).  velocity_iterations: summed over the
+        dofs, K the scalar matrix (mass, 2 mu grad : grad, streamline diffusion,
+        relaxation).  The stop is that of the coupled CG: the preconditioned residual of
+        all components together below VELOCITY_TOLERANCE times that of the rhs (each
+        component gets 1/sqrt(dim) of it).  velocity_iterations: summed over the
         components (the matrix-vector products)."""
         matrix = self._m.mat
         jacobi = [parallel.jacobi(self._m, self._component_space, free) for free in self._component_free]
