@@ -1,6 +1,7 @@
 """The ``moorfsi`` command: run, check and validate cases.
 
-    moorfsi run [CASE.toml] [--out DIR]   run a case (the built-in default without CASE)
+    moorfsi run [CASE.toml] [--out DIR] [--resume] [--checkpoint-every WALL_SECONDS]
+                                          run a case (the built-in default without CASE)
     moorfsi check CASE.toml               validate a case file only
     moorfsi validate NAME [--quick]       run a thesis validation case (``--list`` names them)
     moorfsi waves CASE.toml [--out DIR]   plot the [waves] of a case: gauges, spectrum, profiles
@@ -68,6 +69,7 @@ def command_check(args) -> int:
 def command_run(args) -> int:
     from moorfsi.case import CaseError
     from moorfsi.mooring.moordyn_input import is_moordyn_file
+    from moorfsi.runs import ResumeRefused, check_output_folder, run_case
 
     if args.case and is_moordyn_file(args.case):
         return _run_moordyn(args)
@@ -77,47 +79,38 @@ def command_run(args) -> int:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     out_dir = Path(args.out) if args.out else Path("results") / case.name
+    problem = check_output_folder(out_dir)
+    if problem:
+        print(f"error: {problem}", file=sys.stderr)
+        return 2
     from moorfsi.fluid.parallel import launched_size
 
-    if launched_size() > 1 and case.fluid is None:
+    if launched_size() > 1 and case.run_kind() != "fluid":
         print(f"error: {case_path}: only [fluid] cases run under mpirun; run without mpirun",
               file=sys.stderr)
         return 2
-    if case.fluid is not None:
-        from moorfsi.io.fluid_run import run_fluid
-
-        try:
-            summary = run_fluid(case, case_path, out_dir, console=_console())
-        except (ValueError, RuntimeError) as exc:
-            print(f"error: {case_path}: {exc}", file=sys.stderr)
-            return 1
-        return 1 if summary["stopped_early"] else 0
-    if case.mooring is None:
+    if case.run_kind() is None:
         print(f"error: {case_path}: nothing to run: the case has no [mooring] or [fluid] "
               "section", file=sys.stderr)
         return 2
-    from moorfsi.io.statics_run import run_mooring_statics
-
+    if args.checkpoint_every is not None and not args.checkpoint_every > 0:
+        print(f"error: --checkpoint-every = {args.checkpoint_every}: give a positive number of "
+              "wall-clock seconds", file=sys.stderr)
+        return 2
     try:
-        console = _console()
-        run_mooring_statics(case, case_path, out_dir, console=console)
-        if case.dynamics is not None and case.body.inertia is not None:
-            from moorfsi.io.moored_body_run import run_moored_body
-
-            run_moored_body(case, case_path, out_dir, console=console)
-        elif case.dynamics is not None:
-            from moorfsi.io.dynamics_run import run_mooring_dynamics
-
-            run_mooring_dynamics(case, case_path, out_dir, console=console)
+        return run_case(case, case_path, out_dir, console=_console(), resume=args.resume,
+                        checkpoint_every=args.checkpoint_every)
+    except ResumeRefused as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
     except (ValueError, RuntimeError) as exc:
         print(f"error: {case_path}: {exc}", file=sys.stderr)
         return 1
-    return 0
 
 
 def command_waves(args) -> int:
     from moorfsi.case import CaseError
-    from moorfsi.case.waves import WaveInputError
+    from moorfsi.build import WaveInputError
     from moorfsi.waves.plots import waves_command
 
     try:
@@ -186,6 +179,11 @@ def build_parser() -> argparse.ArgumentParser:
     run = sub.add_parser("run", help="run a case file (default: the built-in mooring case)")
     run.add_argument("case", nargs="?", help="case file (TOML); omitted: the default case")
     run.add_argument("--out", help="output folder (default results/<case name>)")
+    run.add_argument("--resume", action="store_true",
+                     help="continue the run in --out from its latest checkpoint")
+    run.add_argument("--checkpoint-every", type=float, metavar="WALL_SECONDS",
+                     help="checkpoint interval in wall-clock seconds (overrides the case's "
+                          "[output] checkpoint_every)")
     run.set_defaults(func=command_run)
 
     check = sub.add_parser("check", help="validate a case file without running it")

@@ -77,7 +77,7 @@ def test_divergence_keeps_last_good_state(tmp_path):
                           failure_path=tmp_path / "last.npz")
     with pytest.raises(CableDivergenceError, match="last good state") as err:
         sim.advance(1.0)
-    t, q, v, acc = err.value.state
+    t, q, v, acc = (err.value.state[k] for k in ("t", "q", "v", "acc"))
     assert t == sim.state.t and np.all(np.isfinite(q))
     saved = np.load(tmp_path / "last.npz")
     assert np.array_equal(saved["q"], q)

@@ -11,7 +11,8 @@ import pytest
 pytest.importorskip("ngsolve")
 
 from moorfsi.case import CaseError, load_case_text  # noqa: E402
-from moorfsi.case.fluid import build_solver, fluid_wave_problems  # noqa: E402
+from moorfsi.build.fluid import build_solver  # noqa: E402
+from moorfsi.case.fluid import fluid_wave_problems  # noqa: E402
 from moorfsi.cli import main  # noqa: E402
 
 CASE = Path(__file__).resolve().parents[1] / "cases" / "fluid_wave_tank.toml"

@@ -10,7 +10,8 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from moorfsi.case.waves import ALLOWED, WaveInputError, WavesSection, build_wave
+from moorfsi.build.waves import WaveInputError, build_wave
+from moorfsi.case.waves import ALLOWED, WavesSection
 
 CASES_DIR = Path(__file__).resolve().parents[1] / "cases"
 

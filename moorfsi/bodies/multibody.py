@@ -63,8 +63,14 @@ import scipy.sparse
 import scipy.sparse.linalg
 
 from moorfsi.bodies import rotations
+from moorfsi.errors import DivergenceError
 from moorfsi.bodies.rigid_body import (BodyPoint, ComponentPoint, DofDamper, GroundPoint,
                                        LinearSpring, RigidBody)
+
+
+class MultibodyDivergenceError(DivergenceError):
+    """A multibody step that failed (Newton did not converge, a singular system or a
+    non-finite state); the system is back at ``state`` (its last good snapshot)."""
 
 
 # ---------------------------------------------------------------------- joints
@@ -398,9 +404,21 @@ class MultibodySystem:
         correction = {b.name: b.stabilisation_added_mass_global() @ b.acceleration
                       for b in self._free_bodies}
         h = dt / self.substeps
-        for _ in range(self.substeps):
-            self._substep(h, external, correction)
-            self.time += h
+        good = self.snapshot()
+        try:
+            for _ in range(self.substeps):
+                self._substep(h, external, correction)
+                self.time += h
+                if not self._state_is_finite():
+                    raise FloatingPointError(f"non-finite body or component state at t = {self.time:.6g} s")
+        except (RuntimeError, FloatingPointError, np.linalg.LinAlgError) as error:
+            if isinstance(error, DivergenceError):
+                raise
+            self.restore(good)
+            raise MultibodyDivergenceError(
+                f"multibody step from t = {good['time']:.6g} s failed: {error}", state=good,
+                time=good["time"], diagnosis="try a smaller time step, more sub-steps, or check "
+                "the joints and the free DOFs") from error
         for body in self.bodies:
             end = np.concatenate([body.velocity, body.angular_velocity])
             body.acceleration = (end - start_velocity[body.name]) / dt
@@ -415,6 +433,50 @@ class MultibodySystem:
                            "velocity": b.velocity.copy(), "angular_velocity": b.angular_velocity,
                            "acceleration": b.acceleration.copy()}
         return out
+
+    def steps(self, dt: float, t_end: float | None = None, external_forces=None):
+        """Step by ``dt`` (s) until ``t_end`` (forever when None), yielding :meth:`state`
+        after every step.  ``external_forces`` as for :meth:`step`."""
+        while t_end is None or self.time < t_end - 1e-9 * dt:
+            yield self.step(dt, external_forces)
+
+    def snapshot(self) -> dict:
+        """The whole state (copies; plain arrays and floats): bodies, components, joint
+        reactions, time.  :meth:`restore` of it continues bit for bit."""
+        bodies = {b.name: {"position": b.position.copy(), "orientation": b.orientation.copy(),
+                           "velocity": b.velocity.copy(),
+                           "angular_velocity_body": b.angular_velocity_body.copy(),
+                           "acceleration": b.acceleration.copy()} for b in self.bodies}
+        components = {str(k): {"positions": np.array(c.positions, dtype=float),
+                               "velocities": np.array(c.velocities, dtype=float)}
+                      for k, c in enumerate(self.components)}
+        joints = {str(k): {name: np.array(getattr(joint, name), dtype=float)
+                           for name in ("reaction", "reaction_moment") if hasattr(joint, name)}
+                  for k, joint in enumerate(self.joints)}
+        return {"time": float(self.time), "newton_iterations": int(self.newton_iterations),
+                "bodies": bodies, "components": components, "joints": joints}
+
+    def restore(self, snapshot: dict) -> None:
+        """Set the state from a :meth:`snapshot` of a system built the same way."""
+        self.time = float(snapshot["time"])
+        self.newton_iterations = int(snapshot["newton_iterations"])
+        for body in self.bodies:
+            saved = snapshot["bodies"][body.name]
+            for name in ("position", "orientation", "velocity", "angular_velocity_body",
+                         "acceleration"):
+                setattr(body, name, np.array(saved[name], dtype=float))
+        for k, component in enumerate(self.components):
+            saved = snapshot["components"][str(k)]
+            component.positions = np.array(saved["positions"], dtype=float)
+            component.velocities = np.array(saved["velocities"], dtype=float)
+        for k, joint in enumerate(self.joints):
+            for name, value in snapshot["joints"][str(k)].items():
+                setattr(joint, name, np.array(value, dtype=float))
+
+    def _state_is_finite(self) -> bool:
+        return (all(np.all(np.isfinite(b.position)) and np.all(np.isfinite(b.velocity))
+                    and np.all(np.isfinite(b.orientation)) for b in self.bodies)
+                and all(np.all(np.isfinite(c.positions)) for c in self.components))
 
     # -------------------------------------------------------------- the sub-step
     def _substep(self, h, external, correction):

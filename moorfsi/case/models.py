@@ -6,7 +6,7 @@ Units are SI throughout: m, kg, s, N.  z is up, still water at z = 0, seabed at 
 from __future__ import annotations
 
 import math
-from typing import Annotated
+from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
@@ -174,9 +174,26 @@ class Dynamics(Strict):
         return self
 
 
+class Output(Strict):
+    """Checkpoints of time-stepped runs: every ``checkpoint_every`` seconds of wall-clock
+    time (``checkpoint_clock = "wall"``, default every 5 minutes) or of simulated time
+    (``"simulated"``); ``moorfsi run --checkpoint-every`` overrides it (wall seconds)."""
+
+    checkpoint_every: PositiveFloat = 300.0
+    checkpoint_clock: Literal["wall", "simulated"] = "wall"
+
+
+#: what ``moorfsi run`` does with a case, and the sections each kind needs
+RUN_KINDS = {"statics": ("mooring",), "mooring-dynamics": ("mooring", "dynamics"),
+             "moored-body": ("mooring", "dynamics"), "fluid": ("fluid",)}
+
+
 class Case(Strict):
     name: str = "case"
     description: str = ""
+    #: the run kind; inferred from the sections when absent (see :meth:`run_kind`)
+    kind: Literal["statics", "mooring-dynamics", "moored-body", "fluid"] | None = None
+    output: Output = Field(default_factory=Output)
     environment: Environment = Field(default_factory=Environment)
     mooring: Mooring | None = None
     waves: WavesSection | None = None
@@ -185,9 +202,35 @@ class Case(Strict):
     statics: Statics = Field(default_factory=Statics)
     dynamics: Dynamics | None = None
 
+    def run_kind(self) -> str | None:
+        """``kind`` if given, else inferred: "fluid" with [fluid], "moored-body" with
+        [dynamics] and body.inertia, "mooring-dynamics" with [dynamics], "statics" with
+        [mooring]; None when there is nothing to run."""
+        if self.kind is not None:
+            return self.kind
+        if self.fluid is not None:
+            return "fluid"
+        if self.dynamics is not None:
+            return "moored-body" if self.body.inertia is not None else "mooring-dynamics"
+        if self.mooring is not None:
+            return "statics"
+        return None
+
     @model_validator(mode="after")
     def _consistent(self):
         problems = []
+        if self.kind is not None:
+            missing = [f"[{name}]" for name in RUN_KINDS[self.kind] if getattr(self, name) is None]
+            if missing:
+                problems.append(f"kind = {self.kind!r} needs {' and '.join(missing)}")
+            if self.kind == "moored-body" and self.body.inertia is None:
+                problems.append("kind = 'moored-body' needs body.inertia (a free body)")
+            if self.kind == "mooring-dynamics" and self.body.inertia is not None:
+                problems.append("kind = 'mooring-dynamics' moves the fairleads by dynamics.motion; "
+                                "remove body.inertia or use kind = 'moored-body'")
+        if self.fluid is not None and self.dynamics is not None and self.kind is None:
+            problems.append("the case has both [fluid] and [dynamics]: say which to run with "
+                            "kind = 'fluid', 'mooring-dynamics' or 'moored-body'")
         if self.waves is not None:
             problems += self.waves.environment_problems(self.environment.depth,
                                                         self.environment.gravity)

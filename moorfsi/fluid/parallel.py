@@ -237,6 +237,17 @@ def global_min(value: float, mesh: ngsolve.Mesh) -> float:
     return float(world().allreduce(float(value), op=MPI.MIN))
 
 
+def any_rank(flags, mesh: ngsolve.Mesh) -> list[bool]:
+    """Each flag true if it is true on any process (serial: the flags), so every rank takes
+    the same decision (checkpoint now, stop now)."""
+    flags = [bool(flag) for flag in flags]
+    if not is_distributed(mesh):
+        return flags
+    from mpi4py import MPI
+
+    return [bool(v) for v in world().allreduce(np.array(flags, dtype=np.int32), op=MPI.MAX)]
+
+
 def allgather_rows(array: np.ndarray, mesh: ngsolve.Mesh) -> np.ndarray:
     """Rows of ``array`` (n_local, k) from all processes, in rank order (serial: array)."""
     if not is_distributed(mesh):

@@ -10,7 +10,6 @@ last good state (written to VTK when an output path is set).
 
 from __future__ import annotations
 
-import copy
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -19,7 +18,7 @@ from typing import Callable
 import ngsolve
 
 from moorfsi.fluid import parallel
-from moorfsi.fluid.twophase import TwoPhaseSolver
+from moorfsi.fluid.twophase import FluidDivergenceError, TwoPhaseSolver
 
 
 @dataclass
@@ -63,18 +62,10 @@ def simulate(solver: TwoPhaseSolver, duration: float, dt_max: float, *, cfl_max:
         if dt < dt_min:
             result.stopped_early = f"time step {dt:.3g} s below dt_min {dt_min:.3g} s at t = {solver.time:.6g} s"
             break
-        saved = [gf.vec.CreateVector() for gf in (solver.velocity, solver.pressure_d, solver.increment, solver.phi)]
-        for vec, gf in zip(saved, (solver.velocity, solver.pressure_d, solver.increment, solver.phi)):
-            vec.data = gf.vec
-        state = (solver.time, solver.step_count, solver._dt.Get())
         try:
             info = solver.step(dt)
-        except FloatingPointError as error:
-            for vec, gf in zip(saved, (solver.velocity, solver.pressure_d, solver.increment, solver.phi)):
-                gf.vec.data = vec
-            solver.time, solver.step_count = state[0], state[1]
-            solver._dt.Set(state[2])
-            result.stopped_early = str(error) + "; state restored to the last good step"
+        except FluidDivergenceError as error:   # the solver is back at its last good state
+            result.stopped_early = str(error)
             break
         result.time.append(info.time)
         result.dt.append(dt)

@@ -33,6 +33,7 @@ import ngsolve
 import ngsolve.krylovspace
 from ngsolve import CF, BND, GridFunction, Sym, InnerProduct, grad
 
+from moorfsi.errors import DivergenceError
 from moorfsi.fluid import interface, parallel
 from moorfsi.fluid.mesh import Tank
 
@@ -92,6 +93,10 @@ class StepInfo:
     max_velocity: float
     water_volume: float
     mass_shift: float
+
+
+class FluidDivergenceError(DivergenceError):
+    """A two-phase step that met a non-finite value; the solver is back at ``state``."""
 
 
 class TwoPhaseSolver:
@@ -338,12 +343,24 @@ class TwoPhaseSolver:
 
     # --- one step -----------------------------------------------------------------------
     def step(self, dt: float) -> StepInfo:
-        """Advance by dt (s): level set, predictor, pressure increment."""
+        """Advance by dt (s): level set, predictor, pressure increment.  A step that meets
+        a non-finite value restores the state before it and raises
+        :class:`FluidDivergenceError` carrying that state."""
         if not hasattr(self, "_m"):
             self._build_forms()
         if self.target_volume is None:
             raise RuntimeError("TwoPhaseSolver.step: call set_initial first")
-        # 1. free surface at t + dt, moved by the corrected velocity u~n
+        good = self.snapshot()
+        try:
+            return self._step(dt)
+        except FloatingPointError as error:
+            self.restore(good)
+            raise FluidDivergenceError(f"{error}; state restored to the last good step "
+                                       f"(t = {good['time']:.6g} s)", state=good, time=good["time"],
+                                       diagnosis="lower dt_max or cfl_max, or refine the mesh at "
+                                                 "the free surface") from None
+
+    def _step(self, dt: float) -> StepInfo:        # 1. free surface at t + dt, moved by the corrected velocity u~n
         self._advecting_interleaved.Set(self._corrected_velocity_compiled)
         interleaved = self._advecting_interleaved.vec.FV().NumPy()
         self._advecting.vec.FV().NumPy()[:] = interleaved.reshape(-1, self.dim).T.ravel()
@@ -401,6 +418,59 @@ class TwoPhaseSolver:
             raise FloatingPointError(f"TwoPhaseSolver.step: non-finite velocity at t = {t_new:.6g} s")
         return StepInfo(time=self.time, dt=dt, cfl=umax * dt / self.h_min, max_velocity=umax,
                         water_volume=volume, mass_shift=shift)
+
+    # --- the state as a value -------------------------------------------------------
+    #: the GridFunctions that make the state (phi^n, u*^n, p_d^n, psi^n)
+    STATE_FIELDS = ("velocity", "pressure_d", "increment", "phi")
+
+    def snapshot(self) -> dict:
+        """The whole state (copies of this process's vector entries, and scalars): a
+        solver built the same way continues bit for bit from :meth:`restore` of it.
+        Under MPI each rank holds (and saves) its own part."""
+        state = {name: getattr(self, name).vec.FV().NumPy().copy() for name in self.STATE_FIELDS}
+        history = getattr(self, "_velocity_history", [])
+        state["velocity_history_times"] = np.array([t for t, _ in history], dtype=float)
+        state["velocity_history"] = np.array([vec.FV().NumPy().copy() for _, vec in history]) \
+            if history else np.zeros((0, self.velocity.vec.size))
+        previous_dt = self._previous_dt.Get() if hasattr(self, "_previous_dt") else self._dt.Get()
+        state.update(time=float(self.time), step_count=int(self.step_count), dt=float(self._dt.Get()),
+                     previous_dt=float(previous_dt),
+                     target_volume=float(np.nan if self.target_volume is None else self.target_volume),
+                     inlet_water_flux=float(self.inlet_water_flux))
+        return state
+
+    def restore(self, state: dict) -> None:
+        """Set the state from a :meth:`snapshot` (of this solver or one built the same way)."""
+        for name in self.STATE_FIELDS:
+            values = np.asarray(state[name])
+            target = getattr(self, name).vec.FV().NumPy()
+            if values.shape != target.shape:
+                raise ValueError(f"TwoPhaseSolver.restore: {name} has {values.size} values, the "
+                                 f"mesh {target.size}: not a snapshot of this case")
+            target[:] = values
+        self._velocity_history = []
+        for t, values in zip(np.asarray(state["velocity_history_times"]), np.asarray(state["velocity_history"])):
+            vec = self.velocity.vec.CreateVector()
+            vec.FV().NumPy()[:] = values
+            self._velocity_history.append((float(t), vec))
+        self.time, self.step_count = float(state["time"]), int(state["step_count"])
+        self._dt.Set(float(state["dt"]))
+        if not hasattr(self, "_m"):
+            self._build_forms()
+        self._previous_dt.Set(float(state["previous_dt"]))
+        target = float(state["target_volume"])
+        self.target_volume = None if np.isnan(target) else target
+        self.inlet_water_flux = float(state["inlet_water_flux"])
+
+    def steps(self, time_step, t_end: float | None = None):
+        """Step until ``t_end`` (s; forever when None), yielding the :class:`StepInfo` of
+        every step.  ``time_step(solver) -> dt`` chooses each step (e.g. the CFL limit of
+        ``moorfsi.fluid.run.stable_time_step``); it is cut to land on ``t_end``."""
+        while t_end is None or self.time < t_end - 1e-12:
+            dt = time_step(self)
+            if t_end is not None:
+                dt = min(dt, t_end - self.time)
+            yield self.step(dt)
 
     def _solve_predictor(self) -> None:
         """u*: CG + Jacobi from the extrapolated first guess (_extrapolate_velocity), stopped

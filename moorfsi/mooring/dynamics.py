@@ -30,16 +30,14 @@ import numpy as np
 from scipy.linalg import solve_banded  # noqa: F401  (re-exported for users)
 from scipy.linalg.lapack import dgbsv as _dgbsv
 
+from moorfsi.errors import DivergenceError
 from moorfsi.mooring import _cable_kernels as kern
 from moorfsi.mooring.cable import Cable
 
 
-class CableDivergenceError(RuntimeError):
-    """Raised when a cable solve diverges; ``state`` is the last good (t, q, v, acc)."""
-
-    def __init__(self, message, state=None):
-        super().__init__(message)
-        self.state = state
+class CableDivergenceError(DivergenceError):
+    """Raised when a cable solve diverges; ``state`` is the last good state (a dict with
+    ``t``, ``q``, ``v``, ``acc``; from ``CableSimulation`` the whole ``snapshot()``)."""
 
 
 def _eliminate(ab, rhs, dofs):
@@ -126,7 +124,8 @@ def solve_static(cable: Cable, q0, t: float = 0.0, tol: float = 1e-8, max_iterat
         raise CableDivergenceError(
             f"solve_static: Newton did not converge after {max_iterations} iterations "
             f"(max residual {norm:.3e} N, tolerance {tol * scale:.3e} N); start from a state in "
-            f"tension or call relax() first", state=(t, q, zero, zero))
+            f"tension or call relax() first", state={"t": t, "q": q, "v": zero, "acc": zero},
+            time=t)
     return q, {"iterations": max_iterations, "residual_N": norm, "converged": False}
 
 
@@ -187,13 +186,18 @@ class CableSimulation:
     Parameters: cable; q0 (initial unknowns; velocities zero unless v0); step (s);
     rho_inf; tol (Newton residual tolerance relative to the line weight); max_iterations;
     min_step (s); output_every (steps between recorded samples); record_positions;
-    failure_path: where the last good state is written (``.npz``) if the run diverges.
+    failure_path: where the last good state is written (``.npz``) if the run diverges;
+    keep_history: append the recorded samples to ``history`` (False for long runs whose
+    outputs stream to disk through :meth:`steps`: memory then stays constant).
+
+    The state is a value: :meth:`snapshot` returns everything needed to continue bit for
+    bit, :meth:`restore` sets it back, and :meth:`steps` yields after every step.
     """
 
     def __init__(self, cable: Cable, q0, step: float, v0=None, t0: float = 0.0, rho_inf: float = 0.8,
                  tol: float = 1e-7, max_iterations: int = 25, min_step: float | None = None,
                  output_every: int = 1, record_positions: bool = False, fairlead_node: int = -1,
-                 anchor_node: int = 0, failure_path=None):
+                 anchor_node: int = 0, failure_path=None, keep_history: bool = True):
         if not step > 0:
             raise ValueError(f"step must be > 0 s, got {step!r}")
         self.cable = cable
@@ -222,10 +226,13 @@ class CableSimulation:
         _eliminate(ab, rhs, self.fixed)
         acc = acc + band_solve(ab, rhs)
         self.state = CableState(t0, q, v, acc, acc.copy())
+        self.keep_history = keep_history
         self.history = TimeHistory()
         self._residual = cable.assemble(q, v, acc, t0, jacobian=False)[0]
         self._work = 0.0
         self._steps = 0
+        self._last_iterations = 0
+        self._initial_energy = cable.energy(q, v)["total"]
         self._record()
 
     # -------------------------------------------------------------- one step
@@ -259,10 +266,14 @@ class CableSimulation:
         a_new[self.fixed] = tmp_a[self.fixed]
         return CableState(t1, q, v, acc, a_new), r, it
 
-    def advance(self, t_end: float, callback=None):
-        """Integrate to ``t_end`` (s).  callback(sim) after every step, if given."""
-        while self.state.t < t_end - 1e-12:
-            h = min(self.step, t_end - self.state.t)
+    def steps(self, t_end: float | None = None):
+        """Step to ``t_end`` (s; forever when None), yielding ``self`` after every step.
+
+        A step whose Newton iteration fails is retried with half the step, down to
+        ``min_step``; below it the state stays the last good one and
+        :class:`CableDivergenceError` carries its snapshot."""
+        while t_end is None or self.state.t < t_end - 1e-12:
+            h = self.step if t_end is None else min(self.step, t_end - self.state.t)
             result = None
             while result is None:
                 result = self._try_step(h)
@@ -276,7 +287,9 @@ class CableSimulation:
                             f"cable dynamics diverged at t = {s.t:.6g} s: Newton failed (or met a NaN) "
                             f"with steps down to {h * 2:.3e} s (min_step {self.min_step:.3e} s); "
                             f"the last good state (t = {s.t:.6g} s) is kept in .state",
-                            state=(s.t, s.q.copy(), s.v.copy(), s.acc.copy()))
+                            state=self.snapshot(), time=s.t,
+                            diagnosis="try a smaller time step, more elements, a softer seabed "
+                                      "or internal damping")
             new_state, residual, iterations = result
             self._accumulate_work(new_state, residual)
             self.state, self._residual = new_state, residual
@@ -284,9 +297,45 @@ class CableSimulation:
             self._last_iterations = iterations
             if self._steps % self.output_every == 0:
                 self._record(iterations)
+            yield self
+
+    def advance(self, t_end: float, callback=None):
+        """Integrate to ``t_end`` (s).  callback(sim) after every step, if given."""
+        for _ in self.steps(t_end):
             if callback is not None:
                 callback(self)
         return self.history
+
+    def snapshot(self) -> dict:
+        """The whole integrator state (copies): continuing from :meth:`restore` of it gives
+        the same steps bit for bit.  Plain arrays and floats (``np.savez``-able)."""
+        s = self.state
+        return {"t": float(s.t), "q": s.q.copy(), "v": s.v.copy(), "acc": s.acc.copy(),
+                "a": s.a.copy(), "residual": self._residual.copy(), "work": float(self._work),
+                "steps": int(self._steps), "last_iterations": int(self._last_iterations),
+                "initial_energy": float(self._initial_energy)}
+
+    def restore(self, snapshot: dict) -> None:
+        """Set the state from a :meth:`snapshot` (the recorded history is not touched)."""
+        self.state = CableState(float(snapshot["t"]), np.array(snapshot["q"], dtype=float),
+                                np.array(snapshot["v"], dtype=float),
+                                np.array(snapshot["acc"], dtype=float),
+                                np.array(snapshot["a"], dtype=float))
+        self._residual = np.array(snapshot["residual"], dtype=float)
+        self._work = float(snapshot["work"])
+        self._steps = int(snapshot["steps"])
+        self._last_iterations = int(snapshot["last_iterations"])
+        self._initial_energy = float(snapshot["initial_energy"])
+
+    @property
+    def fairlead_force(self) -> np.ndarray:
+        """Force (N, 3) the cable applies on its fairlead support now."""
+        return self.cable.end_force(self._residual, self.fairlead_node)
+
+    @property
+    def anchor_force(self) -> np.ndarray:
+        """Force (N, 3) the cable applies on its anchor support now."""
+        return self.cable.end_force(self._residual, self.anchor_node)
 
     def _accumulate_work(self, new_state, residual):
         """Work done on the cable by the prescribed ends (trapezoidal rule), J."""
@@ -297,6 +346,8 @@ class CableSimulation:
             self._work += 0.5 * float(np.dot(old_r[sl] + residual[sl], dx))
 
     def _record(self, iterations=0):
+        if not self.keep_history:
+            return
         s, c, h = self.state, self.cable, self.history
         h.time.append(s.t)
         h.fairlead_force.append(c.end_force(self._residual, self.fairlead_node))
@@ -311,10 +362,10 @@ class CableSimulation:
     def energy_report(self) -> dict:
         """Energy balance (J): change of mechanical energy, work of the prescribed ends,
         and their difference (dissipated by damping, drag, friction and the scheme)."""
-        e = np.asarray(self.history.energy)
-        w = np.asarray(self.history.external_work)
-        return {"energy_change_J": float(e[-1] - e[0]), "end_work_J": float(w[-1] - w[0]),
-                "dissipated_J": float((w[-1] - w[0]) - (e[-1] - e[0])),
+        energy = self.cable.energy(self.state.q, self.state.v)["total"]
+        change, work = energy - self._initial_energy, self._work
+        return {"energy_change_J": float(change), "end_work_J": float(work),
+                "dissipated_J": float(work - change),
                 "constraint_drift_m": self.constraint_drift()}
 
     def constraint_drift(self) -> float:
@@ -339,6 +390,26 @@ def relax(cable: Cable, q0, duration: float, step: float, damping_time: float | 
     return sim.state.q.copy()
 
 
+def write_vtk_frame(path, points, tension=None, title: str = "cable") -> None:
+    """One legacy-VTK polyline: node ``points`` (m, (n, 3)) and node ``tension`` (N)."""
+    points = np.asarray(points)
+    tension = np.zeros(len(points)) if tension is None else np.asarray(tension)
+    lines = ["# vtk DataFile Version 3.0", title, "ASCII", "DATASET POLYDATA",
+             f"POINTS {len(points)} double"]
+    lines += [f"{p[0]:.9g} {p[1]:.9g} {p[2]:.9g}" for p in points]
+    lines += [f"LINES 1 {len(points) + 1}", " ".join([str(len(points))] + [str(i) for i in range(len(points))]),
+              f"POINT_DATA {len(points)}", "SCALARS tension_N double 1", "LOOKUP_TABLE default"]
+    lines += [f"{x:.9g}" for x in tension]
+    Path(path).write_text("\n".join(lines) + "\n")
+
+
+def write_vtk_series_index(out_dir, name: str, files: list[dict]) -> Path:
+    """The ParaView ``NAME.vtk.series`` file: ``files`` = [{"name", "time"}, ...]."""
+    path = Path(out_dir) / f"{name}.vtk.series"
+    path.write_text(json.dumps({"file-series-version": "1.0", "files": files}))
+    return path
+
+
 def write_vtk_series(cable: Cable, history: TimeHistory, out_dir, name="cable", every: int = 1):
     """Write a legacy-VTK polyline per ``every``-th recorded sample (needs
     ``record_positions=True``) plus a ParaView ``.vtk.series`` file."""
@@ -349,14 +420,7 @@ def write_vtk_series(cable: Cable, history: TimeHistory, out_dir, name="cable", 
         if k % every:
             continue
         fname = f"{name}_{k:05d}.vtk"
-        tension = history.tension[k] if history.tension else np.zeros(len(pts))
-        lines = ["# vtk DataFile Version 3.0", f"{name} t={t:.6f}", "ASCII", "DATASET POLYDATA",
-                 f"POINTS {len(pts)} double"]
-        lines += [f"{p[0]:.9g} {p[1]:.9g} {p[2]:.9g}" for p in pts]
-        lines += [f"LINES 1 {len(pts) + 1}", " ".join([str(len(pts))] + [str(i) for i in range(len(pts))]),
-                  f"POINT_DATA {len(pts)}", "SCALARS tension_N double 1", "LOOKUP_TABLE default"]
-        lines += [f"{x:.9g}" for x in tension]
-        (out / fname).write_text("\n".join(lines) + "\n")
+        write_vtk_frame(out / fname, pts, history.tension[k] if history.tension else None,
+                        f"{name} t={t:.6f}")
         files.append({"name": fname, "time": float(t)})
-    (out / f"{name}.vtk.series").write_text(json.dumps({"file-series-version": "1.0", "files": files}))
-    return out / f"{name}.vtk.series"
+    return write_vtk_series_index(out, name, files)

@@ -229,34 +229,3 @@ class MooringSystem:
             pose, r = trial, r_trial
         raise RuntimeError(f"mooring equilibrium not found in {max_iterations} iterations; "
                            f"residual {r[free]}")
-
-
-def system_from_case(case) -> tuple[MooringSystem, LinearHydrostatics | None]:
-    """Build the quasi-static system (and linear hydrostatics, if given) of a Case."""
-    env = case.environment
-    types = {t.name: t for t in case.mooring.line_types}
-    lines = []
-    for spec in case.mooring.lines:
-        segments = [Segment(seg.length, types[seg.type].weight_in_water(env),
-                            types[seg.type].EA) for seg in spec.segments]
-        lines.append(MooredLine(spec.name, spec.anchor, spec.fairlead, segments))
-    system = MooringSystem(lines, depth=env.depth, seabed_friction=case.mooring.seabed_friction)
-    hydro = None
-    hs = case.body.hydrostatics
-    if hs is not None:
-        if case.body.mass is None:
-            raise ValueError("body.mass is required with body.hydrostatics")
-        if hs.stiffness is not None:
-            hydro = LinearHydrostatics(env.water_density * env.gravity * hs.displaced_volume,
-                                       np.array(hs.stiffness).reshape(6, 6), case.body.mass,
-                                       env.gravity)
-        else:
-            missing = [k for k in ("waterplane_area", "metacentric_height_roll",
-                                   "metacentric_height_pitch") if getattr(hs, k) is None]
-            if missing:
-                raise ValueError(f"body.hydrostatics: give stiffness (36 values) or all of "
-                                 f"{', '.join(missing)}")
-            hydro = LinearHydrostatics.from_waterplane(
-                hs.displaced_volume, hs.waterplane_area, hs.metacentric_height_roll,
-                hs.metacentric_height_pitch, case.body.mass, env.water_density, env.gravity)
-    return system, hydro

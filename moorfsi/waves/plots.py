@@ -54,7 +54,7 @@ def _duration(section, wave) -> float:
 def waves_command(section, depth: float, out_dir, gauges_x=None, *, gravity: float = 9.81,
                   base_dir=None) -> list[Path]:
     """Write the plots of a ``[waves]`` section into ``out_dir``; return their paths."""
-    from moorfsi.case.waves import build_wave
+    from moorfsi.build.waves import build_wave
 
     wave = build_wave(section, depth, gravity, base_dir=base_dir)
     out_dir = Path(out_dir)

@@ -9,7 +9,8 @@ from pathlib import Path
 import numpy as np
 
 from moorfsi.io.results import prepare_folder, pyplot, write_csv, write_json
-from moorfsi.mooring.system import DOF_NAMES, system_from_case
+from moorfsi.build import system_from_case
+from moorfsi.mooring.system import DOF_NAMES
 
 
 def run_mooring_statics(case, case_path: Path, out_dir: Path, console) -> dict:

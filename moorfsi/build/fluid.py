@@ -1,0 +1,84 @@
+"""The two-phase tank of a case's ``[fluid]`` table: mesh, zones, wave maker, solver and
+its initial state."""
+
+from __future__ import annotations
+
+from moorfsi.build.waves import build_wave
+from moorfsi.case.fluid import Fluid, fluid_wave_problems
+
+
+def wave_period(waves) -> float:
+    """T (s) of a [waves] table: period, or tp for spectra (for alpha_0 = 30/T)."""
+    if waves.period is not None:
+        return waves.period
+    if waves.tp is not None:
+        return waves.tp
+    raise ValueError(f"waves (type {waves.type!r}): give fluid.zones alpha_0, no period to derive 30/T from")
+
+
+def build_solver(fluid: Fluid, waves=None, environment=None, base_dir=None):
+    """Mesh and TwoPhaseSolver with its initial state from a ``Fluid`` section.
+
+    ``waves`` (the case's ``WavesSection``) and ``environment`` are needed by generation
+    zones (and by zones without alpha_0); ``ValueError`` names the key otherwise."""
+    import math
+
+    import ngsolve
+
+    from moorfsi.fluid.layered_mesh import layered_tank_mesh
+    from moorfsi.fluid.mesh import Tank, tank_mesh
+    from moorfsi.fluid.twophase import FluidProperties, TwoPhaseSolver
+    from moorfsi.fluid.wavemaker import WaveMaker, WaveZone
+
+    t = fluid.tank
+    if environment is None:
+        from types import SimpleNamespace
+        environment = SimpleNamespace(depth=t.depth, gravity=9.81)
+    problems = fluid_wave_problems(fluid, waves, environment)
+    if problems:
+        raise ValueError("; ".join(problems))
+    tank = Tank(length=t.length, height=t.height, depth=t.depth, width=t.width, h_far=t.h_far,
+                h_surface=t.h_surface, band_half_width=t.band_half_width,
+                zones=[(z.name, z.x_start, z.x_end) for z in fluid.zones])
+    if t.mesh == "layered":
+        mesh = layered_tank_mesh(t.length, t.height, t.depth, t.dx, tank.h_surface, tank.band_half_width,
+                                 zones=tank.zones, growth=t.growth, dz_far=t.h_far)
+    else:
+        mesh = tank_mesh(tank)
+    wave = None
+    if any(z.kind == "generation" for z in fluid.zones):
+        wave = build_wave(waves, t.depth, environment.gravity, base_dir=base_dir)
+    zones = [WaveZone(z.kind, z.x_start, z.x_end, z.boundary_side,
+                      z.alpha_0 if z.alpha_0 is not None else 30.0 / wave_period(waves),
+                      z.relax_level_set) for z in fluid.zones]
+    if any(z.kind == "generation" for z in zones) or any(z.relax_level_set for z in zones):
+        maker = (WaveMaker(mesh, wave, zones, inlet=fluid.wave_inlet, air=fluid.generation_air)
+                 if tank.dim == 2 else None)
+    else:
+        maker = None
+    if maker is not None:
+        relaxation = maker.relaxation_zones
+    else:
+        from moorfsi.fluid.twophase import RelaxationZone
+        relaxation = [RelaxationZone(z.x_start, z.x_end, z.boundary_side, z.alpha_0) for z in zones]
+    solver = TwoPhaseSolver(mesh, tank.h_surface,
+                            FluidProperties(fluid.rho_water, fluid.rho_air, fluid.nu_water, fluid.nu_air,
+                                            environment.gravity),
+                            epsilon_factor=fluid.epsilon_factor, redistance_every=fluid.redistance_every,
+                            relaxation_zones=relaxation, air_artificial_viscosity=fluid.air_artificial_viscosity,
+                            viscous_form=fluid.viscous_form)
+    if maker is not None:
+        maker.attach(solver)
+    vertical = ngsolve.y if tank.dim == 2 else ngsolve.z
+    if fluid.initial.kind == "still":
+        solver.set_initial(vertical)
+    elif fluid.initial.kind == "sloshing_third_order":
+        from moorfsi.fluid.sloshing import ThirdOrderSloshingMode, third_order_initial_state
+
+        mode = ThirdOrderSloshingMode(tank_length=t.length, depth=t.depth,
+                                      amplitude=fluid.initial.amplitude,
+                                      gravity=solver.props.gravity, rho_water=fluid.rho_water)
+        solver.set_initial(*third_order_initial_state(mode, dim=tank.dim))
+    else:
+        solver.set_initial(vertical - fluid.initial.amplitude * ngsolve.cos(math.pi / t.length * ngsolve.x))
+    return solver

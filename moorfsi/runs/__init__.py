@@ -1,0 +1,166 @@
+"""Runs: one path from a case file to a results folder.
+
+    case file --(moorfsi.case)--> validated Case --(moorfsi.build)--> physics objects
+      --(a simulation of this package: steps() generator)--> moorfsi.runs.driver.drive
+      --> CSV series appended as it goes, checkpoints, progress, plots and JSON at the end
+
+:func:`run_case` is what ``moorfsi run`` calls.  Statics (a ``[mooring]`` case) run at
+once; the time-stepped kinds ("mooring-dynamics", "moored-body", "fluid") go through
+:func:`moorfsi.runs.driver.drive`, which checkpoints, resumes and stops cleanly.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+from pathlib import Path
+
+from moorfsi.runs.driver import (EXIT_COMPLETE, EXIT_REFUSED, ResumeRefused, drive,  # noqa: F401
+                                 read_run_json, write_run_json)
+
+
+def check_output_folder(out_dir: Path) -> str | None:
+    """Why ``out_dir`` cannot hold a run (None when it can): checked before any work."""
+    out = Path(out_dir)
+    for parent in [out, *out.parents]:
+        if parent.exists():
+            if not parent.is_dir():
+                return (f"--out {out}: {parent} is a file, not a folder" if parent == out
+                        else f"--out {out}: {parent} is a file, so no folder can be made under it")
+            if not os.access(parent, os.W_OK | os.X_OK):
+                return f"--out {out}: {parent} is not writable"
+            return None
+    return None
+
+
+def case_differences(old, new, prefix: str = "") -> list[str]:
+    """The keys whose values differ between two case dicts (``model_dump()``)."""
+    changed = []
+    if isinstance(old, dict) and isinstance(new, dict):
+        for key in sorted(set(old) | set(new), key=str):
+            where = f"{prefix}.{key}" if prefix else str(key)
+            if key not in old or key not in new:
+                changed.append(where)
+            else:
+                changed += case_differences(old[key], new[key], where)
+    elif isinstance(old, list) and isinstance(new, list) and len(old) == len(new):
+        for k, (a, b) in enumerate(zip(old, new)):
+            changed += case_differences(a, b, f"{prefix}.{k}")
+    elif old != new:
+        changed.append(prefix or "(the whole case)")
+    return changed
+
+
+def check_resume(case, out_dir: Path) -> None:
+    """Refuse (``ResumeRefused``) a resume of a folder that holds another case."""
+    from moorfsi.case import CaseError, load_case
+
+    stored = Path(out_dir) / "case.toml"
+    if not stored.exists():
+        raise ResumeRefused(f"--resume: {out_dir} holds no case.toml of an earlier run")
+    try:
+        before = load_case(stored)
+    except CaseError as error:
+        raise ResumeRefused(f"--resume: the case stored in {stored} no longer loads: {error}") from None
+    changed = case_differences(before.model_dump(), case.model_dump())
+    # the checkpoint interval may change between a run and its resume
+    changed = [key for key in changed if not key.startswith("output.")]
+    if changed:
+        raise ResumeRefused(f"--resume refused: the case differs from the one run in {out_dir} "
+                            f"at {', '.join(changed)}; run it in a new folder, or restore those "
+                            "values")
+
+
+def simulation_of(case, case_path: Path, threads: int = 1):
+    """The time-stepped simulation of a case (None for statics)."""
+    kind = case.run_kind()
+    if kind == "mooring-dynamics":
+        from moorfsi.runs.mooring_dynamics import MooringDynamicsRun
+
+        return MooringDynamicsRun(case)
+    if kind == "moored-body":
+        from moorfsi.runs.moored_body import MooredBodyRun
+
+        return MooredBodyRun(case)
+    if kind == "fluid":
+        from moorfsi.runs.fluid import FluidRun
+
+        return FluidRun(case, Path(case_path).parent, threads)
+    return None
+
+
+def run_case(case, case_path: Path, out_dir: Path, *, console=None, resume: bool = False,
+             checkpoint_every: float | None = None) -> int:
+    """Run a validated case into ``out_dir``; returns the exit status (0 complete, 1
+    diverged or failed, 2 refused, 130/143 stopped by SIGINT/SIGTERM with a checkpoint).
+    ``checkpoint_every`` (wall seconds) overrides the case's ``[output]`` interval."""
+    kind = case.run_kind()
+    out = Path(out_dir)
+    if kind == "fluid":
+        return _run_fluid(case, case_path, out, console, resume, checkpoint_every)
+    if resume:
+        check_resume(case, out)
+        if read_run_json(out).get("complete"):
+            if console is not None:
+                console.print(f"{out}: the run is already complete")
+            return EXIT_COMPLETE
+    out.mkdir(parents=True, exist_ok=True)
+    if not resume:
+        shutil.copyfile(case_path, out / "case.toml")
+    from moorfsi.runs.statics import run_mooring_statics
+
+    run_mooring_statics(case, case_path, out, console=console)
+    simulation = simulation_of(case, case_path)
+    if simulation is None:
+        write_run_json(out, complete=True, series=[], kind=kind)
+        return EXIT_COMPLETE
+    return _drive(simulation, case, case_path, out, console, resume, checkpoint_every, kind)
+
+
+def _drive(simulation, case, case_path, out, console, resume, checkpoint_every, kind, **mpi):
+    every = case.output.checkpoint_every if checkpoint_every is None else checkpoint_every
+    clock = case.output.checkpoint_clock if checkpoint_every is None else "wall"
+    if mpi.get("is_root", True):
+        write_run_json(out, kind=kind)
+    simulation.attach(out, console)
+    command = f"moorfsi run {case_path} --out {out} --resume"
+    return drive(simulation, out, resume=resume, checkpoint_every=every, checkpoint_clock=clock,
+                 console=console, description=kind, resume_command=command, **mpi)
+
+
+def _run_fluid(case, case_path, out, console, resume, checkpoint_every) -> int:
+    """The fluid run on NGSolve's threads (``fluid.threads``; default all cores, one per
+    process under ``mpirun``), every rank stepping its part of the mesh."""
+    import ngsolve
+
+    from moorfsi.fluid import parallel
+
+    root = parallel.is_root()
+    if resume:
+        check_resume(case, out)
+        if read_run_json(out).get("complete"):
+            if console is not None and root:
+                console.print(f"{out}: the run is already complete")
+            return EXIT_COMPLETE
+    if root:
+        out.mkdir(parents=True, exist_ok=True)
+        if not resume:
+            shutil.copyfile(case_path, out / "case.toml")
+    threads = case.fluid.threads or (1 if parallel.launched_size() > 1 else os.cpu_count() or 1)
+    ngsolve.SetNumThreads(threads)
+    with parallel.abort_on_error(), ngsolve.TaskManager():
+        status = console.status("meshing and initialising the tank ...") if root and console else None
+        if status is not None:
+            status.start()
+        try:
+            simulation = simulation_of(case, case_path, threads)
+        finally:
+            if status is not None:
+                status.stop()
+        mpi = {}
+        if parallel.is_distributed(simulation.solver.mesh):
+            comm = simulation.solver.mesh.comm
+            mpi = {"is_root": root, "rank_suffix": f".rank{comm.rank}",
+                   "agree": lambda flags: parallel.any_rank(flags, simulation.solver.mesh)}
+        return _drive(simulation, case, case_path, out, console if root else None, resume,
+                      checkpoint_every, "fluid", **mpi)

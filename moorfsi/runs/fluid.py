@@ -1,0 +1,136 @@
+"""``moorfsi run`` for a case with ``[fluid]``: the two-phase tank, stepped with the CFL and
+gravity-wave limits, a row of ``gauges.csv`` per step, VTK fields every
+``fluid.output_every`` steps.
+
+Under ``mpirun -n N`` every process runs this on its piece of the mesh (gauge and volume
+evaluations are collective); only rank 0 writes the series, run.json and plots, and every
+rank writes its own part of each checkpoint (``checkpoint-NNNNNN.rankK.npz``), so a resume
+needs the same number of processes.  VTK fields in parallel: NGSolve writes one piece per
+process holding elements and one ``.pvd`` collection that ParaView opens whole; a resumed
+run writes its fields as a new collection (``fields_resumed_K``)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from moorfsi.build import build_fluid_solver
+from moorfsi.fluid.twophase import FluidDivergenceError
+from moorfsi.io.results import pyplot, write_json
+
+#: the smallest time step (s) before a run is declared diverged
+DT_MIN = 1e-7
+
+
+class FluidRun:
+    """A simulation of ``moorfsi.runs.driver``: the TwoPhaseSolver of the case with its
+    gauges."""
+
+    def __init__(self, case, base_dir: Path, threads: int):
+        from moorfsi.fluid import parallel
+        from moorfsi.fluid.probes import ElevationGauge, PointProbe
+
+        fluid = case.fluid
+        self.case, self.fluid, self.threads = case, fluid, threads
+        self.duration = fluid.duration
+        self.solver = solver = build_fluid_solver(fluid, case.waves, case.environment,
+                                                  base_dir=base_dir)
+        self.distributed = parallel.is_distributed(solver.mesh)
+        tank = fluid.tank
+        self.gauges = {}
+        for k, point in enumerate(fluid.pressure_gauges):
+            try:
+                probe = PointProbe(solver.mesh, [point])
+            except ValueError:
+                raise ValueError(f"fluid.pressure_gauges.{k} = {point}: outside the tank") from None
+            self.gauges[f"pressure_{k}_Pa"] = lambda s, probe=probe: probe(s.pressure)[0]
+        if fluid.elevation_gauges:
+            elevation = ElevationGauge(solver.mesh, fluid.elevation_gauges, -tank.depth + 1e-9,
+                                       tank.height - tank.depth - 1e-9)
+            for k, _ in enumerate(fluid.elevation_gauges):
+                self.gauges[f"elevation_{k}_m"] = lambda s, k=k: elevation(s.phi)[k]
+        self.series = {"gauges.csv": ["t_s", "dt_s", "cfl", "water_volume_m3"] + list(self.gauges)}
+        self.vtk = None
+        self.resumed = 0
+        self.vtk_path = None
+        self.last_volume = None
+
+    @property
+    def time(self) -> float:
+        return float(self.solver.time)
+
+    def attach(self, out: Path, console) -> None:
+        if self.fluid.output_every:
+            self.vtk_path = Path(out) / "fields"
+
+    def _open_vtk(self):
+        import ngsolve
+
+        s = self.solver
+        name = self.vtk_path if not self.resumed else self.vtk_path.with_name(f"fields_resumed_{self.resumed}")
+        self.vtk = ngsolve.VTKOutput(s.mesh, coefs=[s.velocity, s.pressure, s.phi],
+                                     names=["velocity", "pressure", "phi"], filename=str(name),
+                                     subdivision=1)
+        self.vtk.Do(time=s.time)
+
+    def steps(self):
+        from moorfsi.fluid.run import stable_time_step
+
+        fluid, solver = self.fluid, self.solver
+        if self.vtk_path is not None:
+            self._open_vtk()
+        def limit(s):
+            dt = stable_time_step(s, fluid.dt_max, fluid.cfl_max)
+            if dt < DT_MIN and s.time + dt < fluid.duration - 1e-12:
+                raise FluidDivergenceError(
+                    f"time step {dt:.3g} s below {DT_MIN:.3g} s at t = {s.time:.6g} s",
+                    state=s.snapshot(), time=s.time,
+                    diagnosis="the velocity grew until the CFL limit collapsed the step")
+            return dt
+
+        for info in solver.steps(limit, fluid.duration):
+            self.last_volume = info.water_volume
+            row = [info.time, info.dt, info.cfl, solver.water_volume()]
+            row += [gauge(solver) for gauge in self.gauges.values()]
+            if self.vtk is not None and fluid.output_every and solver.step_count % fluid.output_every == 0:
+                self.vtk.Do(time=solver.time)
+            yield {"gauges.csv": [row]}
+        if self.vtk is not None:
+            self.vtk.Do(time=solver.time)
+
+    def snapshot(self) -> dict:
+        return {"solver": self.solver.snapshot(), "resumed": self.resumed,
+                "last_volume": np.nan if self.last_volume is None else self.last_volume}
+
+    def restore(self, state: dict) -> None:
+        self.solver.restore(state["solver"])
+        self.resumed = int(state["resumed"]) + 1
+        self.last_volume = None if np.isnan(state["last_volume"]) else float(state["last_volume"])
+
+    def finish(self, out: Path, console) -> dict:
+        data = np.loadtxt(out / "gauges.csv", delimiter=",", skiprows=1, ndmin=2)
+        summary = {"case": self.case.name, "steps": int(self.solver.step_count),
+                   "end_time_s": float(data[-1, 0]) if len(data) else 0.0,
+                   "stopped_early": None,
+                   "water_volume_change_rel": float(abs(self.last_volume / self.solver.target_volume - 1))
+                   if self.last_volume is not None else 0.0, "threads_per_process": self.threads}
+        if self.distributed:
+            summary["mpi_processes"] = self.solver.mesh.comm.size
+        write_json(out / "fluid.json", summary)
+        if self.gauges and len(data):
+            plt = pyplot()
+            fig, axes = plt.subplots(len(self.gauges), 1, figsize=(8, 2.2 * len(self.gauges)),
+                                     sharex=True, squeeze=False)
+            for ax, (k, name) in zip(axes[:, 0], enumerate(self.gauges)):
+                ax.plot(data[:, 0], data[:, 4 + k])
+                ax.set_ylabel(name)
+            axes[-1, 0].set_xlabel("t (s)")
+            fig.tight_layout()
+            fig.savefig(out / "gauges.png", dpi=110)
+            plt.close(fig)
+        if console is not None:
+            console.print(f"{summary['steps']} steps to t = {summary['end_time_s']:.6g} s; water "
+                          f"volume change {summary['water_volume_change_rel']:.2e}; wrote "
+                          f"{out / 'gauges.csv'}")
+        return summary

@@ -1,0 +1,151 @@
+"""Runs that survive being stopped (issue 12, items 2-3): kill -9, SIGINT and SIGTERM at a
+random moment after the first checkpoint, then ``--resume``; every time series equals the
+uninterrupted run's row for row.  The comparison is of the CSV text itself (10 significant
+digits per value), which is stricter than the 1e-10 relative the issue asks for: the
+restored state is bit for bit the state that was saved, so the rows after a resume are the
+same numbers.
+
+The mooring-dynamics and moored-body cases are shortened copies of the example cases in
+``cases/`` (a few simulated seconds); the fluid case (a shortened sloshing tank) is slow.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import random
+import re
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+CASES = ROOT / "cases"
+
+
+def shortened(tmp_path: Path, name: str, replacements: dict[str, str]) -> Path:
+    """A copy of ``cases/NAME`` with ``key = value`` lines replaced (by key)."""
+    text = (CASES / name).read_text()
+    for key, value in replacements.items():
+        text, count = re.subn(rf"(?m)^{re.escape(key)}\s*=.*$", f"{key} = {value}", text)
+        assert count == 1, f"{name}: key {key!r} not found once"
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+def moorfsi(*args, **kwargs) -> subprocess.Popen:
+    env = dict(os.environ, PYTHONUNBUFFERED="1", COLUMNS="100")
+    return subprocess.Popen([sys.executable, "-m", "moorfsi.cli", *map(str, args)], cwd=ROOT,
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env,
+                            **kwargs)
+
+
+def finished(process: subprocess.Popen, timeout: float = 600) -> tuple[int, str]:
+    output, _ = process.communicate(timeout=timeout)
+    return process.returncode, output
+
+
+def series(out: Path) -> dict[str, list[str]]:
+    """Every time-series CSV that run.json lists, as lines of text."""
+    run = json.loads((out / "run.json").read_text())
+    assert run["series"], "run.json lists no time series"
+    return {name: (out / name).read_text().splitlines() for name in run["series"]}
+
+
+def interrupted(case: Path, out: Path, how: signal.Signals, checkpoint_every: float,
+                timeout: float = 600) -> tuple[int, str]:
+    """Start the run, wait for its first checkpoint, wait a random moment, send ``how``."""
+    process = moorfsi("run", case, "--out", out, "--checkpoint-every", checkpoint_every)
+    deadline = time.monotonic() + timeout
+    checkpoints = out / "checkpoints"
+    while not (checkpoints.exists() and any(checkpoints.glob("checkpoint-*.npz"))):
+        assert process.poll() is None, f"the run ended before its first checkpoint:\n{finished(process)[1]}"
+        assert time.monotonic() < deadline, "no checkpoint in time"
+        time.sleep(0.05)
+    time.sleep(random.uniform(0.0, 1.5 * checkpoint_every))
+    assert process.poll() is None, "the run ended before it could be interrupted; make it longer"
+    process.send_signal(how)
+    return finished(process, timeout)
+
+
+def check_kill_and_resume(tmp_path: Path, case: Path, how: signal.Signals,
+                          checkpoint_every: float = 0.5, timeout: float = 600) -> None:
+    reference = tmp_path / "uninterrupted"
+    status, output = finished(moorfsi("run", case, "--out", reference), timeout)
+    assert status == 0, output
+    assert json.loads((reference / "run.json").read_text())["complete"] is True
+    expected = series(reference)
+
+    out = tmp_path / f"stopped-{how.name}"
+    status, output = interrupted(case, out, how, checkpoint_every, timeout)
+    run = json.loads((out / "run.json").read_text())
+    assert run["complete"] is False
+    if how == signal.SIGKILL:
+        assert status == -signal.SIGKILL
+    else:
+        assert status == {signal.SIGINT: 130, signal.SIGTERM: 143}[how], output
+        assert "--resume" in output, output           # the command that resumes
+        assert "Traceback" not in output, output
+    kept = series(out)
+    for name, lines in kept.items():                 # every row written so far is kept ...
+        assert len(lines) >= 2, f"{name}: no rows kept after {how.name}"
+        complete_lines = lines if how != signal.SIGKILL else lines[:-1]  # (a torn last line)
+        assert complete_lines == expected[name][:len(complete_lines)], name   # ... and right
+
+    status, output = finished(moorfsi("run", case, "--out", out, "--resume"), timeout)
+    assert status == 0, output
+    assert json.loads((out / "run.json").read_text())["complete"] is True
+    resumed = series(out)
+    assert resumed.keys() == expected.keys()
+    for name in expected:
+        assert len(resumed[name]) == len(expected[name]), name
+        assert resumed[name] == expected[name], f"{name}: the resumed series differs"
+
+
+MOORING_DYNAMICS = {"duration": "1.6"}
+MOORED_BODY = {"duration": "6.0"}
+
+
+@pytest.mark.parametrize("how", [signal.SIGKILL, signal.SIGINT, signal.SIGTERM])
+def test_mooring_dynamics_run_resumes_after_a_stop(tmp_path, how):
+    case = shortened(tmp_path, "mooring_dynamics_oc4.toml", MOORING_DYNAMICS)
+    check_kill_and_resume(tmp_path, case, how)
+
+
+@pytest.mark.parametrize("how", [signal.SIGKILL, signal.SIGINT, signal.SIGTERM])
+def test_moored_body_run_resumes_after_a_stop(tmp_path, how):
+    case = shortened(tmp_path, "moored_decay_oc4.toml", MOORED_BODY)
+    check_kill_and_resume(tmp_path, case, how)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("how", [signal.SIGKILL, signal.SIGINT, signal.SIGTERM])
+def test_fluid_run_resumes_after_a_stop(tmp_path, how):
+    case = shortened(tmp_path, "fluid_sloshing.toml", {"duration": "0.08", "threads": "1"})
+    check_kill_and_resume(tmp_path, case, how, checkpoint_every=5.0, timeout=1800)
+
+
+def test_resume_with_a_changed_case_is_refused(tmp_path):
+    case = shortened(tmp_path, "mooring_dynamics_oc4.toml", {"duration": "0.2"})
+    out = tmp_path / "run"
+    status, output = finished(moorfsi("run", case, "--out", out, "--checkpoint-every", "0.01"))
+    assert status == 0, output
+    changed = shortened(tmp_path / "changed", "mooring_dynamics_oc4.toml",
+                        {"duration": "0.2", "time_step": "0.001"}) \
+        if (tmp_path / "changed").mkdir() is None else None
+    status, output = finished(moorfsi("run", changed, "--out", out, "--resume"))
+    assert status == 2, output
+    assert "dynamics.time_step" in output and "refused" in output, output
+    assert "Traceback" not in output
+
+
+def test_resume_without_a_checkpoint_is_refused(tmp_path):
+    case = shortened(tmp_path, "mooring_dynamics_oc4.toml", {"duration": "0.2"})
+    status, output = finished(moorfsi("run", case, "--out", tmp_path / "empty", "--resume"))
+    assert status == 2, output
+    assert "Traceback" not in output
