@@ -104,3 +104,26 @@ def test_bad_line_type_names_the_field():
         LineType(diameter=0.1, mass_per_length=1.0, EA=-5.0)
     with pytest.raises(ValueError, match="CableSegment.n_elements"):
         CableSegment(LineType(diameter=0.1, mass_per_length=1.0, EA=5.0), 10.0, 0)
+
+
+def test_kernel_bundles_are_built_once_and_follow_parameter_changes():
+    cable, q, v, a = _cable(fluid_density=1025.0, friction=0.3)
+    bundles = cable.kernel_bundles()
+    assert cable.kernel_bundles() is bundles  # cached: no rebuild per call
+    assert bundles.properties.EA is cable.EA and bundles.seabed.active
+    assert bundles.seabed.smoothing == cable.contact_smoothing
+    r0, _ = cable.assemble(q, v, a, 0.0, jacobian=False)
+    cable.mass_damping = 0.5  # reassigning a parameter rebuilds the bundles
+    assert cable.kernel_bundles() is not bundles
+    assert cable.kernel_bundles().properties.mass_damping == 0.5
+    assert not np.array_equal(cable.assemble(q, v, a, 0.0, jacobian=False)[0], r0)
+    bundles = cable.kernel_bundles()
+    cable.seabed.stiffness *= 2.0  # so does a changed seabed scalar
+    assert cable.kernel_bundles().seabed.stiffness == cable.seabed.stiffness
+    cable.seabed = None
+    assert not cable.kernel_bundles().seabed.active
+    # integer Jacobian coefficients give the same matrix as floats (one compiled signature)
+    _, ab_int = cable.assemble(q, v, a, 0.0, 1, 0, 1)
+    _, ab_float = cable.assemble(q, v, a, 0.0, 1.0, 0.0, 1.0)
+    assert np.array_equal(ab_int, ab_float)
+    assert len(kern.assemble_cable.signatures) == 1

@@ -10,11 +10,19 @@ a band of half-width 11; matrices are accumulated in LAPACK band storage
 
 All loads are per unit unstretched length and integrated by Gauss quadrature on
 ``xi_bar = s / l`` in [0, 1].
+
+The kernels take the cable's data as a few named bundles (NamedTuples of arrays and
+scalars, which numba passes as typed tuples): ``CableProperties`` and ``SeabedParameters``
+built once per cable (``Cable.kernel_bundles()``), the ``GaussRule``, and the
+``FluidKinematicsAtNodes`` evaluated per step.  Every field must keep its type (float64
+arrays, C-contiguous; float / int / bool scalars) so that one compiled signature serves all
+cables.
 """
 
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
@@ -28,6 +36,82 @@ GAUSS_W = 0.5 * _gauss_w  # sums to 1
 
 STRAIN_ENGINEERING = 0
 STRAIN_GREEN_LAGRANGE = 1
+
+
+class CableProperties(NamedTuple):
+    """Per-element and per-node properties of one cable (n_elements elements, n_nodes nodes).
+
+    element_length: unstretched element lengths (m), (n_elements,).
+    EA: axial stiffness (N); EI: bending stiffness (N m^2); damping: internal damping,
+        tension per unit strain rate (N s); all (n_elements,).
+    no_compression: (n_elements,) bool, drop the elastic axial force in compression.
+    strain_measure: STRAIN_ENGINEERING or STRAIN_GREEN_LAGRANGE (int).
+    weight: submerged weight (N/m, acting along -z); mass_per_length (kg/m); (n_elements,).
+    point_mass: (n_nodes,) kg; point_force: (n_nodes, 3) N (buoyancy minus weight of buoys).
+    diameter: hydrodynamic diameter (m); cd_normal, cd_tangential, ca_normal, ca_tangential:
+        Morison coefficients (-); all (n_elements,).
+    fluid_density: kg/m^3 (0: no Morison loads).
+    mass_damping: mass-proportional damping (1/s).
+    """
+
+    element_length: np.ndarray
+    EA: np.ndarray
+    EI: np.ndarray
+    damping: np.ndarray
+    no_compression: np.ndarray
+    strain_measure: int
+    weight: np.ndarray
+    mass_per_length: np.ndarray
+    point_mass: np.ndarray
+    point_force: np.ndarray
+    diameter: np.ndarray
+    cd_normal: np.ndarray
+    cd_tangential: np.ndarray
+    ca_normal: np.ndarray
+    ca_tangential: np.ndarray
+    fluid_density: float
+    mass_damping: float
+
+
+class SeabedParameters(NamedTuple):
+    """Plane seabed seen by the kernels (``moorfsi.mooring.seabed``).
+
+    active: False for a cable without seabed (the other fields are then ignored).
+    point: a point of the plane (m), (3,); normal: unit upward normal, (3,).
+    stiffness: Pa/m and damping: Pa s/m (per unit length and diameter of cable).
+    smoothing: penetration (m) over which the penalty force is blended in (C1 onset).
+    friction_axial, friction_transverse: Coulomb coefficients (-).
+    friction_velocity: creep velocity (m/s) below which friction is linear in the slip.
+    """
+
+    active: bool
+    point: np.ndarray
+    normal: np.ndarray
+    stiffness: float
+    damping: float
+    smoothing: float
+    friction_axial: float
+    friction_transverse: float
+    friction_velocity: float
+
+
+class GaussRule(NamedTuple):
+    """Quadrature on xi_bar = s / l in [0, 1]: points xi (-) and weights (-) summing to 1."""
+
+    xi: np.ndarray
+    weight: np.ndarray
+
+
+class FluidKinematicsAtNodes(NamedTuple):
+    """Undisturbed fluid velocity (m/s) and acceleration (m/s^2) at the cable nodes, both
+    (n_nodes, 3).  New per-node fluid fields (e.g. a CFD pressure gradient) go here."""
+
+    velocity: np.ndarray
+    acceleration: np.ndarray
+
+
+GAUSS_RULE = GaussRule(GAUSS_XI, GAUSS_W)
+NO_SEABED = SeabedParameters(False, np.zeros(3), np.array([0.0, 0.0, 1.0]), 0.0, 0.0, 1.0, 0.0, 0.0, 1.0)
 
 
 @njit(cache=True, inline="always")
@@ -82,21 +166,46 @@ def axial_law(stretch, EA, no_compression, strain_measure):
 
 
 @njit(cache=True)
-def assemble_cable(q, v, acc, length, EA, EI, damping, no_compression, strain_measure,
-                   weight, mass_per_length, point_mass, point_force,
-                   diameter, cd_normal, cd_tangential, ca_normal, ca_tangential, rho_fluid,
-                   fluid_velocity, fluid_acceleration,
-                   seabed_on, seabed_point, seabed_normal, seabed_stiffness, seabed_damping, seabed_smoothing,
-                   mu_axial, mu_transverse, friction_velocity,
-                   mass_damping, gauss_xi, gauss_w, c_mass, c_damp, c_stiff, want_jacobian, residual, ab):
+def assemble_cable(q, v, acc, cable, seabed, gauss, fluid, c_mass, c_damp, c_stiff, want_jacobian,
+                   residual, ab):
     """Residual R = M a + f_int(q, v) - f_ext(q, v, a) and Jacobian
     c_mass dR/da + c_damp dR/dv + c_stiff dR/dq (band storage, added to ``ab``).
 
-    Units: lengths m, EA N, EI N m^2, damping N s (tension per unit strain rate), weight
-    N/m (submerged, acting along -z), mass_per_length kg/m, point_mass kg (per node),
-    point_force N (per node, 3), diameter m, rho_fluid kg/m^3, fluid kinematics at nodes
-    (n_nodes, 3), seabed stiffness Pa/m and damping Pa s/m (per unit length and diameter).
+    q (m and -), v (m/s and 1/s), acc (m/s^2 and 1/s^2): the unknowns and their rates,
+    (6 n_nodes,).  cable: ``CableProperties``; seabed: ``SeabedParameters``; gauss:
+    ``GaussRule``; fluid: ``FluidKinematicsAtNodes``.  residual (N, overwritten) and ab
+    (band storage, accumulated) are outputs.
     """
+    length = cable.element_length
+    EA = cable.EA
+    EI = cable.EI
+    damping = cable.damping
+    no_compression = cable.no_compression
+    strain_measure = cable.strain_measure
+    weight = cable.weight
+    mass_per_length = cable.mass_per_length
+    point_mass = cable.point_mass
+    point_force = cable.point_force
+    diameter = cable.diameter
+    cd_normal = cable.cd_normal
+    cd_tangential = cable.cd_tangential
+    ca_normal = cable.ca_normal
+    ca_tangential = cable.ca_tangential
+    rho_fluid = cable.fluid_density
+    mass_damping = cable.mass_damping
+    fluid_velocity = fluid.velocity
+    fluid_acceleration = fluid.acceleration
+    seabed_on = seabed.active
+    seabed_point = seabed.point
+    seabed_normal = seabed.normal
+    seabed_stiffness = seabed.stiffness
+    seabed_damping = seabed.damping
+    seabed_smoothing = seabed.smoothing
+    mu_axial = seabed.friction_axial
+    mu_transverse = seabed.friction_transverse
+    friction_velocity = seabed.friction_velocity
+    gauss_xi = gauss.xi
+    gauss_w = gauss.weight
     n_elem = length.shape[0]
     residual[:] = 0.0
     s = np.zeros(4)
@@ -350,10 +459,14 @@ def assemble_cable(q, v, acc, length, EA, EI, damping, no_compression, strain_me
 
 
 @njit(cache=True)
-def node_tension(q, length, EA, strain_measure, no_compression):
+def node_tension(q, cable):
     """Tension (N) at every node from its slope (stretch = |r'|); interior nodes take the
-    mean of the two adjacent elements' laws (they differ only at segment junctions)."""
-    n_elem = length.shape[0]
+    mean of the two adjacent elements' laws (they differ only at segment junctions).
+    cable: ``CableProperties``."""
+    EA = cable.EA
+    no_compression = cable.no_compression
+    strain_measure = cable.strain_measure
+    n_elem = cable.element_length.shape[0]
     out = np.zeros(n_elem + 1)
     count = np.zeros(n_elem + 1)
     for e in range(n_elem):
@@ -367,9 +480,20 @@ def node_tension(q, length, EA, strain_measure, no_compression):
 
 
 @njit(cache=True)
-def cable_energy(q, v, length, EA, EI, strain_measure, no_compression, weight, mass_per_length,
-                 point_mass, point_force, gauss_xi, gauss_w):
-    """Kinetic energy, elastic strain energy and potential of the weights (J)."""
+def cable_energy(q, v, cable, gauss):
+    """Kinetic energy, elastic strain energy and potential of the weights (J).
+    cable: ``CableProperties``; gauss: ``GaussRule``."""
+    length = cable.element_length
+    EA = cable.EA
+    EI = cable.EI
+    strain_measure = cable.strain_measure
+    no_compression = cable.no_compression
+    weight = cable.weight
+    mass_per_length = cable.mass_per_length
+    point_mass = cable.point_mass
+    point_force = cable.point_force
+    gauss_xi = gauss.xi
+    gauss_w = gauss.weight
     n_elem = length.shape[0]
     s = np.zeros(4)
     ds = np.zeros(4)
@@ -476,14 +600,12 @@ def band_lu_solve(ab, rhs):
 @njit(cache=True)
 def generalized_alpha_newton(q_base, v_base, acc_guess, acc_old, a_old, alpha_m, alpha_f, beta, gamma, h,
                              fixed, free_mask, prescribed_q, prescribed_v, tol, max_iterations,
-                             length, EA, EI, damping, no_compression, strain_measure, weight, mass_per_length,
-                             point_mass, point_force, diameter, cd_normal, cd_tangential, ca_normal,
-                             ca_tangential, rho_fluid, fluid_velocity, fluid_acceleration, seabed_on,
-                             seabed_point, seabed_normal, seabed_stiffness, seabed_damping, seabed_smoothing,
-                             mu_axial, mu_transverse, friction_velocity, mass_damping, gauss_xi, gauss_w):
+                             cable, seabed, gauss, fluid):
     """Newton iteration of one generalised-alpha step on the accelerations (see
     ``moorfsi.mooring.dynamics``).  Returns (status, q, v, acc, a_new, residual, iterations)
-    with status 0 converged, 1 not converged / NaN, 2 zero pivot."""
+    with status 0 converged, 1 not converged / NaN, 2 zero pivot.  cable:
+    ``CableProperties``, seabed: ``SeabedParameters``, gauss: ``GaussRule``, fluid:
+    ``FluidKinematicsAtNodes`` (held for the whole step)."""
     n = q_base.shape[0]
     scale = (1 - alpha_f) / (1 - alpha_m)
     beta_p = h * h * beta * scale
@@ -507,12 +629,7 @@ def generalized_alpha_newton(q_base, v_base, acc_guess, acc_old, a_old, alpha_m,
             q[fixed[k]] = prescribed_q[k]
             v[fixed[k]] = prescribed_v[k]
         ab[:, :] = 0.0
-        assemble_cable(q, v, acc, length, EA, EI, damping, no_compression, strain_measure, weight,
-                       mass_per_length, point_mass, point_force, diameter, cd_normal, cd_tangential, ca_normal,
-                       ca_tangential, rho_fluid, fluid_velocity, fluid_acceleration, seabed_on, seabed_point,
-                       seabed_normal, seabed_stiffness, seabed_damping, seabed_smoothing, mu_axial,
-                       mu_transverse, friction_velocity, mass_damping, gauss_xi, gauss_w, 1.0, gamma_p, beta_p,
-                       True, residual, ab)
+        assemble_cable(q, v, acc, cable, seabed, gauss, fluid, 1.0, gamma_p, beta_p, True, residual, ab)
         norm = 0.0
         for i in range(n):
             if free_mask[i]:

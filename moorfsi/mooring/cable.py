@@ -20,12 +20,15 @@ Coupling interface (for a rigid body joined by a spherical joint, or a larger sy
 of all 6 n_nodes unknowns (band or scipy.sparse), and the reaction at a joined node is the
 residual restricted to that node's position rows (the force the cable applies to the body
 is minus that residual; see ``Cable.end_force``).
+
+The numba kernels read the cable through ``Cable.kernel_bundles()``: NamedTuples of its
+arrays and scalars built once and rebuilt only when a parameter is reassigned.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Callable, Sequence
+from typing import Callable, NamedTuple, Sequence
 
 import numpy as np
 import scipy.sparse
@@ -160,6 +163,14 @@ class PrescribedMotion:
                    lambda t: spline(t, 2) if inside(t) else np.zeros(3))
 
 
+class CableKernelBundles(NamedTuple):
+    """What the cable kernels read of one cable (see ``Cable.kernel_bundles``)."""
+
+    properties: kern.CableProperties
+    seabed: kern.SeabedParameters
+    gauss: kern.GaussRule
+
+
 class Cable:
     """One mooring line of ANCF elements (multi-segment), with its loads and end conditions.
 
@@ -232,6 +243,61 @@ class Cable:
                 self.contact_smoothing = max(0.25 * float(np.median(pen)), 1e-9)
         self.constraints: dict[int, PrescribedMotion] = {}
         self._fluid_zero = np.zeros((self.n_nodes, 3))
+        self._still_fluid = kern.FluidKinematicsAtNodes(self._fluid_zero, self._fluid_zero)
+
+    # ------------------------------------------------------------------ kernel bundles
+    # attributes read by kernel_bundles(): assigning any of them drops the cached bundles
+    _BUNDLE_INPUTS = frozenset((
+        "length", "EA", "EI", "damping", "no_compression", "_strain_code", "weight", "mass_per_length",
+        "point_mass", "point_force", "diameter", "cd_normal", "cd_tangential", "ca_normal",
+        "ca_tangential", "fluid_density", "mass_damping", "seabed", "contact_smoothing"))
+
+    def __setattr__(self, name, value):
+        if name in Cable._BUNDLE_INPUTS:
+            self.__dict__.pop("_kernel_bundles", None)
+        object.__setattr__(self, name, value)
+
+    def _seabed_key(self):
+        sb = self.seabed
+        if sb is None:
+            return None
+        return (sb.stiffness, sb.damping, sb.friction_axial, sb.friction_transverse, sb.friction_velocity)
+
+    def kernel_bundles(self) -> CableKernelBundles:
+        """The cable as the kernels read it: ``(properties, seabed, gauss)`` with
+        ``properties`` a ``_cable_kernels.CableProperties``, ``seabed`` a
+        ``SeabedParameters`` (inactive without seabed) and ``gauss`` the ``GaussRule``.
+
+        Built on first use and kept; rebuilt when one of the cable's parameter attributes is
+        reassigned or a scalar of its ``Seabed`` changes.  The bundles share the cable's
+        arrays, so in-place changes of those arrays are seen without a rebuild.
+        """
+        cached = self.__dict__.get("_kernel_bundles")
+        if cached is not None and cached[0] == self._seabed_key():
+            return cached[1]
+        properties = kern.CableProperties(
+            element_length=self.length, EA=self.EA, EI=self.EI, damping=self.damping,
+            no_compression=self.no_compression, strain_measure=int(self._strain_code), weight=self.weight,
+            mass_per_length=self.mass_per_length, point_mass=self.point_mass, point_force=self.point_force,
+            diameter=self.diameter, cd_normal=self.cd_normal, cd_tangential=self.cd_tangential,
+            ca_normal=self.ca_normal, ca_tangential=self.ca_tangential,
+            fluid_density=float(self.fluid_density), mass_damping=float(self.mass_damping))
+        for name, value in zip(properties._fields, properties):
+            if isinstance(value, np.ndarray) and not value.flags.c_contiguous:
+                raise ValueError(f"Cable.{name} must be a C-contiguous array")
+        sb = self.seabed
+        if sb is None:
+            seabed = kern.NO_SEABED
+        else:
+            seabed = kern.SeabedParameters(
+                active=True, point=np.ascontiguousarray(sb.point, dtype=float),
+                normal=np.ascontiguousarray(sb.normal, dtype=float), stiffness=float(sb.stiffness),
+                damping=float(sb.damping), smoothing=float(self.contact_smoothing),
+                friction_axial=float(sb.friction_axial), friction_transverse=float(sb.friction_transverse),
+                friction_velocity=float(sb.friction_velocity))
+        bundles = CableKernelBundles(properties, seabed, kern.GAUSS_RULE)
+        self.__dict__["_kernel_bundles"] = (self._seabed_key(), bundles)
+        return bundles
 
     # ------------------------------------------------------------------ ends
     def fix_node(self, node: int, point) -> None:
@@ -315,25 +381,26 @@ class Cable:
 
     def tension(self, q) -> np.ndarray:
         """Tension (N) at the nodes (elastic part, from the nodal stretch)."""
-        return kern.node_tension(np.ascontiguousarray(q, float), self.length, self.EA,
-                                 self._strain_code, self.no_compression)
+        return kern.node_tension(np.ascontiguousarray(q, float), self.kernel_bundles().properties)
 
     def energy(self, q, v) -> dict:
         """Kinetic, elastic and gravity/buoyancy potential energy (J)."""
+        bundles = self.kernel_bundles()
         kinetic, elastic, potential = kern.cable_energy(
-            np.ascontiguousarray(q, float), np.ascontiguousarray(v, float), self.length, self.EA,
-            self.EI, self._strain_code, self.no_compression, self.weight, self.mass_per_length,
-            self.point_mass, self.point_force, kern.GAUSS_XI, kern.GAUSS_W)
+            np.ascontiguousarray(q, float), np.ascontiguousarray(v, float), bundles.properties, bundles.gauss)
         return {"kinetic": kinetic, "elastic": elastic, "potential": potential,
                 "total": kinetic + elastic + potential}
 
     # ------------------------------------------------------------------ assembly
-    def fluid_at_nodes(self, q, t):
+    def fluid_at_nodes(self, q, t) -> kern.FluidKinematicsAtNodes:
+        """Fluid velocity (m/s) and acceleration (m/s^2) at the node positions of ``q`` at
+        time ``t`` (s): a ``FluidKinematicsAtNodes`` (a tuple ``(velocity, acceleration)``,
+        both (n_nodes, 3))."""
         if self.kinematics is still_water or self.fluid_density == 0.0:
-            return self._fluid_zero, self._fluid_zero
+            return self._still_fluid
         u, du = self.kinematics(self.positions(q), t)
-        return (np.ascontiguousarray(u, float).reshape(self.n_nodes, 3),
-                np.ascontiguousarray(du, float).reshape(self.n_nodes, 3))
+        return kern.FluidKinematicsAtNodes(np.ascontiguousarray(u, float).reshape(self.n_nodes, 3),
+                                           np.ascontiguousarray(du, float).reshape(self.n_nodes, 3))
 
     def assemble(self, q, v, a, t, c_mass=1.0, c_damp=0.0, c_stiff=0.0, jacobian=True, sparse=False):
         """Residual R = M a + f_int - f_ext (N, all 6 n_nodes rows, no constraint forces)
@@ -342,20 +409,12 @@ class Cable:
         q = np.ascontiguousarray(q, float)
         v = np.ascontiguousarray(v, float)
         a = np.ascontiguousarray(a, float)
-        u, du = self.fluid_at_nodes(q, t)
+        fluid = self.fluid_at_nodes(q, t)
         residual = np.empty(self.n_dofs)
         ab = np.zeros((2 * kern.BAND + 1, self.n_dofs))
-        sb = self.seabed
-        kern.assemble_cable(
-            q, v, a, self.length, self.EA, self.EI, self.damping, self.no_compression,
-            self._strain_code, self.weight, self.mass_per_length, self.point_mass, self.point_force,
-            self.diameter, self.cd_normal, self.cd_tangential, self.ca_normal, self.ca_tangential,
-            self.fluid_density, u, du,
-            sb is not None, sb.point if sb else np.zeros(3), sb.normal if sb else np.array([0.0, 0, 1]),
-            sb.stiffness if sb else 0.0, sb.damping if sb else 0.0, self.contact_smoothing,
-            sb.friction_axial if sb else 0.0, sb.friction_transverse if sb else 0.0,
-            sb.friction_velocity if sb else 1.0,
-            self.mass_damping, kern.GAUSS_XI, kern.GAUSS_W, c_mass, c_damp, c_stiff, jacobian, residual, ab)
+        properties, seabed, gauss = self.kernel_bundles()
+        kern.assemble_cable(q, v, a, properties, seabed, gauss, fluid, float(c_mass), float(c_damp),
+                            float(c_stiff), bool(jacobian), residual, ab)
         if not jacobian:
             return residual, None
         if sparse:

@@ -242,18 +242,12 @@ class CableSimulation:
         acc[self.fixed] = tmp_a[self.fixed]
         # fluid kinematics once per step, at the predicted node positions
         predicted = q_base + h * h * p.beta * s.a
-        u, du = cable.fluid_at_nodes(predicted, t1)
-        sb = cable.seabed
+        fluid = cable.fluid_at_nodes(predicted, t1)
+        properties, seabed, gauss = cable.kernel_bundles()
         status, q, v, acc, a_new, r, it = kern.generalized_alpha_newton(
             q_base, v_base, acc, s.acc, s.a, p.alpha_m, p.alpha_f, p.beta, p.gamma, h, self.fixed,
             self._free_mask, prescribed_q, prescribed_v, self.tol, self.max_iterations,
-            cable.length, cable.EA, cable.EI, cable.damping, cable.no_compression, cable._strain_code,
-            cable.weight, cable.mass_per_length, cable.point_mass, cable.point_force, cable.diameter,
-            cable.cd_normal, cable.cd_tangential, cable.ca_normal, cable.ca_tangential, cable.fluid_density,
-            u, du, sb is not None, sb.point if sb else np.zeros(3), sb.normal if sb else np.array([0.0, 0, 1]),
-            sb.stiffness if sb else 0.0, sb.damping if sb else 0.0, cable.contact_smoothing,
-            sb.friction_axial if sb else 0.0, sb.friction_transverse if sb else 0.0,
-            sb.friction_velocity if sb else 1.0, cable.mass_damping, kern.GAUSS_XI, kern.GAUSS_W)
+            properties, seabed, gauss, fluid)
         if status != 0 or _slopes_flipped(s.q, q):
             return None  # not converged, NaN, zero pivot, or a folded ANCF branch
         a_new[self.fixed] = tmp_a[self.fixed]
