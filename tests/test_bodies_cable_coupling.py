@@ -1,17 +1,11 @@
-"""The ANCF cable (moorfsi.mooring.cable.CableComponent) in the implicit multibody system.
-
-Skipped until the cable module is merged next to moorfsi.bodies.
-"""
+"""The ANCF cable (moorfsi.bodies.cable_component.CableComponent) in the implicit multibody system."""
 
 import numpy as np
 import pytest
 
-cable_module = pytest.importorskip("moorfsi.mooring.cable")
-if not hasattr(cable_module, "CableComponent"):
-    pytest.skip("moorfsi.mooring.cable has no CableComponent", allow_module_level=True)
-
-from moorfsi.bodies import BodyPoint, GroundPoint, MultibodySystem, PointJoint, RigidBody  # noqa: E402
-from moorfsi.bodies.hydrostatics import LinearHydrostatics  # noqa: E402
+from moorfsi.bodies import BodyPoint, CableComponent, GroundPoint, MultibodySystem, PointJoint, RigidBody
+from moorfsi.bodies.hydrostatics import LinearHydrostatics
+from moorfsi.mooring import cable as cable_module
 
 G, RHO = 9.81, 1000.0
 
@@ -26,7 +20,7 @@ def test_taut_ancf_line_holds_a_buoy_down():
     cable = cable_module.Cable([cable_module.CableSegment(line_type, length, 10)], fluid_density=0.0,
                                mass_damping=0.5)
     q0 = cable.straight_state((0, 0, -depth), (0, 0, 0))
-    line = cable_module.CableComponent("line", cable, q0)
+    line = CableComponent("line", cable, q0)
     K33, net_up = 5e4, 2e4                                   # N/m; buoyancy - weight (N)
     mass = 2000.0
     body = RigidBody("buoy", mass, [1e3] * 3, free_dofs=["heave"],
@@ -58,7 +52,7 @@ def test_buoy_on_an_ancf_line_heave_period():
     T0, dz = np.linalg.solve(A, [depth - length - w * length ** 2 / (2 * EA), net_up - w * length])
     # start 2 cm above the static position, line stretched uniformly to it
     top = dz + 0.02
-    line = cable_module.CableComponent("line", cable, cable.straight_state((0, 0, -depth), (0, 0, top)))
+    line = CableComponent("line", cable, cable.straight_state((0, 0, -depth), (0, 0, top)))
     body = RigidBody("buoy", mass, [1e3] * 3, position=(0, 0, top), free_dofs=["heave"],
                      forces=[LinearHydrostatics(np.diag([0, 0, K33, 0, 0, 0]), (0, 0, 0),
                                                 displaced_volume=(mass * G + net_up) / (RHO * G))])

@@ -84,7 +84,7 @@ def test_divergence_keeps_last_good_state(tmp_path):
 
 
 def test_component_protocol_matches_the_residual():
-    from moorfsi.mooring.cable import CableComponent
+    from moorfsi.bodies import CableComponent
 
     cable, q0 = _swinging_chain(4)
     cable.constraints.clear()

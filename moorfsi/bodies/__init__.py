@@ -2,14 +2,16 @@
 
 ``RigidBody`` (6x6 mass incl. added mass, DOF mask, pivot), force elements
 (``LinearSpring``, ``DofDamper``), joints (``PointJoint``, ``HingeJoint``), the implicit
-``MultibodySystem`` with the component protocol for cables, and hydrostatics.
+``MultibodySystem`` with the component protocol for cables (``CableComponent``: an ANCF
+``moorfsi.mooring.cable.Cable`` as a component), and hydrostatics.
 """
 
 from moorfsi.bodies.rigid_body import (DOF_NAMES, BodyPoint, ComponentPoint, DofDamper,
                                        ExternalForce, GroundPoint, LinearSpring, RigidBody)
 from moorfsi.bodies.multibody import (HingeJoint, LumpedMassLine, MultibodySystem, PointJoint,
                                       PointMass)
+from moorfsi.bodies.cable_component import CableComponent
 
 __all__ = ["DOF_NAMES", "BodyPoint", "ComponentPoint", "DofDamper", "ExternalForce",
            "GroundPoint", "LinearSpring", "RigidBody", "HingeJoint", "LumpedMassLine",
-           "MultibodySystem", "PointJoint", "PointMass"]
+           "MultibodySystem", "PointJoint", "PointMass", "CableComponent"]

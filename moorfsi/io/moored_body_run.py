@@ -9,12 +9,13 @@ from pathlib import Path
 
 import numpy as np
 
-from moorfsi.bodies import BodyPoint, DofDamper, GroundPoint, MultibodySystem, PointJoint, RigidBody
+from moorfsi.bodies import (BodyPoint, CableComponent, DofDamper, GroundPoint, MultibodySystem, PointJoint,
+                            RigidBody)
 from moorfsi.bodies import rotations
 from moorfsi.bodies.hydrostatics import LinearHydrostatics
 from moorfsi.io.dynamics_run import build_cable
 from moorfsi.io.results import prepare_folder, pyplot, write_csv, write_json
-from moorfsi.mooring.cable import CableComponent, catenary_state
+from moorfsi.mooring.cable import catenary_state
 from moorfsi.mooring.system import DOF_NAMES, rotation_matrix, system_from_case
 
 

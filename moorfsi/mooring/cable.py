@@ -19,7 +19,8 @@ Coupling interface (for a rigid body joined by a spherical joint, or a larger sy
 ``Cable.assemble(q, v, a, t, c_mass, c_damp, c_stiff)`` returns the residual and Jacobian
 of all 6 n_nodes unknowns (band or scipy.sparse), and the reaction at a joined node is the
 residual restricted to that node's position rows (the force the cable applies to the body
-is minus that residual; see ``Cable.end_force``).
+is minus that residual; see ``Cable.end_force``).  The adapter to the multibody system is
+``moorfsi.bodies.cable_component.CableComponent`` (the bodies layer sits above this one).
 
 The numba kernels read the cable through ``Cable.kernel_bundles()``: NamedTuples of its
 arrays and scalars built once and rebuilt only when a parameter is reassigned.
@@ -471,56 +472,3 @@ def catenary_state(cable: Cable, anchor, fairlead, seabed_friction: float = 0.0,
     sx = np.interp(s, profile.arc_length, dx)
     slopes = np.stack([direction[0] * sx, direction[1] * sx, np.interp(s, profile.arc_length, dz)], axis=1)
     return cable.state_from_points(points, slopes), solution
-
-
-class CableComponent:
-    """A cable in the multibody system's component protocol (``moorfsi.bodies.multibody``):
-    ``name``, ``n_dof``, ``positions``/``velocities`` (the ANCF unknowns, advanced as
-    ``p + h w``), ``mass_matrix()``, ``forces(t)``, ``jacobians(t) -> (K, C)``.
-
-    The cable's own prescribed nodes are ignored here (``cable.constraints`` should be
-    empty): anchors and fairleads become joints on ``point(node)``, whose DOFs are
-    ``6 i .. 6 i + 2``.  Added mass acts on the acceleration, so ``mass_matrix()`` is the
-    consistent structural mass plus the Morison added mass and point masses at the current
-    state (constant without added mass); ``forces(t)`` is everything else.
-    Matrices are scipy.sparse CSR when ``sparse`` is true, dense arrays otherwise.
-    """
-
-    def __init__(self, name: str, cable: Cable, q0, v0=None, sparse: bool = False):
-        self.name = name
-        self.cable = cable
-        self.n_dof = cable.n_dofs
-        self.positions = np.array(q0, dtype=float)
-        self.velocities = np.zeros(self.n_dof) if v0 is None else np.array(v0, dtype=float)
-        self.sparse = sparse
-        self._zero = np.zeros(self.n_dof)
-
-    def node_dofs(self, node: int) -> list[int]:
-        return [int(i) for i in self.cable.node_position_dofs(node)]
-
-    def point(self, node: int):
-        from moorfsi.bodies.rigid_body import ComponentPoint  # the bodies layer, only when used
-
-        return ComponentPoint(self, self.node_dofs(node))
-
-    def _matrix(self, ab):
-        m = band_to_sparse(ab)
-        return m if self.sparse else m.toarray()
-
-    def mass_matrix(self):
-        _, ab = self.cable.assemble(self.positions, self.velocities, self._zero, 0.0, c_mass=1.0)
-        return self._matrix(ab)
-
-    def forces(self, t):
-        r, _ = self.cable.assemble(self.positions, self.velocities, self._zero, t, jacobian=False)
-        return -r
-
-    def jacobians(self, t):
-        q, v = self.positions, self.velocities
-        _, k = self.cable.assemble(q, v, self._zero, t, c_mass=0.0, c_damp=0.0, c_stiff=1.0)
-        _, c = self.cable.assemble(q, v, self._zero, t, c_mass=0.0, c_damp=1.0, c_stiff=0.0)
-        return self._matrix(k), self._matrix(c)
-
-    def tension(self):
-        """Nodal tensions (N) at the current positions."""
-        return self.cable.tension(self.positions)

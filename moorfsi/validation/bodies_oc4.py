@@ -1,6 +1,7 @@
 """OC4-DeepCwind 1:50 moored with three ANCF lines in the multibody system (issue 5, item 4).
 
-Needs ``moorfsi.mooring.cable`` (ANCF cable with ``CableComponent``) and
+Needs ``moorfsi.mooring.cable`` (the ANCF cable, joined through
+``moorfsi.bodies.cable_component.CableComponent``) and
 ``moorfsi.mooring.system`` (quasi-static mooring system); the case is registered only
 when both are importable.
 """
@@ -19,6 +20,7 @@ import numpy as np  # noqa: E402
 
 from moorfsi.bodies import (BodyPoint, DofDamper, GroundPoint, MultibodySystem, PointJoint,  # noqa: E402
                             RigidBody)
+from moorfsi.bodies.cable_component import CableComponent  # noqa: E402
 from moorfsi.bodies.hydrostatics import LinearHydrostatics  # noqa: E402
 from moorfsi.validation.bodies import log_increment_per_swing, mean_period  # noqa: E402
 from moorfsi.validation.registry import Metric, ValidationContext, validation_case  # noqa: E402
@@ -29,7 +31,7 @@ try:
     from moorfsi.mooring.seabed import Seabed
     from moorfsi.mooring.system import LinearHydrostatics as QuasiStaticHydrostatics
     from moorfsi.mooring.system import MooredLine, MooringSystem
-    AVAILABLE = hasattr(cable_model, "CableComponent")
+    AVAILABLE = True
 except ImportError:  # the mooring modules are not merged yet
     AVAILABLE = False
 
@@ -102,7 +104,7 @@ def build_oc4(n_elements, horizontal_force=0.0, relaxation=False, scheme="backwa
                                   seabed=Seabed(depth=depth, stiffness=m["seabed"]["normal_stiffness_Pa_per_m"]),
                                   fluid_density=RHO, gravity=G, mass_damping=2.0 if relaxation else 0.0)
         q0, _ = cable_model.catenary_state(cable, anchor, fairlead + np.array([0, 0, z_cog]))
-        component = cable_model.CableComponent(f"line{k + 1}", cable, q0, sparse=True)
+        component = CableComponent(f"line{k + 1}", cable, q0, sparse=True)
         components.append(component)
         joints.append(PointJoint(component.point(0), GroundPoint(anchor)))
         joints.append(PointJoint(component.point(-1), BodyPoint(body, fairlead)))
