@@ -71,6 +71,6 @@ def test_buoy_on_an_ancf_line_heave_period():
     for _ in range(400):
         system.step(dt)
         z.append(body.position[2] - dz)
-    from moorfsi.validation.bodies import mean_period
-    assert mean_period(dt * np.arange(400), np.array(z)) == pytest.approx(period, rel=2e-3)
+    from moorfsi.analysis import mean_period
+    assert mean_period(dt * np.arange(400), np.array(z), direction="both") == pytest.approx(period, rel=2e-3)
     assert np.max(np.abs(z[-100:])) == pytest.approx(0.02, rel=0.02)    # mid-point: no decay

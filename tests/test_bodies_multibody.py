@@ -7,7 +7,7 @@ from moorfsi.bodies import (BodyPoint, DofDamper, GroundPoint, HingeJoint, Linea
                             LumpedMassLine, MultibodySystem, PointJoint, PointMass, RigidBody,
                             rotations)
 from moorfsi.bodies.hydrostatics import LinearHydrostatics
-from moorfsi.validation.bodies import log_increment_per_swing, mean_period
+from moorfsi.analysis import log_increment_per_swing, mean_period
 
 G = 9.81
 
@@ -37,7 +37,7 @@ def test_physical_pendulum_about_a_pivot():
         system.step(dt)
         theta[k] = body.euler_angles[1]
         pivot_drift = max(pivot_drift, np.linalg.norm(body.point_position(body.pivot_body)))
-    assert mean_period(dt * np.arange(1, n + 1), theta) == pytest.approx(expected, rel=2e-3)
+    assert mean_period(dt * np.arange(1, n + 1), theta, direction="both") == pytest.approx(expected, rel=2e-3)
     assert pivot_drift < 1e-12
     assert np.max(np.abs(theta)) == pytest.approx(theta0, rel=1e-3)
 
@@ -120,7 +120,7 @@ def test_hinge_on_a_heaving_rod():
         assert np.allclose(hull.point_position(joint.point_joint.points[0].local),
                            rod.point_position(joint.point_joint.points[1].local), atol=1e-9)
     z = np.array(z) - np.mean(z)
-    assert mean_period(dt * np.arange(len(z)), z) == pytest.approx(period, rel=2e-3)
+    assert mean_period(dt * np.arange(len(z)), z, direction="both") == pytest.approx(period, rel=2e-3)
     assert abs(hull.position[0]) < 1e-9 and abs(hull.euler_angles[1]) < 1e-9
     # the joint force on the hull carries its weight and its inertia force
     assert joint.reaction[2] == pytest.approx(m_hull * (G + hull.acceleration[2]), rel=1e-2)
@@ -141,7 +141,7 @@ def test_hinged_hull_swings_about_the_hinge():
     for _ in range(800):
         system.step(dt)
         theta.append(hull.euler_angles[1])
-    assert mean_period(dt * np.arange(800), theta) == pytest.approx(expected, rel=3e-3)
+    assert mean_period(dt * np.arange(800), theta, direction="both") == pytest.approx(expected, rel=3e-3)
 
 
 def test_point_mass_on_a_spherical_joint_conserves_momentum():
@@ -178,7 +178,7 @@ def test_pendulum_rod_with_a_point_mass_bob():
     for _ in range(800):
         system.step(dt)
         x.append(bob.positions[0])
-    assert mean_period(dt * np.arange(800), x) == pytest.approx(expected, rel=3e-3)
+    assert mean_period(dt * np.arange(800), x, direction="both") == pytest.approx(expected, rel=3e-3)
     # the force on the bob (point a) holds it up against its weight
     assert joint.reaction[2] == pytest.approx(m_bob * G, rel=0.01)
 
@@ -285,7 +285,7 @@ def test_midpoint_pendulum_with_constraints():
         system.step(dt)
         theta.append(body.euler_angles[1])
         assert np.linalg.norm(body.point_position(body.pivot_body)) < 1e-10
-    assert mean_period(dt * np.arange(1, 301), theta) == pytest.approx(expected, rel=1e-3)
+    assert mean_period(dt * np.arange(1, 301), theta, direction="both") == pytest.approx(expected, rel=1e-3)
     assert max(np.abs(theta)) == pytest.approx(theta0, rel=1e-3)
     with pytest.raises(ValueError, match="scheme"):
         MultibodySystem([body], scheme="rk4")
@@ -361,7 +361,7 @@ def test_spring_between_two_free_bodies():
         system.step(dt)
         gap.append(b.position[0] - a.position[0] - 1.0)
         assert m1 * a.velocity[0] + m2 * b.velocity[0] == pytest.approx(0.6, abs=1e-12)
-    assert mean_period(dt * np.arange(600), gap) == pytest.approx(period, rel=1e-3)
+    assert mean_period(dt * np.arange(600), gap, direction="both") == pytest.approx(period, rel=1e-3)
 
 
 def test_shared_line_between_two_bodies_conserves_momentum():

@@ -7,8 +7,9 @@ import pytest
 
 from moorfsi.bodies import MultibodySystem, RigidBody, rotations
 from moorfsi.bodies._kernels import one_dof_lagged_heave
-from moorfsi.validation.bodies import (amplification_matrix, first_crossing, lagged_sequence,
-                                       log_increment_per_swing, mean_period, one_dof_response)
+from moorfsi.analysis import log_increment_per_swing, mean_period
+from moorfsi.bodies.stabilisation import amplification_matrix
+from moorfsi.validation.bodies import first_crossing, lagged_sequence, one_dof_response
 
 
 def test_multibody_system_reproduces_the_v33_kernel():
@@ -98,7 +99,7 @@ def test_measured_gain_and_period_match_the_eigenvalues():
 def test_signal_helpers_on_a_known_signal():
     t = np.linspace(0, 10, 20001)
     x = np.exp(0.05 * t) * np.cos(2 * np.pi * t / 1.25)
-    assert mean_period(t, x) == pytest.approx(1.25, rel=1e-4)
+    assert mean_period(t, x, direction="both") == pytest.approx(1.25, rel=1e-4)
     assert log_increment_per_swing(x) == pytest.approx(0.05 * 1.25 / 2, rel=1e-3)
     scales = np.array([1.0, 2.0, 4.0, 8.0])
     assert first_crossing(scales, [0.0, 0.005, 0.015, 0.03], 0.01) == pytest.approx(2 * np.sqrt(2))

@@ -16,44 +16,12 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from moorfsi.analysis import log_increment_per_swing, mean_period  # noqa: E402
 from moorfsi.bodies import MultibodySystem, RigidBody, rotations  # noqa: E402
 from moorfsi.bodies._kernels import one_dof_lagged_heave  # noqa: E402
 from moorfsi.bodies.hydrostatics import LinearHydrostatics, MeshHydrostatics  # noqa: E402
+from moorfsi.bodies.stabilisation import spectral_radius  # noqa: E402
 from moorfsi.validation.registry import Metric, ValidationContext, validation_case  # noqa: E402
-
-
-# ---------------------------------------------------------------------- signal analysis
-def zero_crossing_times(time, signal):
-    """Times where ``signal`` changes sign, linearly interpolated (s)."""
-    s = np.asarray(signal, dtype=float)
-    i = np.flatnonzero(np.signbit(s[:-1]) != np.signbit(s[1:]))
-    i = i[s[i] != s[i + 1]]
-    return time[i] - s[i] * (time[i + 1] - time[i]) / (s[i + 1] - s[i])
-
-
-def mean_period(time, signal):
-    """Mean period from the first to the last zero crossing (s); NaN below 3 crossings."""
-    crossings = zero_crossing_times(np.asarray(time, float), signal)
-    if len(crossings) < 3:
-        return math.nan
-    return 2.0 * (crossings[-1] - crossings[0]) / (len(crossings) - 1)
-
-
-def swing_amplitudes(signal):
-    """|signal| at its successive extrema (one per swing = half period)."""
-    s = np.asarray(signal, dtype=float)
-    d = np.diff(s)
-    i = np.flatnonzero(np.signbit(d[:-1]) != np.signbit(d[1:])) + 1
-    return np.abs(s[i])
-
-
-def log_increment_per_swing(signal):
-    """Least-squares slope of log|extremum| against swing number (NaN below 3 swings)."""
-    amplitudes = swing_amplitudes(signal)
-    amplitudes = amplitudes[amplitudes > 0]
-    if len(amplitudes) < 3:
-        return math.nan
-    return float(np.polyfit(np.arange(len(amplitudes)), np.log(amplitudes), 1)[0])
 
 
 # ---------------------------------------------------------------------- lagged-added-mass
@@ -70,21 +38,6 @@ def lagged_sequence(mass=1.0, added_mass=2.0, force=1.0, n_steps=6, dt=0.01, est
         system.step(dt, {"body": [0, 0, fluid, 0, 0, 0]})
         out.append(mass * body.acceleration[2] / force)
     return np.array(out)
-
-
-def amplification_matrix(mass, added_mass, estimate, dt, period=1.0):
-    """One-step map of (x, v, a) for the lagged 1-DOF body with spring k = (2 pi/T)^2 (m + m_a)
-    under semi-implicit Euler (the update of :func:`one_dof_lagged_heave`)."""
-    k = (2 * np.pi / period) ** 2 * (mass + added_mass)
-    inverse = 1.0 / (mass + estimate)
-    row_a = np.array([-k * inverse, 0.0, (estimate - added_mass) * inverse])
-    row_v = np.array([0.0, 1.0, 0.0]) + dt * row_a
-    row_x = np.array([1.0, 0.0, 0.0]) + dt * row_v
-    return np.vstack([row_x, row_v, row_a])
-
-
-def spectral_radius(mass, added_mass, estimate, dt, period=1.0):
-    return float(np.max(np.abs(np.linalg.eigvals(amplification_matrix(mass, added_mass, estimate, dt, period)))))
 
 
 def lagged_oscillator_amplitude(dt_over_period, estimate_over_added, n_periods=20,
@@ -197,7 +150,7 @@ def one_dof_response(mass_ratio, dt_over_period, scale, added_mass=1000.0, t_sim
         x = one_dof_lagged_heave(mass, added_mass, scale * added_mass, stiffness,
                                  dt_over_period, n_steps, offset)
     time = dt_over_period * np.arange(n_steps + 1)
-    return log_increment_per_swing(x), mean_period(time, x)
+    return log_increment_per_swing(x), mean_period(time, x, direction="both")
 
 
 def first_crossing(scales, values, level):
@@ -380,10 +333,11 @@ def floating_box(ctx: ValidationContext) -> dict[str, Metric]:
         t, z, _, _, _ = run_floating_box(dimension, 0.01, 0.0, dt, n_periods, heave_linear)
         dt = pitch_linear / steps_per_period
         t2, _, _, theta, e_pitch = run_floating_box(dimension, 0.0, 0.02, dt, n_periods, pitch_linear)
-        results[dimension] = (mean_period(t, z), mean_period(t2, theta), t, z, t2, theta, e_pitch)
+        results[dimension] = (mean_period(t, z, direction="both"), mean_period(t2, theta, direction="both"),
+                              t, z, t2, theta, e_pitch)
     dt = roll_linear / steps_per_period
     t3, _, phi, _, _ = run_floating_box(3, 0.0, 0.0, dt, n_periods, roll_linear, roll=0.02)
-    roll_period = mean_period(t3, phi)
+    roll_period = mean_period(t3, phi, direction="both")
     # energy, 3D, heave + pitch + roll released together, at dt and dt/2, both schemes
     errors, drifts = {}, []
     for scheme in ("backward-euler", "midpoint"):

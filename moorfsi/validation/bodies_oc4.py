@@ -17,10 +17,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from moorfsi.analysis import log_increment_per_swing, mean_period  # noqa: E402
 from moorfsi.bodies import (BodyPoint, DofDamper, GroundPoint, MultibodySystem, PointJoint,  # noqa: E402
                             RigidBody)
 from moorfsi.bodies.hydrostatics import LinearHydrostatics  # noqa: E402
-from moorfsi.validation.bodies import log_increment_per_swing, mean_period  # noqa: E402
 from moorfsi.validation.registry import Metric, ValidationContext, validation_case  # noqa: E402
 
 try:
@@ -176,7 +176,7 @@ if AVAILABLE:
                 runs[drag] = (signal, -increment / math.sqrt(math.pi ** 2 + increment ** 2))
             time = dt * np.arange(1, n_steps + 1)
             signal, zeta = runs[True]
-            results[name] = dict(period=mean_period(time, signal), linear=linear, zeta=zeta,
+            results[name] = dict(period=mean_period(time, signal, direction="both"), linear=linear, zeta=zeta,
                                  zeta_numerical=runs[False][1], time=time, signal=signal)
 
         with open(ctx.out_dir / "oc4_moored_static.csv", "w", newline="") as f:
