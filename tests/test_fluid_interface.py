@@ -9,7 +9,8 @@ ngsolve = pytest.importorskip("ngsolve")
 
 from moorfsi.fluid import interface  # noqa: E402
 from moorfsi.fluid.mesh import Tank, tank_mesh  # noqa: E402
-from moorfsi.fluid.sloshing import LinearSloshingMode, correlation_error, mean_period  # noqa: E402
+from moorfsi.analysis import correlation_error, mean_period  # noqa: E402
+from moorfsi.fluid.sloshing import LinearSloshingMode  # noqa: E402
 
 EPS = 0.01
 
@@ -94,7 +95,7 @@ def test_linear_sloshing_mode_satisfies_free_surface_conditions():
     assert abs(mode.velocity(0.0, -0.02, t)[0]) < 1e-15 and abs(mode.velocity(0.1, -0.02, t)[0]) < 1e-12
     tt = np.linspace(0, 5 * mode.period, 5001)
     signal = mode.pressure(0.0, -0.025, tt)
-    assert abs(mean_period(tt, signal) - mode.period) < 1e-6
+    assert abs(mean_period(tt, signal, band=0.5, remove_mean=True) - mode.period) < 1e-6
     assert correlation_error(signal, signal) < 1e-12
 
 

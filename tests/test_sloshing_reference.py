@@ -10,8 +10,8 @@ import math
 import numpy as np
 import pytest
 
-from moorfsi.fluid.sloshing import (LinearSloshingMode, ThirdOrderSloshingMode, correlation_error,
-                                    mean_period, third_order_coefficients)
+from moorfsi.analysis import correlation_error, mean_period
+from moorfsi.fluid.sloshing import LinearSloshingMode, ThirdOrderSloshingMode, third_order_coefficients
 
 L, DEPTH, A = 0.1, 0.05, 0.005          # thesis V.2.1
 G = 9.81
@@ -155,7 +155,7 @@ def test_gauge_signal_helpers_and_bad_input():
     mode = _mode()
     t = np.linspace(0, 5 * mode.period, 5001)
     p = mode.pressure(0.0, -0.025, t)
-    assert abs(mean_period(t, p) - mode.period) < 1e-5 * mode.period
+    assert abs(mean_period(t, p, band=0.5, remove_mean=True) - mode.period) < 1e-5 * mode.period
     lin = LinearSloshingMode(L, DEPTH, A, gravity=G)
     # the third-order signal is not the linear one: crest/trough asymmetry and the period
     assert correlation_error(p, lin.pressure(0.0, -0.025, t)) > 1e-3

@@ -10,7 +10,8 @@ import pytest
 
 ngsolve = pytest.importorskip("ngsolve")
 
-from moorfsi.fluid import wave_analysis as wa  # noqa: E402
+from moorfsi import analysis  # noqa: E402
+from moorfsi.fluid.probes import VerticalLineGauge  # noqa: E402
 from moorfsi.fluid.layered_mesh import layered_tank_mesh, row_levels  # noqa: E402
 from moorfsi.fluid.wavemaker import (WaveMaker, WaveZone, blend, level_set_weight,  # noqa: E402
                                      surface_signed_distance, wave_velocity_2d)
@@ -32,31 +33,32 @@ def test_two_gauge_method_recovers_incident_and_reflected_waves(spacing):
     x1, x2 = 1.7, 1.7 + spacing * wavelength
     eta1 = _standing_mix(x1, t, incident, reflected, k, omega)
     eta2 = _standing_mix(x2, t, incident, reflected, k, omega)
-    result = wa.reflection_coefficient(t, eta1, eta2, x1, x2, period, k, 2 * period, 4)
+    result = analysis.reflection_coefficient(t, [eta1, eta2], [x1, x2], period, k, 2 * period, 4)
     assert result["reflection_coefficient"] == pytest.approx(abs(reflected) / abs(incident), rel=1e-9)
     assert result["incident_amplitude_m"] == pytest.approx(0.025, rel=1e-9)
-    a_i, a_r = wa.two_gauge_reflection(wa.first_harmonic(t, eta1, period, 0.0, 6),
-                                       wa.first_harmonic(t, eta2, period, 0.0, 6), k, x1, x2)
+    a_i, a_r = analysis.two_gauge_reflection(analysis.first_harmonic(t, eta1, period, 0.0, 6).complex_amplitude,
+                                             analysis.first_harmonic(t, eta2, period, 0.0, 6).complex_amplitude,
+                                             k, x1, x2)
     assert a_i == pytest.approx(incident, abs=1e-12)
     assert a_r == pytest.approx(reflected, abs=1e-12)
 
 
 def test_two_gauge_method_refuses_half_wavelength_spacing():
     with pytest.raises(ValueError, match="multiple of pi"):
-        wa.two_gauge_reflection(1.0, 1.0, 2 * math.pi, 0.0, 0.5)
+        analysis.two_gauge_reflection(1.0, 1.0, 2 * math.pi, 0.0, 0.5)
 
 
 def test_first_harmonic_and_zero_crossing_heights_of_a_fenton_record():
     wave = Fenton(0.05, 0.8, 0.4)
     t = np.linspace(0.0, 8.0, 4001)
     eta = wave.elevation(0.3, 0.0, t)
-    amplitude = wa.first_harmonic(t, eta, 0.8, 1.6, 5)
-    assert abs(amplitude) == pytest.approx(wave.A[1], rel=1e-6)
-    heights = wa.zero_crossing_heights(t, eta)
+    amplitude = analysis.first_harmonic(t, eta, 0.8, 1.6, 5).amplitude
+    assert amplitude == pytest.approx(wave.A[1], rel=1e-6)
+    heights = analysis.zero_crossing_heights(t, eta)
     assert len(heights) >= 8
     assert heights == pytest.approx(wave.height, rel=2e-3)   # sampling of the crest: dt = 2 ms
     with pytest.raises(ValueError, match="does not cover"):
-        wa.first_harmonic(t, eta, 0.8, 5.0, 5)
+        analysis.first_harmonic(t, eta, 0.8, 5.0, 5)
 
 
 def test_layered_mesh_regions_boundaries_and_rows():
@@ -79,7 +81,7 @@ def test_vertical_line_gauge_is_exact_for_a_linear_level_set():
     mesh = layered_tank_mesh(1.0, 0.3, 0.2, 0.05, 0.01, 0.04)
     phi = ngsolve.GridFunction(ngsolve.H1(mesh, order=1))
     phi.Set(ngsolve.y - (0.013 + 0.01 * ngsolve.x))
-    gauge = wa.VerticalLineGauge(mesh, [0.26, 0.74])
+    gauge = VerticalLineGauge(mesh, [0.26, 0.74])
     assert np.allclose(gauge.x, [0.25, 0.75])     # snapped to the column lines
     assert np.allclose(gauge(phi), 0.013 + 0.01 * gauge.x, atol=1e-12)
 

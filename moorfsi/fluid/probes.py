@@ -53,3 +53,32 @@ class ElevationGauge:
                 t = values[k] / (values[k] - values[k + 1])
                 out[i] = self.z[k] + t * (self.z[k + 1] - self.z[k])
         return out
+
+
+class VerticalLineGauge:
+    """Free-surface elevation (m) on the vertical mesh lines x = const of a structured
+    (layered) mesh: the highest water-to-air zero of the P1 level set along the line,
+    which is exact for P1 (phi is linear between the line's vertices).  ``x``: requested
+    positions (m), snapped to the nearest line of vertices (``self.x`` holds the result)."""
+
+    def __init__(self, mesh, x_positions):
+        points = np.array([v.point for v in mesh.vertices])
+        lines = np.unique(np.round(points[:, 0], 12))
+        self.x = np.array([lines[np.argmin(np.abs(lines - x))] for x in np.atleast_1d(x_positions)])
+        self._vertices, self._z = [], []
+        for x in self.x:
+            on_line = np.nonzero(np.abs(points[:, 0] - x) < 1e-9)[0]
+            order = np.argsort(points[on_line, 1])
+            self._vertices.append(on_line[order])
+            self._z.append(points[on_line[order], 1])
+
+    def __call__(self, phi) -> np.ndarray:
+        values = phi.vec.FV().NumPy()
+        out = np.full(len(self.x), np.nan)
+        for i, (vertices, z) in enumerate(zip(self._vertices, self._z)):
+            v = values[vertices]
+            change = np.nonzero((v[:-1] < 0) & (v[1:] >= 0))[0]
+            if len(change):
+                k = change[-1]
+                out[i] = z[k] + v[k] / (v[k] - v[k + 1]) * (z[k + 1] - z[k])
+        return out

@@ -68,35 +68,6 @@ class LinearSloshingMode:
                 * np.cos(k * np.asarray(x)) * np.cos(w * np.asarray(t)) - rho * g * np.asarray(z))
 
 
-def mean_period(time: np.ndarray, signal: np.ndarray, band: float = 0.5) -> float:
-    """Mean period (s) between up-crossings of signal - mean(signal).
-
-    Robust to step-to-step noise: a crossing is counted when the signal rises from below
-    -band * amplitude to above +band * amplitude (amplitude = sqrt(2) std), and its time is
-    the root of a straight line fitted (least squares) to the samples of that rising flank.
-    """
-    time, s = np.asarray(time, dtype=float), np.asarray(signal, dtype=float)
-    s = s - s.mean()
-    level = band * math.sqrt(2.0) * s.std()
-    crossings, last_low = [], None
-    for i, value in enumerate(s):
-        if value < -level:
-            last_low = i
-        elif value > level and last_low is not None:
-            flank = slice(last_low, i + 1)
-            slope, intercept = np.polyfit(time[flank], s[flank], 1)
-            crossings.append(-intercept / slope)
-            last_low = None
-    if len(crossings) < 2:
-        return float("nan")
-    return float((crossings[-1] - crossings[0]) / (len(crossings) - 1))
-
-
-def correlation_error(a: np.ndarray, b: np.ndarray) -> float:
-    """1 - Pearson correlation coefficient of two signals on the same times."""
-    return float(1.0 - np.corrcoef(a, b)[0, 1])
-
-
 # --- third-order standing wave (Tadjbakhsh & Keller 1960) ---------------------------------
 
 NORMALISATIONS = ("tadjbakhsh_keller", "first_harmonic")

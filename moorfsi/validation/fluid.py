@@ -7,6 +7,7 @@ import time
 
 import numpy as np
 
+from moorfsi.analysis import correlation_error, mean_period
 from moorfsi.io.results import pyplot, write_csv
 from moorfsi.validation.registry import Metric, ValidationContext, validation_case
 
@@ -61,6 +62,9 @@ def still_water(ctx: ValidationContext) -> dict[str, Metric]:
 
 REDISTANCE_INTERVAL = 0.012  # s: the same physical interval for every dt
 QUICK_STEPS = [2.4e-3, 1.2e-3, 6e-4]   # s; h = 5 mm
+# up-crossings of the gauge pressure counted between -/+ 0.5 of its amplitude (the
+# redistancing makes ~0.2 Pa step-to-step jumps)
+SLOSHING_PERIOD_BAND = 0.5
 GAUGE = (0.0, -0.025)         # left wall, mid-depth (thesis V.2.1: x3 = 0.5 h_mwl above the bed)
 
 
@@ -105,7 +109,6 @@ def sloshing_convergence(runs: dict, steps: list, mode, linear, periods: int = 5
     order_vs_reference: least-squares slope of log(correlation error vs third order)
         against log(dt) (the thesis's Fig. V.4 measure; it includes the spatial error).
     """
-    from moorfsi.fluid.sloshing import correlation_error, mean_period
     out = {"correlation_error": [], "correlation_error_linear": [], "period": [], "rms_error": []}
     end = periods * mode.period + 1e-9
     for dt in steps:
@@ -113,7 +116,8 @@ def sloshing_convergence(runs: dict, steps: list, mode, linear, periods: int = 5
         window = t <= end
         out["correlation_error"].append(correlation_error(p[window], mode.pressure(*GAUGE, t[window])))
         out["correlation_error_linear"].append(correlation_error(p[window], linear.pressure(*GAUGE, t[window])))
-        out["period"].append(mean_period(t[window], p[window]))
+        out["period"].append(mean_period(t[window], p[window], direction="up", band=SLOSHING_PERIOD_BAND,
+                                         remove_mean=True))
         deviation = p[window] - mode.pressure(*GAUGE, t[window])
         out["rms_error"].append(float(np.sqrt(np.mean((deviation - deviation.mean()) ** 2))))
     coarse = runs[steps[0]]["t"] <= end

@@ -87,7 +87,7 @@ def run_wave_tank(setup: WaveTankSetup, progress=None) -> dict:
     """Run the tank; returns the gauge records, the geometry and the wall time."""
     from moorfsi.fluid.layered_mesh import layered_tank_mesh
     from moorfsi.fluid.twophase import TwoPhaseSolver
-    from moorfsi.fluid.wave_analysis import VerticalLineGauge
+    from moorfsi.fluid.probes import VerticalLineGauge
     from moorfsi.fluid.wavemaker import WaveMaker, WaveZone
     from moorfsi.waves import Ramp
     import ngsolve
@@ -142,8 +142,8 @@ def run_wave_tank(setup: WaveTankSetup, progress=None) -> dict:
 
 def analyse_wave_tank(run: dict, setup: WaveTankSetup) -> dict:
     """Heights, reflection, mean level over the last ``analysis_periods`` whole periods."""
-    from moorfsi.fluid.wave_analysis import (first_harmonic, reflection_coefficient,
-                                             zero_crossing_heights, analysis_window)
+    from moorfsi.analysis import (analysis_window, first_harmonic, reflection_coefficient,
+                                  zero_crossing_heights)
     wave, T = run["wave"], run["wave"].period
     t, eta = run["times"], run["elevations"]
     n = setup.analysis_periods
@@ -152,7 +152,7 @@ def analyse_wave_tank(run: dict, setup: WaveTankSetup) -> dict:
     heights, harmonics, means = [], [], []
     for g in range(eta.shape[1]):
         heights.append(float(np.mean(zero_crossing_heights(t[mask], eta[mask, g]))))
-        harmonics.append(abs(first_harmonic(t, eta[:, g], T, start, n)))
+        harmonics.append(first_harmonic(t, eta[:, g], T, start, n).amplitude)
         per_period = [float(np.mean(eta[analysis_window(t, start + p * T, T, 1), g][:-1])) for p in range(n)]
         means.append(per_period)
     x = run["gauge_x"]
@@ -160,7 +160,8 @@ def analyse_wave_tank(run: dict, setup: WaveTankSetup) -> dict:
     pairs = {}
     for i, j in ((0, 1), (1, 2), (0, 2)):
         try:
-            pairs[f"{i + 1}-{j + 1}"] = reflection_coefficient(t, eta[:, i], eta[:, j], x[i], x[j], T, k, start, n)
+            pairs[f"{i + 1}-{j + 1}"] = reflection_coefficient(t, [eta[:, i], eta[:, j]], [x[i], x[j]], T, k,
+                                                                start, n)
         except ValueError as error:
             pairs[f"{i + 1}-{j + 1}"] = {"error": str(error)}
     means = np.array(means)
