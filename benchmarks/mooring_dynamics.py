@@ -27,7 +27,8 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402
 
-from moorfsi.validation.oc4_moordyn import first_harmonic, oc4_input, run_moordyn, run_moorfsi  # noqa: E402
+from moorfsi.analysis import first_harmonic  # noqa: E402
+from moorfsi.validation.oc4_moordyn import HARMONIC_SAMPLES, oc4_input, run_moordyn, run_moorfsi  # noqa: E402
 
 PERIOD = 20.0
 # (segments, dtM) for MoorDyn and (elements, step) for moorfsi, cheapest first; last = finest
@@ -38,7 +39,7 @@ MOORFSI_LADDER = [(10, 0.4), (10, 0.2), (20, 0.4), (20, 0.2), (20, 0.1), (40, 0.
 def amplitude(t, y, t_from):
     """First-harmonic tension amplitude (N) over the last two periods (the peak-to-peak
     of the raw series is dominated by snap spikes in the slack phase)."""
-    return first_harmonic(t, y, PERIOD, t_from, t_from + 2 * PERIOD)
+    return first_harmonic(t, y, PERIOD, t_from, 2, resample=HARMONIC_SAMPLES).amplitude
 
 
 def calibrate(tmp: Path, duration: float):

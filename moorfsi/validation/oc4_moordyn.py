@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from moorfsi.analysis import correlation, first_harmonic
 from moorfsi.mooring.cable import PrescribedMotion
 from moorfsi.mooring.dynamics import CableSimulation
 from moorfsi.mooring.moordyn_input import build_cables, read_moordyn, static_lines
@@ -32,6 +33,7 @@ FAIRLEAD_RADIUS = 40.868
 FAIRLEAD_DEPTH = 14.0
 DEPTH = 200.0
 AMPLITUDE = 8.0
+HARMONIC_SAMPLES = 4000   # resampling of the tension records for their first harmonic
 # internal damping BA (N s): zeta = 0.8 of MoorDyn's segment mode at 80 segments; a fixed
 # physical value so that every discretisation of either code models the same line
 INTERNAL_DAMPING = 0.8 * (835.5 / 80) * float(np.sqrt(753.6e6 * 116.6))
@@ -162,20 +164,12 @@ def run_moorfsi(path, period, duration, step, elements=None, n_lines=1):
     return times, np.array(series).T, static, wall
 
 
-def first_harmonic(t, y, period, t_from, t_to):
-    """Amplitude (N) of the component at the forcing period over [t_from, t_to] (a whole
-    number of periods): 2 |mean(y exp(-i omega t))|."""
-    grid = np.linspace(t_from, t_to, 4001)[:-1]
-    values = np.interp(grid, t, y)
-    return float(2 * abs(np.mean(values * np.exp(-2j * np.pi * grid / period))))
-
-
 def compare(t_a, y_a, t_b, y_b, t_from, t_to):
     """Pearson correlation and amplitudes ((max-min)/2) of two series over [t_from, t_to]."""
     grid = np.linspace(t_from, t_to, 2001)
     a = np.interp(grid, t_a, y_a)
     b = np.interp(grid, t_b, y_b)
-    corr = float(np.corrcoef(a, b)[0, 1])
+    corr = correlation(a, b)
     amp_a, amp_b = (a.max() - a.min()) / 2, (b.max() - b.min()) / 2
     return corr, amp_a, amp_b
 
@@ -208,8 +202,9 @@ def oc4_line_moordyn(ctx: ValidationContext) -> dict[str, Metric]:
                                                       met=bool(rel < 0.05))
         metrics[f"amplitude_N_{tag}"] = Metric(value=float(amp_o), reference=float(amp_m), source="MoorDyn",
                                                unit="N")
-        h_o = first_harmonic(to, yo[:, 0], period, 3 * period, 5 * period)
-        h_m = first_harmonic(tm, ym[:, 0], period, 3 * period, 5 * period)
+        # first-harmonic amplitudes over t = 3T .. 5T, both records resampled on 4000 times
+        h_o = first_harmonic(to, yo[:, 0], period, 3 * period, 2, resample=HARMONIC_SAMPLES).amplitude
+        h_m = first_harmonic(tm, ym[:, 0], period, 3 * period, 2, resample=HARMONIC_SAMPLES).amplitude
         metrics[f"first_harmonic_rel_diff_{tag}"] = Metric(
             value=abs(h_o - h_m) / h_m, reference=h_m, source="MoorDyn first-harmonic tension amplitude (N)")
         ax.plot(tm, ym[:, 0] / 1e6, label=f"MoorDyn ({md_segments} segments, dtM {md_dtm} s)")
