@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from moorfsi.bodies import RigidBody, rotations
+from moorfsi import rotations
+from moorfsi.bodies import RigidBody
 from moorfsi.bodies.hydrostatics import (HorizontalCylinderHydrostatics, LinearHydrostatics,
                                          MeshHydrostatics, VerticalCylinderHydrostatics,
                                          circle_section)

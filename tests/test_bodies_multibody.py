@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
+from moorfsi import rotations
 from moorfsi.bodies import (BodyPoint, DofDamper, GroundPoint, HingeJoint, LinearSpring,
-                            LumpedMassLine, MultibodySystem, PointJoint, PointMass, RigidBody,
-                            rotations)
+                            LumpedMassLine, MultibodySystem, PointJoint, PointMass, RigidBody)
 from moorfsi.bodies.hydrostatics import LinearHydrostatics
 from moorfsi.validation.bodies import log_increment_per_swing, mean_period
 

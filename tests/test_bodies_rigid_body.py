@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from moorfsi.bodies import BodyPoint, DofDamper, LinearSpring, GroundPoint, RigidBody, rotations
+from moorfsi import rotations
+from moorfsi.bodies import BodyPoint, DofDamper, LinearSpring, GroundPoint, RigidBody
 
 
 def make_body(**kwargs):

@@ -5,7 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from moorfsi.bodies import MultibodySystem, RigidBody, rotations
+from moorfsi import rotations
+from moorfsi.bodies import MultibodySystem, RigidBody
 from moorfsi.bodies._kernels import one_dof_lagged_heave
 from moorfsi.validation.bodies import (amplification_matrix, first_crossing, lagged_sequence,
                                        log_increment_per_swing, mean_period, one_dof_response)

@@ -2,9 +2,12 @@
 
 ``RigidBody`` (6x6 mass incl. added mass, DOF mask, pivot), force elements
 (``LinearSpring``, ``DofDamper``), joints (``PointJoint``, ``HingeJoint``), the implicit
-``MultibodySystem`` with the component protocol for cables, and hydrostatics.
+``MultibodySystem`` with the component protocol for cables, and hydrostatics.  Rotations
+live in :mod:`moorfsi.rotations` (``moorfsi.bodies.rotations`` is that same module, kept
+importable for existing code).
 """
 
+from moorfsi import rotations  # noqa: F401  (the one rotations module, see the docstring)
 from moorfsi.bodies.rigid_body import (DOF_NAMES, BodyPoint, ComponentPoint, DofDamper,
                                        ExternalForce, GroundPoint, LinearSpring, RigidBody)
 from moorfsi.bodies.multibody import (HingeJoint, LumpedMassLine, MultibodySystem, PointJoint,

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from moorfsi.bodies import rotations
+from moorfsi import rotations
 
 WATER_DENSITY = 1000.0
 GRAVITY = 9.81

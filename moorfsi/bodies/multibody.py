@@ -62,7 +62,7 @@ import numpy as np
 import scipy.sparse
 import scipy.sparse.linalg
 
-from moorfsi.bodies import rotations
+from moorfsi import rotations
 from moorfsi.bodies.rigid_body import (BodyPoint, ComponentPoint, DofDamper, GroundPoint,
                                        LinearSpring, RigidBody)
 

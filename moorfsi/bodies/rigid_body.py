@@ -30,9 +30,8 @@ from typing import Callable, Iterable, Sequence
 
 import numpy as np
 
-from moorfsi.bodies import rotations
-
-DOF_NAMES = ("surge", "sway", "heave", "roll", "pitch", "yaw")
+from moorfsi import rotations
+from moorfsi.rotations import DOF_NAMES
 
 ForceCallback = Callable[["RigidBody", float], Sequence[float]]
 """``callback(body, t) -> (Fx, Fy, Fz, Mx, My, Mz)`` in global axes, moment about the CoG."""

@@ -16,7 +16,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from moorfsi.bodies import MultibodySystem, RigidBody, rotations  # noqa: E402
+from moorfsi import rotations  # noqa: E402
+from moorfsi.bodies import MultibodySystem, RigidBody  # noqa: E402
 from moorfsi.bodies._kernels import one_dof_lagged_heave  # noqa: E402
 from moorfsi.bodies.hydrostatics import LinearHydrostatics, MeshHydrostatics  # noqa: E402
 from moorfsi.validation.registry import Metric, ValidationContext, validation_case  # noqa: E402

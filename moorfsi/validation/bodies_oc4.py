@@ -252,7 +252,7 @@ if AVAILABLE:
 def _released(n_elements, pose, drag=True):
     """The OC4 model with the platform at ``pose`` (CoG displacement, roll/pitch/yaw) at
     rest and each line on its catenary to the displaced fairlead."""
-    from moorfsi.bodies import rotations
+    from moorfsi import rotations
     system, body, joints, qs, _, z_cog = build_oc4(n_elements, 0.0, drag=drag)
     body.position = np.array([0, 0, z_cog]) + pose[:3]
     body.orientation = rotations.from_euler(*pose[3:])

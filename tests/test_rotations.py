@@ -1,9 +1,9 @@
-"""Quaternion and rotation helpers (moorfsi.bodies.rotations)."""
+"""Quaternion and rotation helpers (moorfsi.rotations)."""
 
 import numpy as np
 import pytest
 
-from moorfsi.bodies import rotations
+from moorfsi import rotations
 
 
 def test_euler_round_trip_and_matrix_orthonormal():
@@ -23,6 +23,14 @@ def test_euler_sequence_is_z_y_x():
     Ry = np.array([[c(pitch), 0, s(pitch)], [0, 1, 0], [-s(pitch), 0, c(pitch)]])
     Rz = np.array([[c(yaw), -s(yaw), 0], [s(yaw), c(yaw), 0], [0, 0, 1]])
     assert np.allclose(rotations.to_matrix(rotations.from_euler(roll, pitch, yaw)), Rz @ Ry @ Rx)
+    assert np.allclose(rotations.rotation_matrix(roll, pitch, yaw), Rz @ Ry @ Rx, atol=1e-15)
+
+
+def test_closed_form_matrix_matches_the_quaternion_path():
+    rng = np.random.default_rng(3)
+    for roll, pitch, yaw in rng.uniform(-3, 3, size=(20, 3)):
+        assert np.allclose(rotations.rotation_matrix(roll, pitch, yaw),
+                           rotations.to_matrix(rotations.from_euler(roll, pitch, yaw)), atol=1e-14)
 
 
 def test_pitch_positive_moves_bow_down():

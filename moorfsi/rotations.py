@@ -1,16 +1,36 @@
-"""Unit quaternions and rotation helpers.
+"""Rotations and the pose convention: unit quaternions, Euler angles, rotation matrices.
 
-Quaternions are stored scalar first, ``q = (w, x, y, z)``, and always rotate a vector from
-the body frame to the global frame: ``x_global = R(q) @ x_body``.  Euler angles are the
-intrinsic roll (about x), pitch (about y), yaw (about z) sequence of thesis III.66-68,
-``R = Rz(yaw) @ Ry(pitch) @ Rx(roll)``.
+The one rotations module of the package (below ``moorfsi.mooring`` and ``moorfsi.bodies``,
+which both use it).  Quaternions are stored scalar first, ``q = (w, x, y, z)``, and always
+rotate a vector from the body frame to the global frame: ``x_global = R(q) @ x_body``.
+Euler angles are the intrinsic roll (about x), pitch (about y), yaw (about z) sequence of
+thesis III.66-68, ``R = Rz(yaw) @ Ry(pitch) @ Rx(roll)`` (z-y'-x'').  A pose is the
+6-vector ``(surge, sway, heave, roll, pitch, yaw)`` (m, rad) named by ``DOF_NAMES``.
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
+#: names of the six rigid-body DOFs, in pose order (translations m, rotations rad)
+DOF_NAMES = ("surge", "sway", "heave", "roll", "pitch", "yaw")
+
 IDENTITY = np.array([1.0, 0.0, 0.0, 0.0])
+
+
+def rotation_matrix(roll: float, pitch: float, yaw: float) -> np.ndarray:
+    """3x3 ``Rz(yaw) @ Ry(pitch) @ Rx(roll)``: body-frame vectors into the global frame
+    (angles in rad); the closed form of ``to_matrix(from_euler(roll, pitch, yaw))``."""
+    cr, sr = math.cos(roll), math.sin(roll)
+    cp, sp = math.cos(pitch), math.sin(pitch)
+    cy, sy = math.cos(yaw), math.sin(yaw)
+    return np.array([
+        [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+        [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+        [-sp, cp * sr, cp * cr],
+    ])
 
 
 def normalize(q):
