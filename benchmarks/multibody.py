@@ -15,13 +15,18 @@ from __future__ import annotations
 import argparse
 import json
 import statistics
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
-from moorfsi.bodies import (BodyPoint, GroundPoint, LumpedMassLine, MultibodySystem,
-                            PointJoint, RigidBody)
+from moorfsi.bodies import BodyPoint, GroundPoint, MultibodySystem, PointJoint, RigidBody
 from moorfsi.bodies.hydrostatics import LinearHydrostatics
+
+# the lumped-mass line is a test double (tests/doubles.py): one copy, shared with the tests
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+from doubles import LumpedMassLine  # noqa: E402
 
 
 def build(segments: int, with_body: bool):
@@ -48,7 +53,6 @@ def build(segments: int, with_body: bool):
 
 
 def build_ancf(segments: int, with_body: bool):
-    from moorfsi.bodies import rotations
     from moorfsi.validation.bodies_oc4 import build_oc4
     system, body, joints, *_ = build_oc4(segments)
     if not with_body:          # hold the fairleads: the platform follows a fixed motion

@@ -3,9 +3,10 @@
 import numpy as np
 import pytest
 
+from doubles import LumpedMassLine, PointMass
 from moorfsi import rotations
 from moorfsi.bodies import (BodyPoint, DofDamper, GroundPoint, HingeJoint, LinearSpring,
-                            LumpedMassLine, MultibodySystem, PointJoint, PointMass, RigidBody)
+                            MultibodySystem, PointJoint, RigidBody)
 from moorfsi.bodies.hydrostatics import LinearHydrostatics
 from moorfsi.validation.bodies import log_increment_per_swing, mean_period
 

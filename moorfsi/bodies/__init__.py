@@ -10,9 +10,8 @@ importable for existing code).
 from moorfsi import rotations  # noqa: F401  (the one rotations module, see the docstring)
 from moorfsi.bodies.rigid_body import (DOF_NAMES, BodyPoint, ComponentPoint, DofDamper,
                                        ExternalForce, GroundPoint, LinearSpring, RigidBody)
-from moorfsi.bodies.multibody import (HingeJoint, LumpedMassLine, MultibodySystem, PointJoint,
-                                      PointMass)
+from moorfsi.bodies.multibody import HingeJoint, MultibodySystem, PointJoint
 
 __all__ = ["DOF_NAMES", "BodyPoint", "ComponentPoint", "DofDamper", "ExternalForce",
-           "GroundPoint", "LinearSpring", "RigidBody", "HingeJoint", "LumpedMassLine",
-           "MultibodySystem", "PointJoint", "PointMass"]
+           "GroundPoint", "LinearSpring", "RigidBody", "HingeJoint", "MultibodySystem",
+           "PointJoint"]
