@@ -130,6 +130,28 @@ def test_linear_model_from_waterplane_matches_the_exact_box():
     assert linear(body_at(0.01))[2] == pytest.approx(RHO * G * L * B * (H / 2 - 0.01))
 
 
+def test_one_linear_model_for_the_body_and_the_quasi_static_pose():
+    """The shared LinearHydrostatics: GM data give the waterplane stiffness, and the
+    quasi-static pose force is the body callback plus the weight (small rotations)."""
+    import moorfsi.mooring.system as system
+    from moorfsi.linear_hydrostatics import LinearHydrostatics as Shared
+
+    assert LinearHydrostatics is Shared and system.LinearHydrostatics is Shared
+    volume, z_b, z_g, i_x, i_y = L * B * H / 2, -H / 4, 0.1, L * B ** 3 / 12, B * L ** 3 / 12
+    mass = RHO * volume
+    full = LinearHydrostatics.from_waterplane(L * B, i_x, i_y, volume, z_b, z_g, (0, 0, 0),
+                                              density=RHO, gravity=G, mass=mass)
+    gm = LinearHydrostatics.from_metacentric_heights(
+        volume, L * B, z_b + i_x / volume - z_g, z_b + i_y / volume - z_g, mass, density=RHO,
+        gravity=G)
+    assert np.allclose(gm.stiffness, full.stiffness, rtol=1e-12)
+    pose = np.array([0.01, -0.02, 0.03, 1e-4, -2e-4, 3e-4])
+    body = RigidBody("b", 1.0, [1, 1, 1], position=pose[:3],
+                     orientation=rotations.from_euler(*pose[3:]))
+    weight = np.array([0, 0, -mass * G, 0, 0, 0])
+    assert np.allclose(gm.generalised_force(pose), gm(body) + weight, rtol=0, atol=1e-6 * gm.buoyancy)
+
+
 def test_circle_section_is_counter_clockwise():
     section = circle_section(1.0, 64)
     x, z = section[:, 0], section[:, 1]

@@ -5,7 +5,8 @@ import pytest
 
 from moorfsi.case import load_case
 from moorfsi.cli import default_case_path
-from moorfsi.mooring.system import rotation_matrix, system_from_case
+from moorfsi.mooring.system import system_from_case
+from moorfsi.rotations import rotation_matrix
 
 
 @pytest.fixture(scope="module")

@@ -14,8 +14,9 @@ multibody system.  Models:
   closed-form wetted volume and centre of buoyancy, exact while the free surface cuts only
   the side wall (vertical) or while the axis stays horizontal (horizontal); otherwise they
   use a fine polygonal mesh.
-* :class:`LinearHydrostatics`: ``F = rho g V0 e_z - K (s - s0)`` from a 6x6 stiffness about
-  the CoG; :meth:`LinearHydrostatics.from_waterplane` builds K from waterplane data.
+* :class:`LinearHydrostatics` (defined in :mod:`moorfsi.linear_hydrostatics`, shared with
+  the quasi-static mooring system): ``F = rho g V0 e_z - K (s - s0)`` from a 6x6 stiffness
+  about the CoG; :meth:`LinearHydrostatics.from_waterplane` builds K from waterplane data.
 
 ``potential_energy(body)`` gives the buoyancy potential ``-rho g * integral(z dV)`` (J), so
 that with gravity ``E = KE + m g z_G + potential_energy`` is conserved.
@@ -25,10 +26,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from moorfsi import rotations
+from moorfsi.constants import GRAVITY, ROUND_WATER_DENSITY
+from moorfsi.linear_hydrostatics import LinearHydrostatics  # noqa: F401  (listed here with the others)
 
-WATER_DENSITY = 1000.0
-GRAVITY = 9.81
+#: default density of the body models (kg/m^3): the thesis's round single-phase value
+WATER_DENSITY = ROUND_WATER_DENSITY
 
 
 # ---------------------------------------------------------------------- meshes
@@ -275,57 +277,3 @@ class HorizontalCylinderHydrostatics(_AnalyticBuoyancy):
         area = r * r * np.arccos(d / r) - d * np.sqrt(r * r - d * d)
         drop = 2 * (r * r - d * d) ** 1.5 / (3 * area)
         return area * self.length, centre - np.array([0.0, 0.0, drop])
-
-
-class LinearHydrostatics:
-    """Linear restoring model: ``F = rho g V0 e_z - K (s - s0)`` (global axes, about CoG).
-
-    ``s - s0`` is the CoG displacement and the rotation vector of ``q q0^-1``.  ``stiffness``
-    is 6x6 (N/m, N, N m/rad) about the CoG.
-    """
-
-    def __init__(self, stiffness, equilibrium_position, displaced_volume=0.0,
-                 equilibrium_orientation=rotations.IDENTITY, density=WATER_DENSITY, gravity=GRAVITY):
-        self.stiffness = np.asarray(stiffness, dtype=float)
-        if self.stiffness.shape != (6, 6):
-            raise ValueError(f"stiffness must be 6x6, got shape {self.stiffness.shape}")
-        self.equilibrium_position = np.asarray(equilibrium_position, dtype=float)
-        self.equilibrium_orientation = rotations.normalize(equilibrium_orientation)
-        self.buoyancy = density * gravity * float(displaced_volume)
-        self.density, self.gravity = float(density), float(gravity)
-
-    @classmethod
-    def from_waterplane(cls, waterplane_area, waterplane_inertia_x, waterplane_inertia_y,
-                        displaced_volume, centre_of_buoyancy_z, centre_of_gravity_z,
-                        equilibrium_position, waterplane_centroid=(0.0, 0.0),
-                        density=WATER_DENSITY, gravity=GRAVITY):
-        """Stiffness from waterplane data (m^2, m^4 about the waterplane centroid, m^3, m).
-
-        K33 = rho g A, K44 = rho g (I_x + V (z_B - z_G)), K55 = rho g (I_y + V (z_B - z_G)),
-        K35 = K53 = -rho g A x_f, K34 = K43 = rho g A y_f, with (x_f, y_f) the waterplane
-        centroid relative to the CoG (I_x, I_y then taken about the CoG's vertical).
-        """
-        rg = density * gravity
-        x_f, y_f = waterplane_centroid
-        K = np.zeros((6, 6))
-        K[2, 2] = rg * waterplane_area
-        lever = displaced_volume * (centre_of_buoyancy_z - centre_of_gravity_z)
-        K[3, 3] = rg * (waterplane_inertia_x + waterplane_area * y_f ** 2 + lever)
-        K[4, 4] = rg * (waterplane_inertia_y + waterplane_area * x_f ** 2 + lever)
-        K[2, 4] = K[4, 2] = -rg * waterplane_area * x_f
-        K[2, 3] = K[3, 2] = rg * waterplane_area * y_f
-        return cls(K, equilibrium_position, displaced_volume, density=density, gravity=gravity)
-
-    def displacement(self, body):
-        rotation = rotations.to_rotation_vector(
-            rotations.multiply(body.orientation, rotations.conjugate(self.equilibrium_orientation)))
-        return np.concatenate([body.position - self.equilibrium_position, rotation])
-
-    def __call__(self, body, t=0.0):
-        force = -self.stiffness @ self.displacement(body)
-        force[2] += self.buoyancy
-        return force
-
-    def potential_energy(self, body) -> float:
-        s = self.displacement(body)
-        return 0.5 * s @ self.stiffness @ s - self.buoyancy * s[2]

@@ -6,8 +6,10 @@ catenary in the vertical plane through its anchor and fairlead, and its fairlead
 is applied to the body.  The system gives the line tensions, the total force and moment
 on the body, the 6x6 mooring stiffness and the static equilibrium of a floating body.
 
-Rotations: R = Rz(yaw) Ry(pitch) Rx(roll) (intrinsic z-y'-x''), applied to body-frame
-vectors.  Moments are about the body reference point, in the global frame.
+Rotations: R = Rz(yaw) Ry(pitch) Rx(roll) (intrinsic z-y'-x'', ``moorfsi.rotations``),
+applied to body-frame vectors.  Moments are about the body reference point, in the global
+frame.  Hydrostatics and weight: ``moorfsi.linear_hydrostatics.LinearHydrostatics``
+(``generalised_force(pose)``).
 """
 
 from __future__ import annotations
@@ -17,21 +19,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from moorfsi.linear_hydrostatics import LinearHydrostatics
 from moorfsi.mooring.catenary import LineSolution, Segment, as_segments, solve_line
-
-DOF_NAMES = ("surge", "sway", "heave", "roll", "pitch", "yaw")
-
-
-def rotation_matrix(roll: float, pitch: float, yaw: float) -> np.ndarray:
-    """3x3 rotation of body-frame vectors into the global frame (angles in rad)."""
-    cr, sr = math.cos(roll), math.sin(roll)
-    cp, sp = math.cos(pitch), math.sin(pitch)
-    cy, sy = math.cos(yaw), math.sin(yaw)
-    return np.array([
-        [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-        [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-        [-sp, cp * sr, cp * cr],
-    ])
+from moorfsi.rotations import DOF_NAMES, rotation_matrix  # noqa: F401  (DOF_NAMES: pose order)
 
 
 @dataclass
@@ -87,39 +77,6 @@ class MooringLoads:
     def generalised_force(self) -> np.ndarray:
         """(Fx, Fy, Fz, Mx, My, Mz)."""
         return np.concatenate([self.force, self.moment])
-
-
-@dataclass
-class LinearHydrostatics:
-    """Linear hydrostatics about the zero pose.
-
-    ``buoyancy`` (N) is rho g V at the zero pose, acting up; ``stiffness`` the 6x6
-    restoring matrix (heave: rho g A_wp; roll/pitch: rho g V GM, which already includes
-    the weight's moment); the body weight ``mass * gravity`` acts down at the reference
-    point's vertical line.
-    """
-
-    buoyancy: float
-    stiffness: np.ndarray
-    mass: float
-    gravity: float = 9.81
-
-    @classmethod
-    def from_waterplane(cls, displaced_volume, waterplane_area, metacentric_height_roll,
-                        metacentric_height_pitch, mass, water_density=1025.0, gravity=9.81):
-        """Build from displaced volume (m^3), waterplane area (m^2) and GM values (m)."""
-        rho_g = water_density * gravity
-        K = np.zeros((6, 6))
-        K[2, 2] = rho_g * waterplane_area
-        K[3, 3] = rho_g * displaced_volume * metacentric_height_roll
-        K[4, 4] = rho_g * displaced_volume * metacentric_height_pitch
-        return cls(buoyancy=rho_g * displaced_volume, stiffness=K, mass=mass, gravity=gravity)
-
-    def generalised_force(self, pose: np.ndarray) -> np.ndarray:
-        """Hydrostatic force + weight (N, N m) at ``pose``."""
-        force = -self.stiffness @ np.asarray(pose, dtype=float)
-        force[2] += self.buoyancy - self.mass * self.gravity
-        return force
 
 
 @dataclass
@@ -247,16 +204,17 @@ def system_from_case(case) -> tuple[MooringSystem, LinearHydrostatics | None]:
         if case.body.mass is None:
             raise ValueError("body.mass is required with body.hydrostatics")
         if hs.stiffness is not None:
-            hydro = LinearHydrostatics(env.water_density * env.gravity * hs.displaced_volume,
-                                       np.array(hs.stiffness).reshape(6, 6), case.body.mass,
-                                       env.gravity)
+            hydro = LinearHydrostatics(np.array(hs.stiffness).reshape(6, 6),
+                                       displaced_volume=hs.displaced_volume,
+                                       density=env.water_density, gravity=env.gravity,
+                                       mass=case.body.mass)
         else:
             missing = [k for k in ("waterplane_area", "metacentric_height_roll",
                                    "metacentric_height_pitch") if getattr(hs, k) is None]
             if missing:
                 raise ValueError(f"body.hydrostatics: give stiffness (36 values) or all of "
                                  f"{', '.join(missing)}")
-            hydro = LinearHydrostatics.from_waterplane(
+            hydro = LinearHydrostatics.from_metacentric_heights(
                 hs.displaced_volume, hs.waterplane_area, hs.metacentric_height_roll,
                 hs.metacentric_height_pitch, case.body.mass, env.water_density, env.gravity)
     return system, hydro

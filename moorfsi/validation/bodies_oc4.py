@@ -19,7 +19,8 @@ import numpy as np  # noqa: E402
 
 from moorfsi.bodies import (BodyPoint, DofDamper, GroundPoint, MultibodySystem, PointJoint,  # noqa: E402
                             RigidBody)
-from moorfsi.bodies.hydrostatics import LinearHydrostatics  # noqa: E402
+from moorfsi.constants import GRAVITY, SEAWATER_DENSITY  # noqa: E402
+from moorfsi.linear_hydrostatics import LinearHydrostatics  # noqa: E402
 from moorfsi.validation.bodies import log_increment_per_swing, mean_period  # noqa: E402
 from moorfsi.validation.registry import Metric, ValidationContext, validation_case  # noqa: E402
 
@@ -27,13 +28,12 @@ try:
     from moorfsi.mooring import cable as cable_model
     from moorfsi.mooring.catenary import Segment
     from moorfsi.mooring.seabed import Seabed
-    from moorfsi.mooring.system import LinearHydrostatics as QuasiStaticHydrostatics
     from moorfsi.mooring.system import MooredLine, MooringSystem
     AVAILABLE = hasattr(cable_model, "CableComponent")
 except ImportError:  # the mooring modules are not merged yet
     AVAILABLE = False
 
-RHO, G = 1025.0, 9.81
+RHO, G = SEAWATER_DENSITY, GRAVITY
 
 
 def oc4_data(ctx=None):
@@ -79,9 +79,8 @@ def build_oc4(n_elements, horizontal_force=0.0, relaxation=False, scheme="backwa
     inertia = mass * np.array([platform["roll_gyration_m"], platform["pitch_gyration_m"],
                                platform["yaw_gyration_m"]]) ** 2
     volume, waterplane, gm = oc4_hydrostatics(data)
-    qs_hydro = QuasiStaticHydrostatics.from_waterplane(volume, waterplane, gm, gm, mass,
-                                                       water_density=RHO, gravity=G)
-    K = qs_hydro.stiffness
+    K = LinearHydrostatics.from_metacentric_heights(volume, waterplane, gm, gm, mass,
+                                                    density=RHO, gravity=G).stiffness
     diameter = m["equivalent_diameter_mm"] / 1e3
     weight = (m["linear_density_kg_per_m"] - RHO * math.pi * diameter ** 2 / 4) * G
     line_type = cable_model.LineType(diameter=diameter, mass_per_length=m["linear_density_kg_per_m"],
