@@ -14,17 +14,20 @@ from moorfsi.case.fluid import Fluid
 from moorfsi.case.types import (DOF, FiniteFloat, NonNegativeFloat, PositiveFloat,  # noqa: F401
                                 Strict, Vector3, Vector6)
 from moorfsi.case.waves import WavesSection
+from moorfsi.constants import GRAVITY, SEAWATER_DENSITY
+
 
 class Environment(Strict):
-    """Water depth (m), gravity (m/s^2) and water density (kg/m^3)."""
+    """Water depth (m), gravity (m/s^2) and water density (kg/m^3, sea water by default)."""
 
     depth: PositiveFloat = 200.0
-    gravity: PositiveFloat = 9.81
-    water_density: PositiveFloat = 1025.0
+    gravity: PositiveFloat = GRAVITY
+    water_density: PositiveFloat = SEAWATER_DENSITY
 
 
-class LineType(Strict):
-    """A line material.  Give either ``submerged_weight`` (N/m, negative = buoyant) or
+class LineTypeSpec(Strict):
+    """A ``[[mooring.line_types]]`` entry: a line material (the schema; the physics
+    object built from it is :class:`moorfsi.mooring.cable.LineType`).  Give either ``submerged_weight`` (N/m, negative = buoyant) or
     ``mass_per_length`` (kg/m in air) with the volume-equivalent ``diameter`` (m), from
     which the submerged weight is (m - rho_w pi d^2/4) g."""
 
@@ -82,7 +85,7 @@ class LineSpec(Strict):
 
 class Mooring(Strict):
     seabed_friction: NonNegativeFloat = 0.0
-    line_types: Annotated[list[LineType], Field(min_length=1)]
+    line_types: Annotated[list[LineTypeSpec], Field(min_length=1)]
     lines: Annotated[list[LineSpec], Field(min_length=1)]
 
 
