@@ -6,7 +6,7 @@ import pytest
 ngsolve = pytest.importorskip("ngsolve")
 
 from moorfsi.fluid.mesh import Tank, tank_mesh  # noqa: E402
-from moorfsi.fluid.twophase import FluidProperties, RelaxationZone, TwoPhaseSolver  # noqa: E402
+from moorfsi.fluid.twophase import FluidProperties, FluidRelaxationZone, TwoPhaseSolver  # noqa: E402
 
 
 def test_tank_mesh_names():
@@ -56,14 +56,14 @@ def test_sloshing_pressure_oscillates():
 
 
 def test_relaxation_zone_blending_and_errors():
-    zone = RelaxationZone(0.0, 1.0, "left", alpha_0=10.0)
+    zone = FluidRelaxationZone(0.0, 1.0, "left", alpha_0=10.0)
     mesh = tank_mesh(Tank(length=2.0, height=0.5, depth=0.25, h_far=0.1))
     b = zone.blending()
     assert abs(b(mesh(0.0, 0.0)) - 1.0) < 1e-12
     assert abs(b(mesh(1.0, 0.0))) < 1e-12
     assert abs(b(mesh(1.5, 0.0))) < 1e-12
     with pytest.raises(ValueError, match="boundary_side"):
-        RelaxationZone(0.0, 1.0, "top", alpha_0=1.0).blending()
+        FluidRelaxationZone(0.0, 1.0, "top", alpha_0=1.0).blending()
     with pytest.raises(ValueError, match="h_surface"):
         TwoPhaseSolver(mesh, 0.0)
 

@@ -204,8 +204,8 @@ def build_solver(fluid: Fluid, waves=None, environment=None, base_dir=None):
     if maker is not None:
         relaxation = maker.relaxation_zones
     else:
-        from moorfsi.fluid.twophase import RelaxationZone
-        relaxation = [RelaxationZone(z.x_start, z.x_end, z.boundary_side, z.alpha_0) for z in zones]
+        from moorfsi.fluid.twophase import FluidRelaxationZone
+        relaxation = [FluidRelaxationZone(z.x_start, z.x_end, z.boundary_side, z.alpha_0) for z in zones]
     solver = TwoPhaseSolver(mesh, tank.h_surface,
                             FluidProperties(fluid.rho_water, fluid.rho_air, fluid.nu_water, fluid.nu_air,
                                             environment.gravity),

@@ -49,8 +49,11 @@ class FluidProperties:
 
 
 @dataclass
-class RelaxationZone:
+class FluidRelaxationZone:
     """Momentum source -rho alpha_b alpha_0 (u - u_target) in x_start < x < x_end (thesis III.64-65).
+
+    The solver's zone (NGSolve CoefficientFunctions); :class:`moorfsi.waves.RelaxationZone`
+    is the pointwise NumPy description of a generation/absorption zone.
 
     boundary_side: "left" or "right", the end where d = 1 (full forcing);
     alpha_0: strength (1/s), 30/T in the thesis;
@@ -76,7 +79,7 @@ class RelaxationZone:
         elif self.boundary_side == "right":
             d = (ngsolve.x - self.x_start) / length
         else:
-            raise ValueError(f"RelaxationZone.boundary_side must be 'left' or 'right', got {self.boundary_side!r}")
+            raise ValueError(f"FluidRelaxationZone.boundary_side must be 'left' or 'right', got {self.boundary_side!r}")
         tol = 1e-12 * length
         inside = (ngsolve.IfPos(ngsolve.x - self.x_start + tol, 1.0, 0.0)
                   * ngsolve.IfPos(self.x_end - ngsolve.x + tol, 1.0, 0.0))
@@ -137,7 +140,7 @@ class TwoPhaseSolver:
 
     def __init__(self, mesh: ngsolve.Mesh, h_surface: float,
                  properties: FluidProperties | None = None, epsilon_factor: float = 1.5,
-                 redistance_every: int = 10, relaxation_zones: list[RelaxationZone] | None = None,
+                 redistance_every: int = 10, relaxation_zones: list[FluidRelaxationZone] | None = None,
                  quadrature_order: int | None = None, air_artificial_viscosity: float = 1e-2,
                  compile_forms: bool | None = None, viscous_form: str = "split"):
         if not h_surface > 0:
@@ -368,7 +371,7 @@ class TwoPhaseSolver:
                 if not zone._target_in_place:
                     zone._target.Set(target)
                 elif target is not zone._target:
-                    raise RuntimeError("RelaxationZone.target_velocity returned a new GridFunction; "
+                    raise RuntimeError("FluidRelaxationZone.target_velocity returned a new GridFunction; "
                                        "update the first one in place")
         self._m.Assemble()
         self._f.Assemble()

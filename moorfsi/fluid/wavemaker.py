@@ -1,7 +1,7 @@
 """Wave generation and absorption in the two-phase tank (thesis III.2.2, III.64-65).
 
 Relaxation zones act on the velocity as the momentum source of III.64 (assembled by
-``TwoPhaseSolver`` from its ``RelaxationZone`` list: -rho alpha_b alpha_0 (u - u_target))
+``TwoPhaseSolver`` from its ``FluidRelaxationZone`` list: -rho alpha_b alpha_0 (u - u_target))
 and, optionally, on the level set: after the level-set transport of each step
 
     phi <- phi + w (phi_target - phi),   w = 1 - exp(-alpha_b alpha_0 dt),
@@ -41,7 +41,7 @@ import numpy as np
 import ngsolve
 
 from moorfsi.fluid import parallel
-from moorfsi.fluid.twophase import RelaxationZone
+from moorfsi.fluid.twophase import FluidRelaxationZone
 from moorfsi.waves.base import Wave
 from moorfsi.waves.relaxation import blending_function
 
@@ -187,8 +187,8 @@ class WaveMaker:
                 wall = inside[np.abs(self.x[inside] - x_min) < 1e-9]
                 self._inlet_target = target if air != "free" else self._velocity_target(wall, "zero")
             self.relaxation_zones.append(
-                RelaxationZone(zone.x_start, zone.x_end, zone.boundary_side, zone.alpha_0, target,
-                               water_only=generation and air == "free"))
+                FluidRelaxationZone(zone.x_start, zone.x_end, zone.boundary_side, zone.alpha_0, target,
+                                    water_only=generation and air == "free"))
 
     def _velocity_target(self, inside: np.ndarray, air: str):
         field = ngsolve.GridFunction(self._p1)
