@@ -118,7 +118,7 @@ def command_run(args) -> int:
 def command_waves(args) -> int:
     from moorfsi.case import CaseError
     from moorfsi.case.waves import WaveInputError
-    from moorfsi.waves.plots import waves_command
+    from moorfsi.runs.waves_run import waves_command
 
     try:
         case_path, case = _load(args.case)

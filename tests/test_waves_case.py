@@ -145,7 +145,7 @@ def test_regular_waves_either_build_or_explain(height, period, depth):
 
 
 def test_waves_command_writes_the_plots(tmp_path):
-    from moorfsi.waves.plots import waves_command
+    from moorfsi.runs.waves_run import waves_command
 
     data = tomllib.loads((CASES_DIR / "focused_wave_V44.toml").read_text())
     section = WavesSection.model_validate(data["waves"])
@@ -156,6 +156,18 @@ def test_waves_command_writes_the_plots(tmp_path):
     assert all(p.stat().st_size > 1000 for p in paths)
     regular = WavesSection.model_validate({"type": "airy", "height": 1.0, "period": 8.0})
     paths = waves_command(regular, 30.0, tmp_path / "airy", gauges_x=[0.0, 10.0])
+    assert {p.name for p in paths} == {"waves_elevation.png", "waves_profile.png",
+                                       "waves_velocity_profile.png"}
+
+
+def test_wave_plots_take_plain_arguments(tmp_path):
+    """moorfsi.waves.plots needs a wave object, not a case."""
+    from moorfsi.waves import Airy, Ramp
+    from moorfsi.waves.plots import default_duration, plot_wave
+
+    wave = Ramp(Airy(1.0, 8.0, 30.0), 16.0)
+    assert default_duration(wave) == pytest.approx(10 * 8.0 + 16.0)
+    paths = plot_wave(wave, tmp_path, gauges_x=[5.0], duration=40.0)
     assert {p.name for p in paths} == {"waves_elevation.png", "waves_profile.png",
                                        "waves_velocity_profile.png"}
 

@@ -1,4 +1,5 @@
-"""``moorfsi waves CASE.toml``: plots of the case's wave (PNG files).
+"""Plots of a wave (PNG files), from plain arguments: the wave object, the gauges, the
+duration.  (``moorfsi waves CASE.toml`` reads them from a case: ``moorfsi.runs.waves_run``.)
 
 - ``waves_elevation.png``: the elevation at the gauges against time;
 - ``waves_spectrum.png`` (random, focused and measured waves): the target spectrum and
@@ -38,9 +39,9 @@ def _reference_period(wave) -> float:
     return float(1.0 / (np.sum(weights * inner.frequencies) / np.sum(weights)))
 
 
-def _duration(section, wave) -> float:
-    if section.duration is not None:
-        return section.duration
+def default_duration(wave) -> float:
+    """A plot length (s) that shows the wave: twice the focus time (focused), the record
+    (measured), 100 periods (random), else 10 periods plus the ramp."""
     inner = _inner(wave)
     if isinstance(inner, Focused):
         return 2.0 * inner.focus_time if inner.focus_time > 0 else 20 * _reference_period(wave)
@@ -48,19 +49,24 @@ def _duration(section, wave) -> float:
         return inner.record_duration
     if isinstance(inner, Irregular):
         return 100.0 * _reference_period(wave)
-    return 10.0 * _reference_period(wave) + section.ramp_time
+    ramp_time = wave.ramp_time if isinstance(wave, Ramp) else 0.0
+    return 10.0 * _reference_period(wave) + ramp_time
 
 
-def waves_command(section, depth: float, out_dir, gauges_x=None, *, gravity: float = 9.81,
-                  base_dir=None) -> list[Path]:
-    """Write the plots of a ``[waves]`` section into ``out_dir``; return their paths."""
-    from moorfsi.case.waves import build_wave
+def plot_wave(wave, out_dir, gauges_x=(0.0,), duration: float | None = None, *,
+              label: str = "") -> list[Path]:
+    """Write the plots of ``wave`` into ``out_dir`` and return their paths.
 
-    wave = build_wave(section, depth, gravity, base_dir=base_dir)
+    ``gauges_x``: gauge positions (m, at y = 0), the first one also for the velocity
+    profiles; ``duration`` (s): of the elevation record, ``default_duration(wave)`` if
+    None; ``label``: names the wave in the titles (e.g. the case's wave type).
+    """
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    gauges = list(gauges_x if gauges_x is not None else (section.gauges_x or [0.0]))
-    duration = _duration(section, wave)
+    gauges = [float(x) for x in gauges_x]
+    if not gauges:
+        raise ValueError("plot_wave needs at least one gauge position (m)")
+    duration = default_duration(wave) if duration is None else float(duration)
     period = _reference_period(wave)
     t = np.linspace(0.0, duration, max(2000, int(40 * duration / period)))
     paths = []
@@ -70,7 +76,7 @@ def waves_command(section, depth: float, out_dir, gauges_x=None, *, gravity: flo
         ax.plot(t, wave.elevation(x, 0.0, t), lw=0.9, label=f"x = {x:g} m")
     ax.set_xlabel("t (s)")
     ax.set_ylabel("elevation (m)")
-    ax.set_title(f"{section.type} wave: elevation at the gauges")
+    ax.set_title(f"{label + ' ' if label else ''}wave: elevation at the gauges")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     paths.append(_save(fig, out_dir / "waves_elevation.png"))
