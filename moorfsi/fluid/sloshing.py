@@ -25,6 +25,8 @@ import math
 
 import numpy as np
 
+from moorfsi.constants import FRESH_WATER_DENSITY, GRAVITY
+
 
 @dataclass
 class LinearSloshingMode:
@@ -33,8 +35,8 @@ class LinearSloshingMode:
     tank_length: float
     depth: float
     amplitude: float
-    gravity: float = 9.81
-    rho_water: float = 998.2
+    gravity: float = GRAVITY
+    rho_water: float = FRESH_WATER_DENSITY
 
     @property
     def wavenumber(self) -> float:
@@ -161,8 +163,8 @@ class ThirdOrderSloshingMode:
     tank_length: float
     depth: float
     amplitude: float
-    gravity: float = 9.81
-    rho_water: float = 998.2
+    gravity: float = GRAVITY
+    rho_water: float = FRESH_WATER_DENSITY
     normalisation: str = "tadjbakhsh_keller"
 
     def __post_init__(self):

@@ -33,6 +33,8 @@ import ngsolve
 import ngsolve.krylovspace
 from ngsolve import CF, BND, GridFunction, Sym, InnerProduct, grad
 
+from moorfsi.constants import (AIR_DENSITY, AIR_KINEMATIC_VISCOSITY, FRESH_WATER_DENSITY, GRAVITY,
+                               WATER_KINEMATIC_VISCOSITY)
 from moorfsi.fluid import interface, parallel
 from moorfsi.fluid.mesh import Tank
 
@@ -41,11 +43,11 @@ from moorfsi.fluid.mesh import Tank
 class FluidProperties:
     """Thesis Table V.2 defaults: densities kg/m^3, kinematic viscosities m^2/s, g m/s^2."""
 
-    rho_water: float = 998.2
-    rho_air: float = 1.205
-    nu_water: float = 1.004e-6
-    nu_air: float = 1.5e-5
-    gravity: float = 9.81
+    rho_water: float = FRESH_WATER_DENSITY
+    rho_air: float = AIR_DENSITY
+    nu_water: float = WATER_KINEMATIC_VISCOSITY
+    nu_air: float = AIR_KINEMATIC_VISCOSITY
+    gravity: float = GRAVITY
 
 
 @dataclass

@@ -25,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
+from moorfsi.constants import SEAWATER_DENSITY, STANDARD_GRAVITY
 from moorfsi.mooring.cable import Cable, CableSegment, LineType, catenary_state
 from moorfsi.mooring.seabed import Seabed
 
@@ -86,11 +87,11 @@ class MoorDynModel:
 
     @property
     def fluid_density(self) -> float:
-        return float(self.option("rho", "WtrDnsty", default=1025.0))
+        return float(self.option("rho", "WtrDnsty", default=SEAWATER_DENSITY))
 
     @property
     def gravity(self) -> float:
-        return float(self.option("g", "gravity", default=9.80665))
+        return float(self.option("g", "gravity", default=STANDARD_GRAVITY))
 
 
 def is_moordyn_file(path) -> bool:

@@ -14,6 +14,7 @@ import time
 
 import numpy as np
 
+from moorfsi.constants import GRAVITY
 from moorfsi.mooring.cable import Cable, CableSegment, LineType, PrescribedMotion, catenary_state
 from moorfsi.mooring.catenary import Segment, solve_line
 from moorfsi.mooring.dynamics import CableSimulation, solve_static
@@ -24,8 +25,6 @@ SPAN = 50.0
 D0 = 0.01
 MASS_PER_LENGTH = 21.9e3 * D0**2  # kg/m
 EA = 1.01e8 * D0**2 * 1e3  # N (kN reading, see module docstring)
-GRAVITY = 9.81
-
 
 RELAXATION_DAMPING = 1.0  # 1/s, mass-proportional, only while coming to rest
 RELAXATION_STRAIN_DAMPING = 1e-3  # s: material damping EA * 1e-3 s, only while coming to rest

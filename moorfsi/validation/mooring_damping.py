@@ -24,6 +24,7 @@ import time
 
 import numpy as np
 
+from moorfsi.constants import GRAVITY, ROUND_WATER_DENSITY
 from moorfsi.mooring.cable import Cable, CableSegment, LineType, PrescribedMotion, catenary_state
 from moorfsi.mooring.catenary import Segment, solve_line
 from moorfsi.mooring.dynamics import CableSimulation, solve_static
@@ -37,9 +38,8 @@ DEPTH = 2.8
 WEIGHT = 1.036
 EA = 560e3
 DIAMETER = 2.5e-3
-RHO_WATER = 1000.0
+RHO_WATER = ROUND_WATER_DENSITY  # the fresh water of the experiment, as the thesis gives it
 RHO_STEEL = 7850.0
-GRAVITY = 9.81
 AMPLITUDE = 0.14  # a: half of the peak-to-peak surge 0.1 h_mwl = 0.28 m
 X_STRETCHED = float(np.sqrt(LENGTH**2 - HEIGHT**2))
 X_SWEEP_END = 5.4

@@ -8,12 +8,11 @@ import math
 
 import numpy as np
 
+from moorfsi.constants import FRESH_WATER_DENSITY, GRAVITY
 from moorfsi.io.results import pyplot, write_csv
 from moorfsi.mooring.catenary import Segment, solve_line
 from moorfsi.mooring.system import MooredLine, MooringSystem
 from moorfsi.validation.registry import Metric, ValidationContext, validation_case
-
-GRAVITY = 9.81
 
 
 def read_reference_csv(ctx: ValidationContext, filename: str) -> list[dict]:
@@ -181,7 +180,7 @@ def swmtf_statics(ctx: ValidationContext) -> dict[str, Metric]:
 def oc4_line(ctx: ValidationContext, length: float | None = None):
     data = json.loads(ctx.reference_path("oc4_deepcwind_1to50.json").read_text())
     m = data["mooring"]
-    water_density = 998.2  # thesis Table V.2 default
+    water_density = FRESH_WATER_DENSITY  # thesis Table V.2 default
     weight = (m["linear_density_kg_per_m"]
               - water_density * math.pi * (m["equivalent_diameter_mm"] * 1e-3) ** 2 / 4) * GRAVITY
     span_x = m["anchor_radius_m"] - m["fairlead_radius_m"]

@@ -19,6 +19,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from moorfsi.constants import GRAVITY  # noqa: E402
 from moorfsi.validation.registry import Metric, ValidationContext, validation_case  # noqa: E402
 from moorfsi.waves import (  # noqa: E402
     JONSWAP,
@@ -69,7 +70,7 @@ def fenton_raschii(ctx: ValidationContext) -> dict[str, Metric]:
         scale = float(np.max(np.abs(theirs_v)))
         # raschii's Newton tolerance is 1e-8 on residuals scaled by the depth; its
         # module function takes a tighter one (same equations, same solver)
-        tight = fenton_coefficients(height, offset, ours.wavelength, n, 9.81,
+        tight = fenton_coefficients(height, offset, ours.wavelength, n, GRAVITY,
                                     tolerance=1e-12, relax=0.5)
         tight_crest = float(tight["eta"][0]) - offset
         rows.append({

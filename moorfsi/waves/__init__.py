@@ -2,8 +2,9 @@
 
 Every wave has vectorised ``elevation(x, y, t)``, ``velocity(x, y, z, t)``,
 ``acceleration(x, y, z, t, kind="material"|"local")``, ``velocity_gradient`` and
-``dynamic_pressure(x, y, z, t, water_density=1025.0)``; z = 0 at still water, the
-seabed at z = -depth (``math.inf`` for deep water); SI units.
+``dynamic_pressure(x, y, z, t, water_density=SEAWATER_DENSITY)`` (1025 kg/m^3, from
+``moorfsi.constants``); z = 0 at still water, the seabed at z = -depth (``math.inf`` for
+deep water); SI units.
 """
 
 from moorfsi.waves.base import Wave  # noqa: F401

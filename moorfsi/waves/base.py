@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from moorfsi.constants import SEAWATER_DENSITY
+
 #: Largest number of points evaluated at once (bounds temporary memory).
 CHUNK = 200_000
 
@@ -67,7 +69,7 @@ class Wave:
         """Velocity gradient d u_i / d x_j (1/s), shape ``(..., 3, 3)``."""
         return self._collect(x, y, z, t, "gradient")
 
-    def dynamic_pressure(self, x, y, z, t, water_density: float = 1025.0):
+    def dynamic_pressure(self, x, y, z, t, water_density: float = SEAWATER_DENSITY):
         """Dynamic pressure (Pa): the pressure minus the hydrostatic -rho g z, so that the
         total pressure is ``dynamic_pressure - water_density * gravity * z``."""
         return water_density * self._collect(x, y, z, t, "pressure")

@@ -9,11 +9,13 @@ import math
 
 import numpy as np
 
+from moorfsi.constants import GRAVITY
+
 #: Relative tolerance on k d (or on k in deep water) of :func:`wavenumber`.
 DISPERSION_TOLERANCE = 1e-12
 
 
-def wavenumber(omega, depth: float, gravity: float = 9.81):
+def wavenumber(omega, depth: float, gravity: float = GRAVITY):
     """Wavenumber k (1/m) of linear waves of angular frequency ``omega`` (rad/s).
 
     Solves ``omega**2 = gravity * k * tanh(k * depth)`` by Newton's method on
@@ -51,7 +53,7 @@ def wavenumber(omega, depth: float, gravity: float = 9.81):
     return y / depth
 
 
-def angular_frequency(k, depth: float, gravity: float = 9.81):
+def angular_frequency(k, depth: float, gravity: float = GRAVITY):
     """omega (rad/s) of linear waves of wavenumber k (1/m) in ``depth`` (m)."""
     k = np.asarray(k, dtype=float)
     if math.isinf(depth):
@@ -59,12 +61,12 @@ def angular_frequency(k, depth: float, gravity: float = 9.81):
     return np.sqrt(gravity * k * np.tanh(k * depth))
 
 
-def linear_wavelength(period: float, depth: float, gravity: float = 9.81) -> float:
+def linear_wavelength(period: float, depth: float, gravity: float = GRAVITY) -> float:
     """Wavelength (m) of linear waves of ``period`` (s) in ``depth`` (m)."""
     return float(2 * math.pi / wavenumber(2 * math.pi / period, depth, gravity))
 
 
-def miche_breaking_height(period: float, depth: float, gravity: float = 9.81) -> float:
+def miche_breaking_height(period: float, depth: float, gravity: float = GRAVITY) -> float:
     """Miche's limiting height H_b = 0.142 lambda tanh(k d) (m), with the linear
     wavelength of ``period``.  (Deep water: 0.142 lambda; shallow: 0.89 d.)  The
     nonlinear wave is longer than the linear one, so this is conservative: the
@@ -74,7 +76,7 @@ def miche_breaking_height(period: float, depth: float, gravity: float = 9.81) ->
     return 0.142 * length * factor
 
 
-def fenton_breaking_height(period: float, depth: float, gravity: float = 9.81) -> float:
+def fenton_breaking_height(period: float, depth: float, gravity: float = GRAVITY) -> float:
     """Height (m) of the highest steady wave, Fenton's (1990) fit to Williams' results:
     H_max/d = (0.141063 L + 0.0095721 L^2 + 0.0077829 L^3)
               / (1 + 0.0788340 L + 0.0317567 L^2 + 0.0093407 L^3),  L = lambda/d,

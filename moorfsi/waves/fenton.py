@@ -30,6 +30,7 @@ import math
 
 import numpy as np
 
+from moorfsi.constants import GRAVITY
 from moorfsi.waves.base import Wave
 from moorfsi.waves.dispersion import fenton_breaking_height, wavenumber
 
@@ -238,7 +239,7 @@ class Fenton(Wave):
 
     def __init__(self, height: float, period: float, depth: float, n_fourier: int = 20,
                  *, current: float = 0.0, criterion: str = "eulerian",
-                 heading: float = 0.0, phase: float = 0.0, gravity: float = 9.81,
+                 heading: float = 0.0, phase: float = 0.0, gravity: float = GRAVITY,
                  height_steps: int | None = None):
         if not (height > 0 and math.isfinite(height)):
             raise ValueError(f"height must be positive (m), got {height!r}")

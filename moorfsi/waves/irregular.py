@@ -12,6 +12,7 @@ import math
 
 import numpy as np
 
+from moorfsi.constants import GRAVITY
 from moorfsi.waves.linear import LinearWaveSum
 from moorfsi.waves.spectra import Spectrum
 
@@ -72,7 +73,7 @@ class Irregular(LinearWaveSum):
 
     def __init__(self, spectrum: Spectrum, depth: float, n_components: int, f_min: float,
                  f_max: float, seed: int, *, heading: float = 0.0,
-                 spreading: float | None = None, gravity: float = 9.81,
+                 spreading: float | None = None, gravity: float = GRAVITY,
                  stretching: str = "wheeler", spacing: str = "centres"):
         freqs, widths = component_frequencies(n_components, f_min, f_max, spacing)
         rng = np.random.default_rng(seed)
@@ -110,7 +111,7 @@ class Focused(LinearWaveSum):
     def __init__(self, spectrum: Spectrum, depth: float, n_components: int, f_min: float,
                  f_max: float, focus_x: float, focus_time: float, focus_amplitude: float,
                  *, focus_shift: float = 0.0, focus_y: float = 0.0, heading: float = 0.0,
-                 gravity: float = 9.81, stretching: str = "wheeler",
+                 gravity: float = GRAVITY, stretching: str = "wheeler",
                  spacing: str = "endpoints"):
         if not (focus_amplitude > 0 and math.isfinite(focus_amplitude)):
             raise ValueError(f"focus_amplitude must be positive (m), got {focus_amplitude!r}")
@@ -152,7 +153,7 @@ class TimeSeriesWave(LinearWaveSum):
 
     def __init__(self, times, elevation, depth: float, *, gauge_x: float = 0.0,
                  gauge_y: float = 0.0, heading: float = 0.0, f_min: float | None = None,
-                 f_max: float | None = None, gravity: float = 9.81,
+                 f_max: float | None = None, gravity: float = GRAVITY,
                  stretching: str = "wheeler"):
         times = np.asarray(times, dtype=float)
         elevation = np.asarray(elevation, dtype=float)

@@ -13,6 +13,7 @@ import math
 
 import numpy as np
 
+from moorfsi.constants import GRAVITY
 from moorfsi.waves import _kernels
 from moorfsi.waves.base import Wave
 from moorfsi.waves.dispersion import wavenumber
@@ -37,7 +38,7 @@ class LinearWaveSum(Wave):
     """
 
     def __init__(self, amplitudes, frequencies, phases, headings, depth: float,
-                 gravity: float = 9.81, stretching: str = "none"):
+                 gravity: float = GRAVITY, stretching: str = "none"):
         if stretching not in STRETCHING:
             raise ValueError(f"stretching must be one of {STRETCHING}, got {stretching!r}")
         if not depth > 0:
@@ -152,7 +153,7 @@ class Airy(LinearWaveSum):
     """
 
     def __init__(self, height: float, period: float, depth: float, heading: float = 0.0,
-                 phase: float = 0.0, *, gravity: float = 9.81, stretching: str = "none"):
+                 phase: float = 0.0, *, gravity: float = GRAVITY, stretching: str = "none"):
         if not height > 0:
             raise ValueError(f"height must be positive (m), got {height!r}")
         if not period > 0:
