@@ -3,8 +3,8 @@
 ``RigidBody`` (6x6 mass incl. added mass, DOF mask, pivot), force elements
 (``LinearSpring``, ``DofDamper``), joints (``PointJoint``, ``HingeJoint``), the implicit
 ``MultibodySystem`` with the component protocol for cables, and hydrostatics.  Rotations
-live in :mod:`moorfsi.rotations` (``moorfsi.bodies.rotations`` is that same module, kept
-importable for existing code).
+live in :mod:`moorfsi.rotations`; ``from moorfsi.bodies import rotations`` gives that same
+module, for existing code.
 """
 
 from moorfsi import rotations  # noqa: F401  (the one rotations module, see the docstring)

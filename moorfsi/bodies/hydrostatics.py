@@ -29,9 +29,6 @@ import numpy as np
 from moorfsi.constants import GRAVITY, ROUND_WATER_DENSITY
 from moorfsi.linear_hydrostatics import LinearHydrostatics  # noqa: F401  (listed here with the others)
 
-#: default density of the body models (kg/m^3): the thesis's round single-phase value
-WATER_DENSITY = ROUND_WATER_DENSITY
-
 
 # ---------------------------------------------------------------------- meshes
 def box_mesh(length: float, width: float, height: float, centre=(0.0, 0.0, 0.0)):
@@ -110,7 +107,7 @@ def clip_below_waterline(triangles):
     return np.concatenate(pieces, axis=0) if pieces else np.zeros((0, 3, 3))
 
 
-def wetted_integrals(triangles_global, reference_point, density=WATER_DENSITY, gravity=GRAVITY):
+def wetted_integrals(triangles_global, reference_point, density=ROUND_WATER_DENSITY, gravity=GRAVITY):
     """Exact hydrostatic integrals over the wetted part of a closed surface.
 
     Returns ``(force, moment, volume, centre_of_buoyancy, first_moment_z)`` with the force
@@ -137,7 +134,7 @@ def wetted_integrals(triangles_global, reference_point, density=WATER_DENSITY, g
 class MeshHydrostatics:
     """Exact buoyancy of a closed triangulated surface given in body axes about the CoG."""
 
-    def __init__(self, vertices, triangles, density: float = WATER_DENSITY, gravity: float = GRAVITY):
+    def __init__(self, vertices, triangles, density: float = ROUND_WATER_DENSITY, gravity: float = GRAVITY):
         self.vertices = np.asarray(vertices, dtype=float)
         self.triangles = np.asarray(triangles, dtype=int)
         if self.vertices.ndim != 2 or self.vertices.shape[1] != 3:
@@ -213,7 +210,7 @@ class VerticalCylinderHydrostatics(_AnalyticBuoyancy):
     the axis, ``s`` the slope of the free surface in the section.
     """
 
-    def __init__(self, radius, bottom, top, density=WATER_DENSITY, gravity=GRAVITY, n_fallback=256):
+    def __init__(self, radius, bottom, top, density=ROUND_WATER_DENSITY, gravity=GRAVITY, n_fallback=256):
         if not (radius > 0 and top > bottom):
             raise ValueError(f"need radius > 0 and top > bottom, got {radius!r}, {bottom!r}, {top!r}")
         self.radius, self.bottom, self.top = float(radius), float(bottom), float(top)
@@ -254,7 +251,7 @@ class HorizontalCylinderHydrostatics(_AnalyticBuoyancy):
     ``axis_point`` (body axes relative to the CoG).  Exact (circular segment) while the
     axis is horizontal, the case of a 2D heaving/rolling cylinder (thesis V.4.1)."""
 
-    def __init__(self, radius, length, axis_point=(0.0, 0.0, 0.0), density=WATER_DENSITY,
+    def __init__(self, radius, length, axis_point=(0.0, 0.0, 0.0), density=ROUND_WATER_DENSITY,
                  gravity=GRAVITY, n_fallback=256):
         if not (radius > 0 and length > 0):
             raise ValueError(f"need radius > 0 and length > 0, got {radius!r}, {length!r}")

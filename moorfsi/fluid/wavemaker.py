@@ -43,9 +43,7 @@ import ngsolve
 from moorfsi.fluid import parallel
 from moorfsi.fluid.twophase import FluidRelaxationZone
 from moorfsi.waves.base import Wave
-from moorfsi.waves.relaxation import blending_function
-
-ZONE_KINDS = ("generation", "absorption")
+from moorfsi.waves.relaxation import ZONE_KINDS, blending_function
 
 
 @dataclass(frozen=True)
