@@ -5,7 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from moorfsi.bodies import MultibodySystem, RigidBody, rotations
+from moorfsi import rotations
+from moorfsi.bodies import MultibodySystem, RigidBody
 from moorfsi.bodies._kernels import one_dof_lagged_heave
 from moorfsi.analysis import log_increment_per_swing, mean_period
 from moorfsi.bodies.stabilisation import amplification_matrix

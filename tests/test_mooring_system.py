@@ -6,7 +6,7 @@ import pytest
 from moorfsi.case import load_case
 from moorfsi.cli import default_case_path
 from moorfsi.build import system_from_case
-from moorfsi.mooring.system import rotation_matrix
+from moorfsi.rotations import rotation_matrix
 
 
 @pytest.fixture(scope="module")

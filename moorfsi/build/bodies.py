@@ -13,7 +13,8 @@ from moorfsi.bodies import BodyPoint, DofDamper, GroundPoint, MultibodySystem, P
 from moorfsi.bodies import rotations
 from moorfsi.bodies.hydrostatics import LinearHydrostatics
 from moorfsi.build.mooring import build_cable, system_from_case
-from moorfsi.mooring.cable import CableComponent, catenary_state
+from moorfsi.bodies.cable_component import CableComponent
+from moorfsi.mooring.cable import catenary_state
 from moorfsi.mooring.system import rotation_matrix
 
 

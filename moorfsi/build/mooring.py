@@ -11,8 +11,9 @@ import numpy as np
 from moorfsi.mooring.cable import Cable, CableSegment, LineType
 from moorfsi.mooring.catenary import Segment
 from moorfsi.mooring.seabed import Seabed
-from moorfsi.mooring.system import (DOF_NAMES, LinearHydrostatics, MooredLine, MooringSystem,
-                                    rotation_matrix)
+from moorfsi.linear_hydrostatics import LinearHydrostatics
+from moorfsi.mooring.system import MooredLine, MooringSystem
+from moorfsi.rotations import DOF_NAMES, rotation_matrix
 
 
 def system_from_case(case) -> tuple[MooringSystem, LinearHydrostatics | None]:
@@ -31,16 +32,17 @@ def system_from_case(case) -> tuple[MooringSystem, LinearHydrostatics | None]:
         if case.body.mass is None:
             raise ValueError("body.mass is required with body.hydrostatics")
         if hs.stiffness is not None:
-            hydro = LinearHydrostatics(env.water_density * env.gravity * hs.displaced_volume,
-                                       np.array(hs.stiffness).reshape(6, 6), case.body.mass,
-                                       env.gravity)
+            hydro = LinearHydrostatics(np.array(hs.stiffness).reshape(6, 6),
+                                       displaced_volume=hs.displaced_volume,
+                                       density=env.water_density, gravity=env.gravity,
+                                       mass=case.body.mass)
         else:
             missing = [k for k in ("waterplane_area", "metacentric_height_roll",
                                    "metacentric_height_pitch") if getattr(hs, k) is None]
             if missing:
                 raise ValueError(f"body.hydrostatics: give stiffness (36 values) or all of "
                                  f"{', '.join(missing)}")
-            hydro = LinearHydrostatics.from_waterplane(
+            hydro = LinearHydrostatics.from_metacentric_heights(
                 hs.displaced_volume, hs.waterplane_area, hs.metacentric_height_roll,
                 hs.metacentric_height_pitch, case.body.mass, env.water_density, env.gravity)
     return system, hydro

@@ -34,6 +34,8 @@ import ngsolve.krylovspace
 from ngsolve import CF, BND, GridFunction, Sym, InnerProduct, grad
 
 from moorfsi.errors import DivergenceError
+from moorfsi.constants import (AIR_DENSITY, AIR_KINEMATIC_VISCOSITY, FRESH_WATER_DENSITY, GRAVITY,
+                               WATER_KINEMATIC_VISCOSITY)
 from moorfsi.fluid import interface, parallel
 from moorfsi.fluid.mesh import Tank
 
@@ -42,16 +44,19 @@ from moorfsi.fluid.mesh import Tank
 class FluidProperties:
     """Thesis Table V.2 defaults: densities kg/m^3, kinematic viscosities m^2/s, g m/s^2."""
 
-    rho_water: float = 998.2
-    rho_air: float = 1.205
-    nu_water: float = 1.004e-6
-    nu_air: float = 1.5e-5
-    gravity: float = 9.81
+    rho_water: float = FRESH_WATER_DENSITY
+    rho_air: float = AIR_DENSITY
+    nu_water: float = WATER_KINEMATIC_VISCOSITY
+    nu_air: float = AIR_KINEMATIC_VISCOSITY
+    gravity: float = GRAVITY
 
 
 @dataclass
-class RelaxationZone:
+class FluidRelaxationZone:
     """Momentum source -rho alpha_b alpha_0 (u - u_target) in x_start < x < x_end (thesis III.64-65).
+
+    The solver's zone (NGSolve CoefficientFunctions); :class:`moorfsi.waves.RelaxationZone`
+    is the pointwise NumPy description of a generation/absorption zone.
 
     boundary_side: "left" or "right", the end where d = 1 (full forcing);
     alpha_0: strength (1/s), 30/T in the thesis;
@@ -77,7 +82,7 @@ class RelaxationZone:
         elif self.boundary_side == "right":
             d = (ngsolve.x - self.x_start) / length
         else:
-            raise ValueError(f"RelaxationZone.boundary_side must be 'left' or 'right', got {self.boundary_side!r}")
+            raise ValueError(f"FluidRelaxationZone.boundary_side must be 'left' or 'right', got {self.boundary_side!r}")
         tol = 1e-12 * length
         inside = (ngsolve.IfPos(ngsolve.x - self.x_start + tol, 1.0, 0.0)
                   * ngsolve.IfPos(self.x_end - ngsolve.x + tol, 1.0, 0.0))
@@ -142,7 +147,7 @@ class TwoPhaseSolver:
 
     def __init__(self, mesh: ngsolve.Mesh, h_surface: float,
                  properties: FluidProperties | None = None, epsilon_factor: float = 1.5,
-                 redistance_every: int = 10, relaxation_zones: list[RelaxationZone] | None = None,
+                 redistance_every: int = 10, relaxation_zones: list[FluidRelaxationZone] | None = None,
                  quadrature_order: int | None = None, air_artificial_viscosity: float = 1e-2,
                  compile_forms: bool | None = None, viscous_form: str = "split"):
         if not h_surface > 0:
@@ -385,7 +390,7 @@ class TwoPhaseSolver:
                 if not zone._target_in_place:
                     zone._target.Set(target)
                 elif target is not zone._target:
-                    raise RuntimeError("RelaxationZone.target_velocity returned a new GridFunction; "
+                    raise RuntimeError("FluidRelaxationZone.target_velocity returned a new GridFunction; "
                                        "update the first one in place")
         self._m.Assemble()
         self._f.Assemble()

@@ -17,7 +17,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from moorfsi.analysis import log_increment_per_swing, mean_period  # noqa: E402
-from moorfsi.bodies import MultibodySystem, RigidBody, rotations  # noqa: E402
+from moorfsi import rotations  # noqa: E402
+from moorfsi.bodies import MultibodySystem, RigidBody  # noqa: E402
 from moorfsi.bodies._kernels import one_dof_lagged_heave  # noqa: E402
 from moorfsi.bodies.hydrostatics import LinearHydrostatics, MeshHydrostatics  # noqa: E402
 from moorfsi.bodies.stabilisation import spectral_radius  # noqa: E402
