@@ -122,8 +122,10 @@ def test_kernel_bundles_are_built_once_and_follow_parameter_changes():
     assert cable.kernel_bundles().seabed.stiffness == cable.seabed.stiffness
     cable.seabed = None
     assert not cable.kernel_bundles().seabed.active
-    # integer Jacobian coefficients give the same matrix as floats (one compiled signature)
-    _, ab_int = cable.assemble(q, v, a, 0.0, 1, 0, 1)
+    # integer Jacobian coefficients give the same matrix as floats, and compile no new
+    # signature (other tests may have compiled theirs: count the ones added here)
     _, ab_float = cable.assemble(q, v, a, 0.0, 1.0, 0.0, 1.0)
+    compiled = len(kern.assemble_cable.signatures)
+    _, ab_int = cable.assemble(q, v, a, 0.0, 1, 0, 1)
     assert np.array_equal(ab_int, ab_float)
-    assert len(kern.assemble_cable.signatures) == 1
+    assert len(kern.assemble_cable.signatures) == compiled
