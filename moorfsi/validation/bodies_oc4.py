@@ -1,9 +1,9 @@
 """OC4-DeepCwind 1:50 moored with three ANCF lines in the multibody system (issue 5, item 4).
 
-Needs ``moorfsi.mooring.cable`` (the ANCF cable, joined through
-``moorfsi.bodies.cable_component.CableComponent``) and
-``moorfsi.mooring.system`` (quasi-static mooring system); the case is registered only
-when both are importable.
+The model is the case file ``validation/cases/oc4_moored_1to50.toml`` (the same body and
+lines as ``cases/moored_decay_oc4.toml``, fresh water of 998.2 kg/m^3 as the statics use);
+its cables come from ``moorfsi.build``.  The bodies and the quasi-static system are set up
+here with the frame origin at the CoG, with relaxation dampers for the statics.
 """
 
 from __future__ import annotations
@@ -11,6 +11,7 @@ from __future__ import annotations
 import csv
 import json
 import math
+import tomllib
 
 import matplotlib
 
@@ -22,99 +23,69 @@ from moorfsi.analysis import log_increment_per_swing, mean_period  # noqa: E402
 from moorfsi.bodies import (BodyPoint, DofDamper, GroundPoint, MultibodySystem, PointJoint,  # noqa: E402
                             RigidBody)
 from moorfsi.bodies.cable_component import CableComponent  # noqa: E402
-from moorfsi.constants import GRAVITY, SEAWATER_DENSITY  # noqa: E402
+from moorfsi.build import build_cable  # noqa: E402
+from moorfsi.case.loader import load_case_data  # noqa: E402
 from moorfsi.linear_hydrostatics import LinearHydrostatics  # noqa: E402
+from moorfsi.mooring.cable import catenary_state  # noqa: E402
+from moorfsi.mooring.catenary import Segment  # noqa: E402
+from moorfsi.mooring.system import MooredLine, MooringSystem  # noqa: E402
 from moorfsi.validation.registry import Metric, ValidationContext, validation_case  # noqa: E402
 
-try:
-    from moorfsi.mooring import cable as cable_model
-    from moorfsi.mooring.catenary import Segment
-    from moorfsi.mooring.seabed import Seabed
-    from moorfsi.mooring.system import MooredLine, MooringSystem
-    AVAILABLE = True
-except ImportError:  # the mooring modules are not merged yet
-    AVAILABLE = False
-
-RHO, G = SEAWATER_DENSITY, GRAVITY
+AVAILABLE = True
 
 
-def oc4_data(ctx=None):
-    path = ValidationContext.reference_path("oc4_deepcwind_1to50.json")
-    return json.loads(path.read_text())
-
-
-def oc4_hydrostatics(data):
-    """Model-scale displaced volume (m^3), waterplane area (m^2) and GM (m).
-
-    Volume from the reference (13917 m^3 prototype / 50^3); waterplane = main column +
-    three offset columns; GM = z_B + I_wp / V - z_G with z_B and I_wp from the columns
-    alone (braces and pontoons neglected: an approximation, used identically by both
-    models compared here, so it does not enter the comparison)."""
-    geo, s = data["geometry_prototype"], 50.0
-    main, upper, base = geo["main_column"], geo["offset_columns_upper"], geo["offset_columns_base"]
-    r = upper["centre_radius_m"]
-    areas = {"main": math.pi / 4 * main["diameter_m"] ** 2, "upper": math.pi / 4 * upper["diameter_m"] ** 2,
-             "base": math.pi / 4 * base["diameter_m"] ** 2}
-    parts = [(areas["main"] * main["bottom_below_swl_m"], -main["bottom_below_swl_m"] / 2),
-             (3 * areas["upper"] * upper["bottom_below_swl_m"], -upper["bottom_below_swl_m"] / 2),
-             (3 * areas["base"] * (base["bottom_below_swl_m"] - base["top_below_swl_m"]),
-              -(base["bottom_below_swl_m"] + base["top_below_swl_m"]) / 2)]
-    z_b = sum(v * z for v, z in parts) / sum(v for v, _ in parts)
-    i_wp = (math.pi / 64 * main["diameter_m"] ** 4
-            + 3 * (math.pi / 64 * upper["diameter_m"] ** 4 + areas["upper"] * r ** 2 / 2))
-    volume = geo["displaced_volume_m3"]
-    z_g = -geo["draft_m"] + data["platform_with_turbine"]["cog_above_keel_m"] * s
-    gm = z_b + i_wp / volume - z_g
-    waterplane = areas["main"] + 3 * areas["upper"]
-    return volume / s ** 3, waterplane / s ** 2, gm / s
+def oc4_case(n_elements: int, drag: bool = True):
+    """The OC4 1:50 case file of this validation (``validation/cases/oc4_moored_1to50.toml``)
+    with ``n_elements`` ANCF elements per line, and without line drag if ``drag`` is false."""
+    data = tomllib.loads(ValidationContext.case_path("oc4_moored_1to50.toml").read_text())
+    length = sum(segment["length"] for segment in data["mooring"]["lines"][0]["segments"])
+    data["dynamics"]["element_length"] = length / n_elements * (1 + 1e-6)
+    if not drag:
+        for line_type in data["mooring"]["line_types"]:
+            line_type["cd_normal"] = line_type["cd_tangential"] = 0.0
+    return load_case_data(data, "oc4_moored_1to50.toml")
 
 
 def build_oc4(n_elements, horizontal_force=0.0, relaxation=False, scheme="backward-euler", drag=True):
     """The moored OC4 model: RigidBody + 3 ANCF CableComponents + fairlead/anchor joints,
-    and the quasi-static MooringSystem of the same lines (frame origin at the CoG)."""
-    data = oc4_data()
-    m = data["mooring"]
-    depth = data["water_depth_m"]
-    platform = data["platform_with_turbine"]
-    z_cog = -data["draft_m"] + platform["cog_above_keel_m"]
-    mass = platform["mass_kg"]
-    inertia = mass * np.array([platform["roll_gyration_m"], platform["pitch_gyration_m"],
-                               platform["yaw_gyration_m"]]) ** 2
-    volume, waterplane, gm = oc4_hydrostatics(data)
-    K = LinearHydrostatics.from_metacentric_heights(volume, waterplane, gm, gm, mass,
-                                                    density=RHO, gravity=G).stiffness
-    diameter = m["equivalent_diameter_mm"] / 1e3
-    weight = (m["linear_density_kg_per_m"] - RHO * math.pi * diameter ** 2 / 4) * G
-    line_type = cable_model.LineType(diameter=diameter, mass_per_length=m["linear_density_kg_per_m"],
-                                     EA=m["EA_N"], cd_normal=m["Cd_normal"] if drag else 0.0,
-                                     cd_tangential=m["Cd_tangential"] if drag else 0.0,
-                                     ca_normal=m["Ca_normal"], ca_tangential=m["Ca_tangential"])
-    body = RigidBody("oc4", mass, inertia, position=(0, 0, z_cog),
-                     forces=[LinearHydrostatics(K, (0, 0, z_cog), displaced_volume=volume, density=RHO, gravity=G),
+    and the quasi-static MooringSystem of the same lines (frame origin at the CoG), every
+    number from the case file (``oc4_case``) and the cables from ``moorfsi.build``."""
+    case = oc4_case(n_elements, drag)
+    env, spec = case.environment, case.body
+    rho, gravity = env.water_density, env.gravity
+    z_cog = spec.centre_of_gravity[2]
+    hs = spec.hydrostatics
+    qs_hydro = LinearHydrostatics.from_metacentric_heights(
+        hs.displaced_volume, hs.waterplane_area, hs.metacentric_height_roll,
+        hs.metacentric_height_pitch, spec.mass, density=rho, gravity=gravity)
+    K = qs_hydro.stiffness
+    body = RigidBody("oc4", spec.mass, spec.inertia, position=(0, 0, z_cog),
+                     forces=[LinearHydrostatics(K, (0, 0, z_cog), displaced_volume=hs.displaced_volume,
+                                                density=rho, gravity=gravity),
                              lambda b, t: [horizontal_force, 0, 0, 0, 0, 0]])
-    # line 1 upstream (-x), lines 2 and 3 at 60 deg from it
-    angles = np.deg2rad([180.0, 60.0, 300.0])
+    types = {t.name: t for t in case.mooring.line_types}
     components, joints, qs_lines = [], [], []
-    for k, angle in enumerate(angles):
-        u = np.array([np.cos(angle), np.sin(angle), 0.0])
-        fairlead = m["fairlead_radius_m"] * u + np.array([0, 0, -m["fairlead_depth_m"] - z_cog])  # body axes
-        anchor = m["anchor_radius_m"] * u + np.array([0, 0, -depth])
-        cable = cable_model.Cable([cable_model.CableSegment(line_type, m["length_m"], n_elements)],
-                                  seabed=Seabed(depth=depth, stiffness=m["seabed"]["normal_stiffness_Pa_per_m"]),
-                                  fluid_density=RHO, gravity=G, mass_damping=2.0 if relaxation else 0.0)
-        q0, _ = cable_model.catenary_state(cable, anchor, fairlead + np.array([0, 0, z_cog]))
+    for k, line in enumerate(case.mooring.lines):
+        fairlead = np.array(line.fairlead) - [0, 0, z_cog]            # body axes, from the CoG
+        anchor = np.array(line.anchor, dtype=float)
+        cable = build_cable(case, line)
+        if relaxation:
+            cable.mass_damping = 2.0
+        q0, _ = catenary_state(cable, anchor, fairlead + np.array([0, 0, z_cog]))
         component = CableComponent(f"line{k + 1}", cable, q0, sparse=True)
         components.append(component)
         joints.append(PointJoint(component.point(0), GroundPoint(anchor)))
         joints.append(PointJoint(component.point(-1), BodyPoint(body, fairlead)))
         qs_lines.append(MooredLine(f"line{k + 1}", anchor - np.array([0, 0, z_cog]), fairlead,
-                                   [Segment(m["length_m"], weight, m["EA_N"])]))
+                                   [Segment(segment.length, types[segment.type].weight_in_water(env),
+                                            types[segment.type].EA) for segment in line.segments]))
     elements = []
     if relaxation:   # dampers to reach the static state quickly (statics only)
         elements = [DofDamper(body, i, c) for i, c in enumerate([120, 120, 800, 250, 250, 250])]
     system = MultibodySystem([body], components=components, joints=joints, elements=elements,
-                             gravity=(0, 0, -G), scheme=scheme, max_newton=80)
-    qs = MooringSystem(qs_lines, depth=depth + z_cog)
+                             gravity=(0, 0, -gravity), scheme=scheme, max_newton=80)
+    qs = MooringSystem(qs_lines, depth=env.depth + z_cog,
+                       seabed_friction=case.mooring.seabed_friction)
     return system, body, joints, qs, qs_hydro, z_cog
 
 
@@ -205,8 +176,8 @@ if AVAILABLE:
         ctx.note(f"3 ANCF lines x {n_elements} elements (moorfsi.mooring.cable), frictionless seabed "
                  f"contact (k = 3e6 Pa/m), Morison drag and added mass on the lines, joined to the "
                  f"6-DOF platform (mass {body.mass} kg, gyration radii from the reference) by "
-                 f"fairlead joints; linear hydrostatics (V, A_wp, GM from the column geometry, see "
-                 f"oc4_hydrostatics) and a constant {force} N surge force.  Statics: backward Euler "
+                 f"fairlead joints; linear hydrostatics (V, A_wp, GM of the case file "
+                 f"validation/cases/oc4_moored_1to50.toml) and a constant {force} N surge force.  Statics: backward Euler "
                  f"with relaxation dampers.  ANCF: surge {pose[0]:.6f} m, tensions "
                  f"{np.round(tensions, 4).tolist()} N; quasi-static (moorfsi.mooring.system, same "
                  f"lines and hydrostatics): surge {qs_pose[0]:.6f} m, tensions "
@@ -260,7 +231,7 @@ def _released(n_elements, pose, drag=True):
     for k, component in enumerate(system.components):
         anchor = joints[2 * k].points[1].position()
         fairlead = joints[2 * k + 1].points[1].position()
-        q0, _ = cable_model.catenary_state(component.cable, anchor, fairlead)
+        q0, _ = catenary_state(component.cable, anchor, fairlead)
         component.positions = q0
         component.velocities = np.zeros_like(q0)
     return system, body, joints, qs, None, z_cog

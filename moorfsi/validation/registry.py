@@ -70,6 +70,11 @@ class ValidationContext:
         """Path of a reference file shipped in ``moorfsi/validation/data``."""
         return Path(str(resources.files("moorfsi.validation") / "data" / filename))
 
+    @staticmethod
+    def case_path(filename: str) -> Path:
+        """Path of a validation case file shipped in ``moorfsi/validation/cases``."""
+        return Path(str(resources.files("moorfsi.validation") / "cases" / filename))
+
 
 @dataclass
 class _Case:
