@@ -610,6 +610,8 @@ def main(argv=None) -> int:
                         help="run these entries twice and print the run-to-run spread (records nothing)")
     parser.add_argument("--baseline", type=Path, default=BASELINE,
                         help="the file to update (default tests/regression/baseline.json)")
+    parser.add_argument("--why", help="with --only: why these entries' numbers changed (kept in "
+                        "the baseline)")
     args = parser.parse_args(argv)
     entries = all_entries()
     if args.repeat:
@@ -631,8 +633,10 @@ def main(argv=None) -> int:
                          "tests/test_regression_baseline.py")
     commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=REPO, capture_output=True,
                             text=True).stdout.strip()
-    baseline["recorded_from"] = {"commit": commit, "moorfsi_version": moorfsi.__version__,
-                                 "python": sys.version.split()[0], "numpy": np.__version__}
+    # the first full recording's commit; an entry recorded again (an intended change of
+    # its numbers) carries its own "recorded_from_commit" and "why"
+    baseline.setdefault("recorded_from", {"commit": commit, "moorfsi_version": moorfsi.__version__,
+                                          "python": sys.version.split()[0], "numpy": np.__version__})
     baseline["validation_names"] = [e.target for e in entries if e.command == "validate"]
     for entry in entries:
         if args.only and not any(s in entry.name for s in args.only):
@@ -642,7 +646,8 @@ def main(argv=None) -> int:
         baseline["entries"][entry.name] = {
             "command": entry.command, "target": entry.target, "extra": entry.extra,
             "modify": entry.modify, "returncode": rc, "record_time_s": round(wall, 1),
-            "numbers": count_numbers(files), "files": files}
+            "numbers": count_numbers(files), "files": files,
+            "recorded_from_commit": commit, **({"why": args.why} if args.why else {})}
         print(f"{entry.name}: rc {rc}, {len(files)} files, {count_numbers(files)} numbers, "
               f"{wall:.1f} s", flush=True)
         args.baseline.write_text(json.dumps(baseline, indent=None, separators=(",", ":")) + "\n")
