@@ -10,6 +10,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
+from moorfsi.case.bodies import MultibodySections
 from moorfsi.case.fluid import Fluid
 from moorfsi.case.types import (DOF, FiniteFloat, NonNegativeFloat, PositiveFloat,  # noqa: F401
                                 Strict, Vector3, Vector6)
@@ -78,6 +79,10 @@ class LineSpec(Strict):
     anchor: Vector3
     fairlead: Vector3
     segments: Annotated[list[SegmentSpec], Field(min_length=1)]
+    # with [[bodies]] (points global at the given poses): the fairlead's body (default the
+    # only one) and, for a line between two bodies, the anchor end's body (default ground)
+    body: Annotated[str, Field(min_length=1)] | None = None
+    anchor_body: Annotated[str, Field(min_length=1)] | None = None
 
 
 class Mooring(Strict):
@@ -188,7 +193,7 @@ RUN_KINDS = {"statics": ("mooring",), "mooring-dynamics": ("mooring", "dynamics"
              "moored-body": ("mooring", "dynamics"), "fluid": ("fluid",)}
 
 
-class Case(Strict):
+class Case(MultibodySections):
     name: str = "case"
     description: str = ""
     #: the run kind; inferred from the sections when absent (see :meth:`run_kind`)
@@ -211,7 +216,8 @@ class Case(Strict):
         if self.fluid is not None:
             return "fluid"
         if self.dynamics is not None:
-            return "moored-body" if self.body.inertia is not None else "mooring-dynamics"
+            free = self.body.inertia is not None or self.bodies
+            return "moored-body" if free else "mooring-dynamics"
         if self.mooring is not None:
             return "statics"
         return None
@@ -223,7 +229,7 @@ class Case(Strict):
             missing = [f"[{name}]" for name in RUN_KINDS[self.kind] if getattr(self, name) is None]
             if missing:
                 problems.append(f"kind = {self.kind!r} needs {' and '.join(missing)}")
-            if self.kind == "moored-body" and self.body.inertia is None:
+            if self.kind == "moored-body" and self.body.inertia is None and not self.bodies:
                 problems.append("kind = 'moored-body' needs body.inertia (a free body)")
             if self.kind == "mooring-dynamics" and self.body.inertia is not None:
                 problems.append("kind = 'mooring-dynamics' moves the fairleads by dynamics.motion; "
