@@ -96,10 +96,10 @@ class PointJoint:
 class HingeJoint:
     """Revolute joint: a point of ``body_a`` coincides with a point of ``body_b`` (or the
     ground) and the relative rotation is only about ``axis`` (global axes at set-up,
-    then fixed in ``body_a``).  The axis rows are velocity-level: exact for a hinge to the
-    ground, while between two bodies that also turn about other axes the alignment can
-    drift by O(h^2) per step.  Rows that repeat a body's DOF locks (a 2D hinge) are
-    accepted; the impulse is then shared between them.
+    then fixed in ``body_a``).  The axis rows are velocity-level for a hinge to the ground
+    (exact there) and position-level between two bodies (:meth:`misalignment` = 0 at the
+    end of each step, so the alignment cannot drift).  Rows that repeat a body's DOF locks
+    (a 2D hinge) are accepted; the impulse is then shared between them.
     """
 
     def __init__(self, body_a: RigidBody, point, axis, body_b: RigidBody | None = None):
@@ -117,12 +117,23 @@ class HingeJoint:
         n1 /= np.linalg.norm(n1)
         n2 = np.cross(axis, n1)
         self.normals_body = np.stack([n1, n2]) @ body_a.rotation()      # rows, body-a axes
+        self.reference = self._relative_orientation()
         self.reaction = np.zeros(3)
         self.reaction_moment = np.zeros(2)
 
     def rows(self, t):
         entries, gap, _ = self.point_joint.rows(t)
         return entries, gap, "position"
+
+    def _relative_orientation(self):
+        q_b = rotations.IDENTITY if self.body_b is None else self.body_b.orientation
+        return rotations.multiply(rotations.conjugate(self.body_a.orientation), q_b)
+
+    def misalignment(self) -> np.ndarray:
+        """The rotation (rad) of body b relative to body a since set-up about the hinge's two
+        normals (body-a axes): zero while the relative rotation is about the axis only."""
+        change = rotations.multiply(self._relative_orientation(), rotations.conjugate(self.reference))
+        return self.normals_body @ rotations.to_rotation_vector(change)
 
     def velocity_rows(self, t):
         normals = (self.body_a.rotation() @ self.normals_body.T).T       # global
@@ -659,7 +670,10 @@ class MultibodySystem:
             entries, gap, kind = joint.rows(t)
             add(entries, gap, kind)
             if isinstance(joint, HingeJoint):
-                add(joint.velocity_rows(t), np.zeros(2), "velocity")
+                if joint.body_b is None:
+                    add(joint.velocity_rows(t), np.zeros(2), "velocity")
+                else:    # d(misalignment)/dt = -(rows) U: position-level, no drift
+                    add(joint.velocity_rows(t), -joint.misalignment(), "position")
             joint_slices.append((joint, slice(first, sum(len(v) for v in values))))
         if not rows:
             return np.zeros((0, self.n_unknowns)), np.zeros(0), joint_slices
