@@ -1,7 +1,12 @@
-"""The free moored body of a case: a rigid body with its linear hydrostatics, released from
-the quasi-static equilibrium plus ``body.initial_offset``, and its ANCF lines, joined into
-one implicit :class:`~moorfsi.bodies.MultibodySystem` (fairleads and anchors as spherical
-joints)."""
+"""The free moored bodies of a case joined into one implicit
+:class:`~moorfsi.bodies.MultibodySystem` (fairleads and anchors as spherical joints).
+
+- :func:`build_moored_body`: the single ``[body]`` with its linear hydrostatics, released
+  from the quasi-static equilibrium plus ``body.initial_offset``, and its ANCF lines;
+- :func:`build_multibody`: the ``[[bodies]]`` list with ``[[joints]]``, ``[[springs]]``,
+  ``[[dampers]]`` and ANCF lines from anchors or other bodies, released from the given
+  poses plus each ``initial_offset`` with the lines on their catenaries (no equilibrium
+  solve)."""
 
 from __future__ import annotations
 
@@ -9,11 +14,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from moorfsi.bodies import BodyPoint, DofDamper, GroundPoint, MultibodySystem, PointJoint, RigidBody
+from moorfsi.bodies import (BodyPoint, DofDamper, GroundPoint, HingeJoint, LinearSpring,
+                            MultibodySystem, PointJoint, RigidBody)
 from moorfsi.bodies import rotations
-from moorfsi.bodies.hydrostatics import LinearHydrostatics
+from moorfsi.bodies.hydrostatics import LinearHydrostatics, MeshHydrostatics
 from moorfsi.build.mooring import build_cable, system_from_case
 from moorfsi.mooring.cable import CableComponent, catenary_state
+from moorfsi.mooring.system import LinearHydrostatics as QuasiStaticHydrostatics
 from moorfsi.mooring.system import rotation_matrix
 
 
@@ -23,18 +30,28 @@ class MultibodyModel:
 
     ``reference_offsets``: per body, its reference point relative to the CoG in body axes
     (m), so :meth:`reference_pose` reports the pose of the case's reference point;
-    ``line_joints``: (line name, the joint whose reaction is the fairlead tension)."""
+    ``line_joints``: (line name, the joint whose reaction is the fairlead tension);
+    ``joints``: the ``[[joints]]`` of the case by name (``joint.name`` or ``"joint K"``)."""
 
     system: MultibodySystem
     bodies: dict[str, RigidBody]
     reference_offsets: dict[str, np.ndarray]
     line_joints: list[tuple[str, PointJoint]] = field(default_factory=list)
+    joints: dict[str, object] = field(default_factory=dict)
 
     def reference_pose(self, name: str) -> np.ndarray:
         """surge, sway, heave (m), roll, pitch, yaw (rad) of body ``name``'s reference point."""
         body = self.bodies[name]
         R = rotations.to_matrix(body.orientation)
         return np.concatenate([body.position + R @ self.reference_offsets[name], body.euler_angles])
+
+    def joint_gap(self, name: str) -> float:
+        """Distance (m) between the two points joint ``name`` holds together."""
+        return joint_gap(self.joints[name])
+
+    def hinge_misalignment(self, name: str) -> float:
+        """Relative rotation (rad) of hinge ``name``'s bodies about axes normal to its axis."""
+        return hinge_misalignment(self.joints[name])
 
     def fairlead_tensions(self) -> np.ndarray:
         """Magnitude (N) of each line's fairlead joint reaction, in ``line_joints`` order."""
@@ -81,3 +98,151 @@ def build_moored_body(case) -> MultibodyModel:
     system = MultibodySystem([body], components=components, joints=joints, elements=elements,
                              gravity=(0, 0, -env.gravity))
     return MultibodyModel(system, {"body": body}, {"body": -cog_body}, line_joints)
+
+
+def linear_stiffness(spec, mass: float, environment) -> np.ndarray:
+    """The 6x6 hydrostatic stiffness of a linear ``hydrostatics`` table (the ``[body]`` rule:
+    the given matrix, or heave rho g A and roll/pitch rho g V GM)."""
+    if spec.stiffness is not None:
+        return np.array(spec.stiffness, dtype=float).reshape(6, 6)
+    return QuasiStaticHydrostatics.from_waterplane(
+        spec.displaced_volume, spec.waterplane_area, spec.metacentric_height_roll,
+        spec.metacentric_height_pitch, mass, environment.water_density,
+        environment.gravity).stiffness
+
+
+def _hydrostatics(spec, environment):
+    """The buoyancy callback of one ``[[bodies]]`` entry (None without hydrostatics)."""
+    hs = spec.hydrostatics
+    if hs is None:
+        return None
+    rho, g = environment.water_density, environment.gravity
+    if hs.box is not None:
+        box = hs.box
+        return MeshHydrostatics.box(box.length, box.width, box.height, box.centre,
+                                    density=rho, gravity=g)
+    return LinearHydrostatics(linear_stiffness(hs, spec.mass, environment), spec.cog,
+                              displaced_volume=hs.displaced_volume,
+                              equilibrium_orientation=rotations.from_euler(*spec.orientation),
+                              density=rho, gravity=g)
+
+
+def _point(bodies, name, point):
+    """A body point (``name`` given) or a ground point at ``point`` (global, given poses)."""
+    if name is None:
+        return GroundPoint(np.array(point, dtype=float))
+    return BodyPoint.at_global(bodies[name], np.array(point, dtype=float))
+
+
+def _release(body: RigidBody, spec) -> None:
+    """Move ``body`` from its given pose by ``spec.initial_offset``: the roll, pitch, yaw
+    offsets are added to the Euler angles with the pivot (default the CoG) kept in place,
+    then the body is translated; the initial velocities are kept (global axes)."""
+    offset = np.array(spec.initial_offset, dtype=float)
+    if not np.any(offset):
+        return
+    omega = body.angular_velocity
+    R0 = body.rotation()
+    pivot = body.position if spec.pivot is None else np.array(spec.pivot, dtype=float)
+    body.orientation = rotations.from_euler(*(np.array(spec.orientation) + offset[3:]))
+    R = body.rotation()
+    body.position = pivot + R @ R0.T @ (body.position - pivot) + offset[:3]
+    body.angular_velocity_body = R.T @ omega
+
+
+def joint_gap(joint) -> float:
+    """Distance (m) between the two points a joint holds together (0 while it holds)."""
+    point_joint = joint.point_joint if isinstance(joint, HingeJoint) else joint
+    a, b = point_joint.points
+    return float(np.linalg.norm(a.position(0.0) - b.position(0.0)))
+
+
+def hinge_misalignment(joint: HingeJoint) -> float:
+    """The relative rotation (rad) of a hinge's bodies since set-up about the axes normal to
+    the hinge axis (:meth:`HingeJoint.misalignment`): 0 while the hinge holds."""
+    return float(np.linalg.norm(joint.misalignment()))
+
+
+def build_multibody(case) -> MultibodyModel:
+    """The ``[[bodies]]`` of a case with ``[dynamics]``: rigid bodies (hydrostatics, dampers,
+    constant forces), joints, springs and the ANCF lines, released from the given poses plus
+    each ``initial_offset`` with every line on its catenary between its ends."""
+    env = case.environment
+    bodies, forces_of = {}, {}
+    elements = []
+    for spec in case.bodies:
+        forces = []
+        hydro = _hydrostatics(spec, env)
+        if hydro is not None:
+            forces.append(hydro)
+        external = np.array(spec.external_force, dtype=float)
+        if np.any(external):
+            forces.append(lambda body, t, external=external: external)
+        bodies[spec.name] = RigidBody(
+            spec.name, spec.mass, spec.inertia, position=spec.cog,
+            orientation=rotations.from_euler(*spec.orientation), velocity=spec.velocity,
+            angular_velocity=spec.angular_velocity, free_dofs=spec.free_dofs, pivot=spec.pivot,
+            forces=forces)
+        forces_of[spec.name] = forces
+        if spec.damping is not None:
+            elements += [DofDamper(bodies[spec.name], i, c) for i, c in enumerate(spec.damping) if c > 0]
+    # joints, springs and line ends are fixed to the bodies at the given poses
+    joints, joint_specs = {}, []
+    for k, spec in enumerate(case.joints):
+        name = spec.name or f"joint {k}"
+        a = bodies[spec.body_a]
+        b = None if spec.body_b is None else bodies[spec.body_b]
+        if spec.type == "hinge":
+            joint = HingeJoint(a, spec.point, spec.axis, body_b=b)
+        else:
+            joint = PointJoint(_point(bodies, spec.body_a, spec.point),
+                               _point(bodies, spec.body_b, spec.point))
+        joints[name] = joint
+        joint_specs.append(spec)
+    for spec in case.springs:
+        elements.append(LinearSpring(_point(bodies, spec.body_a, spec.point_a),
+                                     _point(bodies, spec.body_b, spec.point_b), spec.stiffness,
+                                     damping=spec.damping, rest_length=spec.rest_length))
+    for spec in case.dampers:
+        body = bodies[spec.body]
+        if spec.coefficient is not None:
+            elements.append(DofDamper(body, spec.dof, spec.coefficient))
+        else:
+            elements.append(DofDamper.from_critical_fraction(body, spec.dof, spec.critical_fraction,
+                                                             spec.stiffness))
+    lines = case.mooring.lines if case.mooring is not None else []
+    ends = []
+    for line in lines:
+        fairlead_body, anchor_body = case.line_bodies(line)
+        ends.append((_point(bodies, anchor_body, line.anchor),
+                     _point(bodies, fairlead_body, line.fairlead)))
+    for spec in case.bodies:
+        _release(bodies[spec.name], spec)
+    for (name, joint), spec in zip(joints.items(), joint_specs):
+        gap = joint_gap(joint)
+        if gap > 1e-9:
+            raise ValueError(
+                f"joints: {name!r}: its points on {spec.body_a!r} and "
+                f"{spec.body_b or 'the ground'!r} are {gap:.3g} m apart after the bodies' "
+                "initial_offset; offset joined bodies together (rotate each about the joint "
+                "point: pivot = the joint point)")
+        if isinstance(joint, HingeJoint) and hinge_misalignment(joint) > 1e-9:
+            raise ValueError(
+                f"joints: {name!r}: after the initial_offset its bodies are turned "
+                f"{hinge_misalignment(joint):.3g} rad relative to each other "
+                "about an axis normal to the hinge axis; offset them about the hinge axis only")
+    components, line_joints, line_constraints = [], [], []
+    for line, (anchor, fairlead) in zip(lines, ends):
+        cable = build_cable(case, line)
+        q0, _ = catenary_state(cable, anchor.position(0.0), fairlead.position(0.0))
+        component = CableComponent(f"line {line.name}", cable, q0, sparse=True)
+        components.append(component)
+        line_constraints.append(PointJoint(component.point(0), anchor))
+        fairlead_joint = PointJoint(component.point(-1), fairlead)
+        line_constraints.append(fairlead_joint)
+        line_joints.append((line.name, fairlead_joint))
+    system = MultibodySystem(list(bodies.values()), components=components,
+                             joints=list(joints.values()) + line_constraints, elements=elements,
+                             gravity=(0, 0, -env.gravity))
+    return MultibodyModel(system, bodies, {name: np.zeros(3) for name in bodies}, line_joints,
+                          joints)
