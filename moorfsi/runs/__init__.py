@@ -109,7 +109,8 @@ def run_case(case, case_path: Path, out_dir: Path, *, console=None, resume: bool
         shutil.copyfile(case_path, out / "case.toml")
     from moorfsi.runs.statics import run_mooring_statics
 
-    run_mooring_statics(case, case_path, out, console=console)
+    if not case.bodies:     # the quasi-static system has one body: not for [[bodies]]
+        run_mooring_statics(case, case_path, out, console=console)
     simulation = simulation_of(case, case_path)
     if simulation is None:
         write_run_json(out, complete=True, series=[], kind=kind)

@@ -1,7 +1,10 @@
-"""``moorfsi run`` for a free moored body: the rigid body, its linear hydrostatics and its
-ANCF lines stepped as one implicit multibody system.  Each step appends the six DOFs of the
-reference point and the fairlead tensions to ``body_motion.csv``; the plot and
-``moored_body.json`` are made from that file at the end."""
+"""``moorfsi run`` for free moored bodies: the single ``[body]`` (its reference point's six
+DOFs in columns ``surge`` .. ``yaw``) or the ``[[bodies]]`` of a case (columns
+``<body>_surge`` .. ``<body>_yaw`` for each), their hydrostatics, joints and ANCF lines
+stepped as one implicit multibody system.  Each step appends the DOFs and the fairlead
+tensions to ``body_motion.csv``; the plot and ``moored_body.json`` (with, for
+``[[joints]]``, the largest joint gap and hinge misalignment of the run) are made at the
+end."""
 
 from __future__ import annotations
 
@@ -9,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from moorfsi.build import build_moored_body
+from moorfsi.build import build_moored_body, build_multibody
 from moorfsi.io.results import pyplot, write_json
 from moorfsi.mooring.system import DOF_NAMES
 
@@ -25,12 +28,18 @@ class MooredBodyRun:
         self.duration = dyn.duration
         self.time_step = dyn.time_step
         self.n_steps = int(round(dyn.duration / dyn.time_step))
-        self.model = build_moored_body(case)
-        self.body_name = next(iter(self.model.bodies))
+        self.multibody = bool(case.bodies)
+        self.model = build_multibody(case) if self.multibody else build_moored_body(case)
+        self.body_names = list(self.model.bodies)
         self.names = [name for name, _ in self.model.line_joints]
+        self.joint_names = list(self.model.joints)
         self.step_index = 0
         self.extrema = None
-        self.series = {"body_motion.csv": ["t_s"] + list(DOF_NAMES)
+        #: per joint, the largest gap (m) and hinge misalignment (rad) so far
+        self.joint_extrema = np.zeros((len(self.joint_names), 2))
+        dofs = ([f"{body}_{dof}" for body in self.body_names for dof in DOF_NAMES]
+                if self.multibody else list(DOF_NAMES))
+        self.series = {"body_motion.csv": ["t_s"] + dofs
                        + [f"fairlead_tension_{n}_N" for n in self.names]}
 
     @property
@@ -38,7 +47,15 @@ class MooredBodyRun:
         return float(self.model.system.time)
 
     def _row(self, tensions):
-        return [self.time] + list(self.model.reference_pose(self.body_name)) + list(tensions)
+        poses = [value for body in self.body_names for value in self.model.reference_pose(body)]
+        return [self.time] + poses + list(tensions)
+
+    def _track_joints(self):
+        for k, name in enumerate(self.joint_names):
+            misalignment = (self.model.hinge_misalignment(name)
+                            if hasattr(self.model.joints[name], "misalignment") else 0.0)
+            self.joint_extrema[k] = np.fmax(self.joint_extrema[k],
+                                            [self.model.joint_gap(name), misalignment])
 
     def _track(self, row):
         """Keep the exact final row and the pose and tension extrema for the summary."""
@@ -58,47 +75,71 @@ class MooredBodyRun:
         while self.step_index < self.n_steps:
             system.step(self.time_step)
             self.step_index += 1
+            self._track_joints()
             yield {"body_motion.csv": [self._track(self._row(self.model.fairlead_tensions()))]}
 
     def snapshot(self) -> dict:
-        return {"step_index": self.step_index, "system": self.model.system.snapshot(),
-                "extrema": self.extrema.copy()}
+        state = {"step_index": self.step_index, "system": self.model.system.snapshot(),
+                 "extrema": self.extrema.copy()}
+        if self.joint_names:
+            state["joint_extrema"] = self.joint_extrema.copy()
+        return state
 
     def restore(self, state: dict) -> None:
         self.step_index = int(state["step_index"])
         self.extrema = np.array(state["extrema"], dtype=float)
         self.model.system.restore(state["system"])
+        if self.joint_names:
+            self.joint_extrema = np.array(state["joint_extrema"], dtype=float)
 
     def attach(self, out: Path, console) -> None:
         pass
 
     def finish(self, out: Path, console) -> dict:
         data = np.loadtxt(out / "body_motion.csv", delimiter=",", skiprows=1, ndmin=2)
-        time, pose, tension = data[:, 0], data[:, 1:7], data[:, 7:]
+        n = 6 * len(self.body_names)
+        time, poses, tension = data[:, 0], data[:, 1:1 + n], data[:, 1 + n:]
         final, lowest, highest = self.extrema      # exact values (the CSV has 10 digits)
-        summary = {"case": self.case.name, "final_pose": final[1:7],
-                   "pose_min": lowest[1:7], "pose_max": highest[1:7],
-                   "fairlead_tension_max_N": dict(zip(self.names, highest[7:])),
-                   "fairlead_tension_final_N": dict(zip(self.names, final[7:]))}
+        if self.multibody:
+            def per_body(row):
+                return {body: row[1 + 6 * k:7 + 6 * k] for k, body in enumerate(self.body_names)}
+        else:
+            def per_body(row):
+                return row[1:7]
+        summary = {"case": self.case.name, "final_pose": per_body(final),
+                   "pose_min": per_body(lowest), "pose_max": per_body(highest),
+                   "fairlead_tension_max_N": dict(zip(self.names, highest[1 + n:])),
+                   "fairlead_tension_final_N": dict(zip(self.names, final[1 + n:]))}
+        if self.joint_names:
+            summary["joint_gap_max_m"] = dict(zip(self.joint_names, self.joint_extrema[:, 0]))
+            summary["hinge_misalignment_max_rad"] = {
+                name: value for name, value in zip(self.joint_names, self.joint_extrema[:, 1])
+                if hasattr(self.model.joints[name], "misalignment")}
         write_json(out / "moored_body.json", summary)
         plt = pyplot()
         fig, axes = plt.subplots(3, 1, figsize=(8, 7), sharex=True)
-        for i, name in ((0, "surge"), (2, "heave")):
-            axes[0].plot(time, pose[:, i], label=f"{name} (m)")
+        for k, body in enumerate(self.body_names):
+            pose = poses[:, 6 * k:6 * k + 6]
+            prefix = f"{body} " if self.multibody else ""
+            for i, name in ((0, "surge"), (2, "heave")):
+                axes[0].plot(time, pose[:, i], label=f"{prefix}{name} (m)")
+            axes[1].plot(time, np.degrees(pose[:, 4]), label=f"{prefix}pitch (deg)")
+            axes[1].plot(time, np.degrees(pose[:, 3]), label=f"{prefix}roll (deg)")
         axes[0].legend()
-        axes[1].plot(time, np.degrees(pose[:, 4]), label="pitch (deg)")
-        axes[1].plot(time, np.degrees(pose[:, 3]), label="roll (deg)")
         axes[1].legend()
         for j, name in enumerate(self.names):
             axes[2].plot(time, tension[:, j], label=f"line {name}")
         axes[2].set_ylabel("fairlead tension (N)")
         axes[2].set_xlabel("t (s)")
         axes[2].legend()
-        fig.suptitle(f"{self.case.name}: moored body")
+        fig.suptitle(f"{self.case.name}: moored " + ("bodies" if self.multibody else "body"))
         fig.tight_layout()
         fig.savefig(out / "moored_body.png", dpi=110)
         plt.close(fig)
         if console is not None:
-            console.print("final pose: " + ", ".join(f"{n} {v:.5g}" for n, v in zip(DOF_NAMES, pose[-1])))
+            for k, body in enumerate(self.body_names):
+                label = f"final pose of {body}: " if self.multibody else "final pose: "
+                console.print(label + ", ".join(f"{name} {v:.5g}" for name, v
+                                                in zip(DOF_NAMES, poses[-1, 6 * k:6 * k + 6])))
             console.print(f"wrote {out / 'body_motion.csv'}, {out / 'moored_body.png'}")
         return summary
