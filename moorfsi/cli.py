@@ -37,21 +37,34 @@ def _load(path: str | None):
 
 def _run_moordyn(args) -> int:
     """``moorfsi run FILE.dat``: statics (static.json) and, with TMax, ANCF dynamics."""
-    from moorfsi.mooring.moordyn_input import run_moordyn_file
+    from moorfsi.errors import DivergenceError
+    from moorfsi.runs import ResumeRefused, check_output_folder
+    from moorfsi.runs.moordyn import run_moordyn_file
 
     out_dir = Path(args.out) if args.out else Path("results") / Path(args.case).stem
+    problem = check_output_folder(out_dir)
+    if problem:
+        print(f"error: {problem}", file=sys.stderr)
+        return 1
     console = _console()
     try:
-        with console.status(f"solving {args.case} ..."):
-            result = run_moordyn_file(args.case, out_dir)
-    except (ValueError, RuntimeError) as exc:  # CableDivergenceError is a RuntimeError
+        with console.status(f"solving the statics of {args.case} ..."):
+            from moorfsi.mooring.moordyn_input import read_moordyn
+
+            read_moordyn(args.case)       # a bad file is reported before anything is written
+        result = run_moordyn_file(args.case, out_dir, console=console, resume=args.resume,
+                                  checkpoint_every=args.checkpoint_every or 300.0)
+    except ResumeRefused as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    except (ValueError, RuntimeError, DivergenceError) as exc:
         print(f"error: {args.case}: {exc}", file=sys.stderr)
         return 1
     for line_id, line in result["lines"].items():
         console.print(f"line {line_id}: fairlead tension {line['fairlead_tension_N']:.6g} N, "
                       f"anchor tension {line['anchor_tension_N']:.6g} N")
     console.print(f"wrote {out_dir / 'static.json'}")
-    return 0
+    return result["exit_status"]
 
 
 def command_check(args) -> int:

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from moorfsi.mooring.catenary import Segment, solve_line
-from moorfsi.mooring.moordyn_input import is_moordyn_file, line_type_from, read_moordyn, run_moordyn_file
+from moorfsi.mooring.moordyn_input import is_moordyn_file, line_type_from, read_moordyn
+from moorfsi.runs.moordyn import run_moordyn_file
 from moorfsi.validation.oc4_moordyn import INTERNAL_DAMPING, oc4_input
 
 

@@ -123,6 +123,16 @@ def test_moored_body_run_resumes_after_a_stop(tmp_path, how):
     check_kill_and_resume(tmp_path, case, how)
 
 
+@pytest.mark.parametrize("how", [signal.SIGKILL, signal.SIGTERM])
+def test_moordyn_file_run_resumes_after_a_stop(tmp_path, how):
+    text = (CASES / "oc4_moordyn.dat").read_text()
+    text, count = re.subn(r"(?m)^30\.0(\s+TMax)", r"12.0\1", text)
+    assert count == 1
+    case = tmp_path / "oc4_moordyn.dat"
+    case.write_text(text)
+    check_kill_and_resume(tmp_path, case, how)
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("how", [signal.SIGKILL, signal.SIGINT, signal.SIGTERM])
 def test_fluid_run_resumes_after_a_stop(tmp_path, how):

@@ -8,9 +8,9 @@ import os
 from pathlib import Path
 
 
-def format_value(value) -> str:
-    """Floats with 10 significant digits, the rest as they print."""
-    return f"{value:.10g}" if isinstance(value, float) else str(value)
+def format_value(value, float_format: str = ".10g") -> str:
+    """Floats with 10 significant digits (or ``float_format``), the rest as they print."""
+    return format(value, float_format) if isinstance(value, float) else str(value)
 
 
 class SeriesWriter:
@@ -19,9 +19,10 @@ class SeriesWriter:
     pushes it to the operating system and returns the file's length in bytes (what a
     checkpoint records)."""
 
-    def __init__(self, path: str | Path, header: list[str]):
+    def __init__(self, path: str | Path, header: list[str], float_format: str = ".10g"):
         self.path = Path(path)
         self.header = list(header)
+        self.float_format = float_format
         self._handle = None
         self._writer = None
 
@@ -42,7 +43,7 @@ class SeriesWriter:
         return self
 
     def append(self, row) -> None:
-        self._writer.writerow([format_value(v) for v in row])
+        self._writer.writerow([format_value(v, self.float_format) for v in row])
 
     def flush(self) -> int:
         self._handle.flush()

@@ -5,8 +5,8 @@ Supported sections: ``LINE TYPES`` (v1: ``LINE DICTIONARY``, its column order), 
 and ``OPTIONS`` (or ``SOLVER OPTIONS``).  Recognised options: ``WtrDpth``/``depth``,
 ``rho``/``WtrDnsty``, ``g``/``gravity``, ``kBot``/``kb``, ``cBot``/``cb``,
 ``FrictionCoefficient``/``mu_kT`` (transverse), ``mu_kA`` (axial), ``cv`` (creep velocity),
-and two moorfsi extensions: ``TMax`` (s; when present ``run_moordyn_file`` runs the
-dynamics over [0, TMax]) and ``moorfsi_dt`` (s, the implicit step, default 0.05).
+and two moorfsi extensions: ``TMax`` (s; when present ``moorfsi run FILE.dat``
+(``moorfsi.runs.moordyn.run_moordyn_file``) runs the dynamics over [0, TMax]) and ``moorfsi_dt`` (s, the implicit step, default 0.05).
 
 Not supported (a clear error or a note says so): rods, bodies, free points (lines must run
 between Fixed/Anchor and Vessel/Coupled/Fixed points), nonlinear EA/BA tables, the static
@@ -295,76 +295,3 @@ def static_lines(model: MoorDynModel, cables: dict):
         anchor, fairlead = line_ends(model, line)
         out[lid] = (q, cable.end_force(r, fairlead), cable.end_force(r, anchor))
     return out
-
-
-def _plot_tension(path, history, lid):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(7, 3.5))
-    ax.plot(history.time, np.asarray(history.fairlead_tension) / 1e3, label="fairlead")
-    ax.plot(history.time, np.asarray(history.anchor_tension) / 1e3, label="anchor")
-    ax.set_xlabel("t (s)")
-    ax.set_ylabel("tension (kN)")
-    ax.set_title(f"line {lid}")
-    ax.legend()
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
-
-
-def run_moordyn_file(path, out_dir, motion: dict | None = None, t_end: float | None = None,
-                     step: float | None = None, elements: int | None = None) -> dict:
-    """Statics (and dynamics if asked) of a MoorDyn v2 input file.
-
-    Writes ``out_dir/static.json``: ``{"lines": {"<id>": {"fairlead_tension_N",
-    "anchor_tension_N"}}}`` at the initial static equilibrium.  Dynamics run over
-    [0, t_end] (default: the file's ``TMax`` option; none if absent) with the implicit
-    step ``step`` (default ``moorfsi_dt`` or 0.05 s); ``motion`` maps point IDs to
-    ``PrescribedMotion`` for Vessel/Coupled points (held still otherwise).  The
-    dynamics write ``out_dir/line_<id>_tension.csv`` (t, fairlead and anchor tension, N),
-    ``line_<id>_tension.png``, a VTK polyline series per line (``vtk/line_<id>.vtk.series``,
-    node tensions included) and the last state (``line_<id>_last_state.npz``, also when
-    the run diverges).  Returns the static.json dictionary.
-    """
-    from moorfsi.mooring.dynamics import CableSimulation, write_vtk_series
-
-    model = read_moordyn(path)
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    cables = build_cables(model, elements)
-    statics = static_lines(model, cables)
-    result = {"source": str(model.path), "lines": {}}
-    for lid, (q, fair, anchor) in statics.items():
-        result["lines"][lid] = {"fairlead_tension_N": float(np.linalg.norm(fair)),
-                                "anchor_tension_N": float(np.linalg.norm(anchor)),
-                                "fairlead_force_N": [float(v) for v in fair],
-                                "anchor_force_N": [float(v) for v in anchor]}
-    (out / "static.json").write_text(json.dumps(result, indent=2) + "\n")
-    t_end = t_end if t_end is not None else model.option("TMax", "tmax")
-    if t_end is None:
-        return result
-    step = float(step or model.option("moorfsi_dt", default=0.05))
-    for lid, cable in cables.items():
-        line = model.lines[lid]
-        for node, pid in ((0, line.attach_a), (-1, line.attach_b)):
-            if motion and pid in motion:
-                cable.prescribe_node(node, motion[pid])
-        anchor, fairlead = line_ends(model, line)
-        sim = CableSimulation(cable, statics[lid][0], step=step, fairlead_node=fairlead, anchor_node=anchor,
-                              failure_path=out / f"line_{lid}_last_state.npz",
-                              record_positions=True)
-        try:
-            sim.advance(float(t_end))
-        finally:
-            h = sim.history
-            np.savetxt(out / f"line_{lid}_tension.csv",
-                       np.column_stack([h.time, h.fairlead_tension, h.anchor_tension]), delimiter=",",
-                       header="t_s,fairlead_tension_N,anchor_tension_N", comments="")
-            write_vtk_series(cable, h, out / "vtk", name=f"line_{lid}", every=max(1, int(round(0.5 / step))))
-            sim.save_state(out / f"line_{lid}_last_state.npz")
-            _plot_tension(out / f"line_{lid}_tension.png", h, lid)
-        result["lines"][lid]["energy"] = sim.energy_report()
-    return result

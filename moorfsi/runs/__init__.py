@@ -13,10 +13,11 @@ from __future__ import annotations
 
 import os
 import shutil
+import signal
 from pathlib import Path
 
-from moorfsi.runs.driver import (EXIT_COMPLETE, EXIT_REFUSED, ResumeRefused, drive,  # noqa: F401
-                                 read_run_json, write_run_json)
+from moorfsi.runs.driver import (EXIT_COMPLETE, EXIT_REFUSED, EXIT_SIGNAL, ResumeRefused,  # noqa: F401
+                                 StopRequest, drive, read_run_json, write_run_json)
 
 
 def check_output_folder(out_dir: Path) -> str | None:
@@ -111,11 +112,25 @@ def run_case(case, case_path: Path, out_dir: Path, *, console=None, resume: bool
 
     if not case.bodies:     # the quasi-static system has one body: not for [[bodies]]
         run_mooring_statics(case, case_path, out, console=console)
-    simulation = simulation_of(case, case_path)
+    with StopRequest() as stop:
+        simulation = simulation_of(case, case_path)
+    if stop.signal is not None:
+        return _stopped_while_building(stop.signal, out, console)
     if simulation is None:
         write_run_json(out, complete=True, series=[], kind=kind)
         return EXIT_COMPLETE
     return _drive(simulation, case, case_path, out, console, resume, checkpoint_every, kind)
+
+
+def _stopped_while_building(signum, out, console, write=True) -> int:
+    """A SIGINT/SIGTERM that came while the case was being built: nothing has been stepped,
+    so there is no checkpoint; say so and exit with the signal's status."""
+    if write:
+        write_run_json(out, complete=False, series=[])
+    if console is not None:
+        console.print(f"[yellow]stopped[/yellow] by {signal.Signals(signum).name} before the first "
+                      "step (while building the case); nothing to resume: run it again")
+    return EXIT_SIGNAL.get(signum, 130)
 
 
 def _drive(simulation, case, case_path, out, console, resume, checkpoint_every, kind, **mpi):
@@ -154,10 +169,14 @@ def _run_fluid(case, case_path, out, console, resume, checkpoint_every) -> int:
         if status is not None:
             status.start()
         try:
-            simulation = simulation_of(case, case_path, threads)
+            with StopRequest() as stop:    # Netgen meshes in C++: the signal is seen after it
+                simulation = simulation_of(case, case_path, threads)
         finally:
             if status is not None:
                 status.stop()
+        if parallel.any_rank([stop.signal is not None], simulation.solver.mesh)[0]:
+            return _stopped_while_building(stop.signal or signal.SIGTERM, out,
+                                           console if root else None, write=root)
         mpi = {}
         if parallel.is_distributed(simulation.solver.mesh):
             comm = simulation.solver.mesh.comm

@@ -9,7 +9,8 @@ A *simulation* (``moorfsi.runs.mooring_dynamics``, ``.moored_body``, ``.fluid``)
 - ``snapshot()`` / ``restore(state)``: its whole state as a nested dict of arrays and
   numbers (the integrators' snapshots plus its own counters);
 - ``finish(out_dir, console)``: plots and the JSON summary, made from the CSV files (so a
-  resumed run gets them whole).
+  resumed run gets them whole);
+- optionally ``float_format`` (default ``".10g"``): how the series print floats.
 
 :func:`drive` consumes the generator: it appends and flushes the rows, shows a progress
 bar, writes checkpoints (every ``checkpoint_every`` wall seconds, or simulated seconds),
@@ -78,7 +79,7 @@ def latest_checkpoint(out_dir: Path, rank_suffix: str = "") -> Path | None:
     return paths[-1] if paths else None
 
 
-class _StopRequest:
+class StopRequest:
     """SIGINT/SIGTERM handlers that only note the signal (the loop stops after the step);
     a second signal falls back to the default behaviour (stop at once)."""
 
@@ -126,7 +127,9 @@ def drive(simulation, out_dir: Path, *, resume: bool = False,
     out = Path(out_dir)
     checkpoints = out / "checkpoints"
     checkpoints.mkdir(parents=True, exist_ok=True)
-    writers = {name: SeriesWriter(out / name, header) for name, header in simulation.series.items()}
+    float_format = getattr(simulation, "float_format", ".10g")
+    writers = {name: SeriesWriter(out / name, header, float_format)
+               for name, header in simulation.series.items()}
     number = 0
     if resume:
         path = latest_checkpoint(out, rank_suffix)
@@ -163,7 +166,7 @@ def drive(simulation, out_dir: Path, *, resume: bool = False,
 
     status = EXIT_COMPLETE
     last_wall, last_simulated = wall_clock.monotonic(), simulation.time
-    with _StopRequest() as stop, _progress(console, description, simulation.duration,
+    with StopRequest() as stop, _progress(console, description, simulation.duration,
                                            disable=not is_root or console is None) as progress:
         task = progress.add_task("run", total=simulation.duration, completed=simulation.time)
         try:

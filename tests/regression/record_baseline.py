@@ -119,12 +119,14 @@ MODIFY = {
     "moored_decay_oc4": {"dynamics.duration": 3.0},
     # TMax 30 s of 0.1 s steps -> 3 s
     "oc4_moordyn": {"TMax": 3.0},
+    # 5 s of 20 ms steps -> 1 s
+    "two_bodies_hinged": {"dynamics.duration": 1.0},
 }
 
 # Validations whose quick run takes more than a few seconds, and full-length case runs.
 SLOW = {
     "run/fluid_sloshing-short", "run/fluid_wave_tank-short",
-    "run/mooring_dynamics_oc4", "run/moored_decay_oc4", "run/oc4_moordyn",
+    "run/mooring_dynamics_oc4", "run/moored_decay_oc4", "run/oc4_moordyn", "run/two_bodies_hinged",
     "validate/still-water", "validate/sloshing", "validate/wave-tank",
     "validate/fenton-raschii", "validate/floating-box", "validate/oc4-moored-static",
     "validate/mooring-damping", "validate/stabilisation-1dof",
