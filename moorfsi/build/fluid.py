@@ -16,11 +16,15 @@ def wave_period(waves) -> float:
     raise ValueError(f"waves (type {waves.type!r}): give fluid.zones alpha_0, no period to derive 30/T from")
 
 
-def build_solver(fluid: Fluid, waves=None, environment=None, base_dir=None):
+def build_solver(fluid: Fluid, waves=None, environment=None, base_dir=None, *,
+                 compile_forms: bool | None = None):
     """Mesh and TwoPhaseSolver with its initial state from a ``Fluid`` section.
 
     ``waves`` (the case's ``WavesSection``) and ``environment`` are needed by generation
-    zones (and by zones without alpha_0); ``ValueError`` names the key otherwise."""
+    zones (and by zones without alpha_0); ``ValueError`` names the key otherwise.
+    ``compile_forms``: ``TwoPhaseSolver``'s (None: C++ integrands on large meshes only);
+    how to compute, not what, so a keyword and not a case key (the wave-tank validation
+    compiles its 4,160-triangle mesh: ~1 min of compiler, then ~2x faster steps)."""
     import math
 
     import ngsolve
@@ -66,7 +70,7 @@ def build_solver(fluid: Fluid, waves=None, environment=None, base_dir=None):
                                             environment.gravity),
                             epsilon_factor=fluid.epsilon_factor, redistance_every=fluid.redistance_every,
                             relaxation_zones=relaxation, air_artificial_viscosity=fluid.air_artificial_viscosity,
-                            viscous_form=fluid.viscous_form)
+                            viscous_form=fluid.viscous_form, compile_forms=compile_forms)
     if maker is not None:
         maker.attach(solver)
     vertical = ngsolve.y if tank.dim == 2 else ngsolve.z
