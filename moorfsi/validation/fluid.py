@@ -1,43 +1,105 @@
-"""Two-phase flow validations: still water (issue 6 item 1) and sloshing (thesis V.2.1)."""
+"""Two-phase flow validations: still water (issue 6 item 1) and sloshing (thesis V.2.1).
+
+Each tank is a case file of ``moorfsi/validation/cases`` (still_water.toml, sloshing.toml),
+modified for the run (the full tank, the refinement ladder), validated by
+``moorfsi.case.loader.load_case_data`` and built by ``moorfsi.build.fluid.build_solver``,
+the path of ``moorfsi run``; :func:`fixed_steps` steps it at the case's ``dt_max``."""
 
 from __future__ import annotations
 
 import math
 import time
+import tomllib
 
 import numpy as np
 
 from moorfsi.analysis import correlation_error, mean_period
+from moorfsi.case.loader import load_case_data
 from moorfsi.io.results import pyplot, write_csv
 from moorfsi.validation.registry import Metric, ValidationContext, validation_case
 
 
-def _solver(length, height, depth, h, **kwargs):
-    import ngsolve
-    from moorfsi.fluid.mesh import Tank, tank_mesh
-    from moorfsi.fluid.twophase import TwoPhaseSolver
-    mesh = tank_mesh(Tank(length=length, height=height, depth=depth, h_far=h, h_surface=h))
-    return TwoPhaseSolver(mesh, h, **kwargs)
+def case_data(filename: str) -> dict:
+    """The parsed TOML of ``moorfsi/validation/cases/<filename>``, a dict to modify."""
+    return tomllib.loads(ValidationContext.case_path(filename).read_text(encoding="utf-8"))
+
+
+def validated(data: dict, filename: str):
+    """``data`` (from :func:`case_data`, modified) as a validated Case (CaseError names the key)."""
+    return load_case_data(data, f"{filename} (as set by the validation)")
+
+
+def build(case, **keywords):
+    """The TwoPhaseSolver of ``case`` (``moorfsi.build.fluid.build_solver``)."""
+    from moorfsi.build.fluid import build_solver
+    return build_solver(case.fluid, case.waves, case.environment, **keywords)
+
+
+def fixed_steps(solver, dt: float, n_steps: int, record) -> str | None:
+    """``n_steps`` steps of ``dt`` (s) through ``solver.steps``, ``record(info)`` after each.
+
+    Returns None, or the message of the ``FluidDivergenceError`` that stopped the run (the
+    solver is back at its last good step; the records end there).  No ``t_end``: ``steps``
+    would cut the last step to land on it, and n dt summed in floating point misses n dt
+    by up to ~1e-12 s (the last step an ulp short, or for 12,800 steps of 1 ms a 12,801st
+    step of 1.7e-12 s)."""
+    from itertools import islice
+
+    from moorfsi.fluid.twophase import FluidDivergenceError
+
+    try:
+        for info in islice(solver.steps(lambda s: dt), n_steps):
+            record(info)
+    except FluidDivergenceError as error:
+        return str(error)
+    return None
+
+
+def step_count(fluid) -> int:
+    """Fixed steps of ``fluid.dt_max`` in ``fluid.duration`` (rounded)."""
+    return int(round(fluid.duration / fluid.dt_max))
+
+
+#: the full still-water tank (the quick one is still_water.toml): m, m, m, s
+STILL_WATER_FULL = dict(length=0.4, height=0.2, h=4e-3, dt=1e-3)
+
+
+def still_water_case(quick: bool = True, duration: float | None = None):
+    """The still-water tank: still_water.toml (quick) or STILL_WATER_FULL; ``duration``
+    (s) shortens it."""
+    data = case_data("still_water.toml")
+    fluid = data["fluid"]
+    if not quick:
+        full = STILL_WATER_FULL
+        fluid["tank"].update(length=full["length"], height=full["height"], depth=0.5 * full["height"],
+                             h_far=full["h"])
+        fluid["dt_max"] = full["dt"]
+    if duration is not None:
+        fluid["duration"] = duration
+    return validated(data, "still_water.toml")
+
+
+def run_still_water(case) -> tuple[np.ndarray, int, float, str | None]:
+    """Rows (time s, max |u| m/s, relative volume change) of the still-water case, the
+    triangles, the wall time (s) and the stopped-early message (or None)."""
+    solver = build(case)
+    volume0 = solver.target_volume
+    rows = []
+    start = time.perf_counter()
+    stopped = fixed_steps(solver, case.fluid.dt_max, step_count(case.fluid), lambda info: rows.append(
+        [info.time, info.max_velocity, (info.water_volume - volume0) / volume0]))
+    return np.array(rows), solver.mesh.ne, time.perf_counter() - start, stopped
 
 
 @validation_case("still-water", "Issue 6 item 1: still water in a 2D air-water tank for 5 s: "
                  "spurious velocity and water-volume change")
 def still_water(ctx: ValidationContext) -> dict[str, Metric]:
-    import ngsolve
-    from moorfsi.fluid.twophase import FluidProperties
-    # quick: 0.2 m x 0.1 m tank, h = 1 cm; full: 0.4 m x 0.2 m, h = 4 mm
-    length, height, h, dt = (0.2, 0.1, 1e-2, 2e-3) if ctx.quick else (0.4, 0.2, 4e-3, 1e-3)
-    duration = 5.0
-    solver = _solver(length, height, 0.5 * height, h, properties=FluidProperties())
-    solver.set_initial(ngsolve.y)
-    volume0 = solver.target_volume
-    rows = []
-    start = time.perf_counter()
-    while solver.time < duration - 1e-9:
-        info = solver.step(dt)
-        rows.append([info.time, info.max_velocity, (info.water_volume - volume0) / volume0])
-    wall = time.perf_counter() - start
-    rows = np.array(rows)
+    case = still_water_case(ctx.quick)
+    tank, dt = case.fluid.tank, case.fluid.dt_max
+    length, height, h = tank.length, tank.height, tank.h_far
+    rows, triangles, wall, stopped = run_still_water(case)
+    if stopped:
+        raise RuntimeError(f"still-water: the run stopped early: {stopped}")
     write_csv(ctx.out_dir / "still_water.csv", ["time_s", "max_velocity_m_s", "volume_change_rel"], rows.tolist())
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(6, 3.5))
@@ -49,8 +111,10 @@ def still_water(ctx: ValidationContext) -> dict[str, Metric]:
     plt.close(fig)
     umax = float(rows[:, 1].max())
     dv = float(np.abs(rows[:, 2]).max())
-    ctx.note(f"Tank {length} m x {height} m, depth {0.5 * height} m, h = {h} m ({solver.mesh.ne} triangles), dt = {dt} s, "
-             f"{len(rows)} steps, thesis default densities and viscosities plus the air artificial "
+    ctx.note(f"Tank {length} m x {height} m, depth {tank.depth} m, h = {h} m ({triangles} triangles), dt = {dt} s, "
+             f"{len(rows)} steps (the case moorfsi/validation/cases/still_water.toml"
+             f"{'' if ctx.quick else ', enlarged and refined'}, built by moorfsi.build.fluid), "
+             "thesis default densities and viscosities plus the air artificial "
              f"viscosity 1e-2 m^2/s; wall time {wall:.1f} s. The balanced-force split p = p_d + P(phi) "
              "makes the still-water force vanish identically; the velocity is roundoff.")
     return {
@@ -68,23 +132,47 @@ SLOSHING_PERIOD_BAND = 0.5
 GAUGE = (0.0, -0.025)         # left wall, mid-depth (thesis V.2.1: x3 = 0.5 h_mwl above the bed)
 
 
-def _run_sloshing(h, dt, duration, mode):
+def sloshing_case(h: float | None = None, dt: float | None = None, duration: float | None = None):
+    """sloshing.toml with the ladder's mesh size ``h`` (m), fixed ``dt`` (s; the redistancing
+    every REDISTANCE_INTERVAL) and ``duration`` (s)."""
+    data = case_data("sloshing.toml")
+    fluid = data["fluid"]
+    if h is not None:
+        fluid["tank"]["h_far"] = h
+    if dt is not None:
+        fluid["dt_max"] = dt
+        fluid["redistance_every"] = max(1, round(REDISTANCE_INTERVAL / dt))
+    if duration is not None:
+        fluid["duration"] = duration
+    return validated(data, "sloshing.toml")
+
+
+def sloshing_mode(case):
+    """The third-order standing wave of the sloshing case's tank and initial amplitude."""
+    from moorfsi.fluid.sloshing import ThirdOrderSloshingMode
+    fluid = case.fluid
+    return ThirdOrderSloshingMode(tank_length=fluid.tank.length, depth=fluid.tank.depth,
+                                  amplitude=fluid.initial.amplitude, gravity=case.environment.gravity,
+                                  rho_water=fluid.rho_water)
+
+
+def _run_sloshing(h, dt, duration):
     """Left-wall gauge pressure of a two-phase run from the third-order initial state."""
     import ngsolve
-    from moorfsi.fluid.sloshing import third_order_initial_state
-    from moorfsi.fluid.twophase import FluidProperties
     ngsolve.SetNumThreads(1)
-    solver = _solver(mode.tank_length, 0.1, mode.depth, h,
-                     properties=FluidProperties(nu_water=0.0, nu_air=0.0),
-                     redistance_every=max(1, round(REDISTANCE_INTERVAL / dt)))
-    solver.set_initial(*third_order_initial_state(mode))
+    case = sloshing_case(h, dt, duration)
+    solver = build(case)
     gauge = solver.mesh(*GAUGE)
     times, pressures, volumes = [0.0], [solver.pressure(gauge)], [solver.target_volume]
-    for _ in range(int(round(duration / dt))):
-        info = solver.step(dt)
+
+    def record(info):
         times.append(info.time)
         pressures.append(solver.pressure(gauge))
         volumes.append(info.water_volume)
+
+    stopped = fixed_steps(solver, dt, step_count(case.fluid), record)
+    if stopped:
+        raise RuntimeError(f"sloshing (h = {h} m, dt = {dt} s): the run stopped early: {stopped}")
     return np.array(times), np.array(pressures), np.array(volumes), solver.mesh.ne
 
 
@@ -147,9 +235,14 @@ def sloshing_convergence(runs: dict, steps: list, mode, linear, periods: int = 5
 @validation_case("sloshing", "Thesis V.2.1: first-mode sloshing in a 0.1 m tank, left-wall "
                  "pressure vs the third-order standing wave, temporal convergence")
 def sloshing(ctx: ValidationContext) -> dict[str, Metric]:
-    from moorfsi.fluid.sloshing import LinearSloshingMode, ThirdOrderSloshingMode
-    mode = ThirdOrderSloshingMode(tank_length=0.1, depth=0.05, amplitude=0.005)
-    linear = LinearSloshingMode(tank_length=0.1, depth=0.05, amplitude=0.005)
+    from moorfsi.fluid.sloshing import LinearSloshingMode
+    case = sloshing_case()
+    if tuple(case.fluid.pressure_gauges[0]) != GAUGE:
+        raise ValueError(f"sloshing.toml: pressure_gauges[0] = {case.fluid.pressure_gauges[0]}, the "
+                         f"validation's gauge is {GAUGE}")
+    mode = sloshing_mode(case)
+    linear = LinearSloshingMode(tank_length=mode.tank_length, depth=mode.depth, amplitude=mode.amplitude,
+                                gravity=mode.gravity, rho_water=mode.rho_water)
     periods = 5
     # dt halves, so every coarse time is also a fine time; the largest dt is near the
     # gravity-wave limit of the splitting (docs/fluid.md)
@@ -160,7 +253,7 @@ def sloshing(ctx: ValidationContext) -> dict[str, Metric]:
     runs = {}
     for dt in steps:
         start = time.perf_counter()
-        t, p, vol, ne = _run_sloshing(h, dt, duration, mode)
+        t, p, vol, ne = _run_sloshing(h, dt, duration)
         runs[dt] = dict(t=t, p=p, vol=vol, wall=time.perf_counter() - start)
     c = sloshing_convergence(runs, steps, mode, linear, periods)
     finest = runs[steps[-1]]
@@ -176,7 +269,9 @@ def sloshing(ctx: ValidationContext) -> dict[str, Metric]:
     volume_drift = float(np.abs(finest["vol"] / finest["vol"][0] - 1).max())
     error, period_error, self_order = c["correlation_error"][-1], c["period_rel_error"][-1], c["self_order"]
     ctx.note(
-        f"h = {h} m ({ne} triangles), dt = {steps} s, {duration:.3f} s simulated; metrics over the first "
+        f"h = {h} m ({ne} triangles), dt = {steps} s, {duration:.3f} s simulated (the case "
+        "moorfsi/validation/cases/sloshing.toml with the ladder's h_far, dt_max, duration and "
+        "redistance_every, built by moorfsi.build.fluid); metrics over the first "
         f"{periods} periods of the third-order (Tadjbakhsh & Keller 1960) standing wave, T = {mode.period:.5f} s "
         f"(linear {linear.period:.5f} s). Initial state: third-order eta at t = 0, fluid at rest, pressure "
         "from the solver's projection. Water inviscid; the air carries the artificial viscosity 1e-2 m^2/s "
