@@ -10,6 +10,11 @@ the transit of the wave (and of its reflection) to the gauges, over whole period
 end of the run: the zero-crossing wave height at each gauge against the target H, the
 reflection coefficient of the fundamental by the two-gauge method (Goda & Suzuki 1976)
 and the drift of the period-mean level.
+
+The tank is the case ``moorfsi/validation/cases/wave_tank.toml`` with every number set from
+the :class:`WaveTankSetup` (:func:`wave_tank_case`), validated by
+``moorfsi.case.loader.load_case_data`` and built by ``moorfsi.build.fluid.build_solver``,
+the path of ``moorfsi run``.
 """
 
 from __future__ import annotations
@@ -21,6 +26,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from moorfsi.io.results import pyplot, write_csv
+from moorfsi.validation.fluid import build, case_data, fixed_steps, step_count, validated
 from moorfsi.validation.registry import Metric, ValidationContext, validation_case
 
 HEIGHT_GOAL = 0.03          # issue 6: heights within 3 % of the target
@@ -69,6 +75,36 @@ def fenton_target(setup: WaveTankSetup):
     return wave
 
 
+def wave_tank_case(setup: WaveTankSetup):
+    """(Case, target wave): wave_tank.toml with every number from ``setup``: environment
+    depth; the Fenton wave, its ramp; the tank of 1 + 2 + 2 wavelengths (generation,
+    working, absorption), layered mesh (dx = lambda/cells_per_wavelength, rows
+    H/cells_per_height in |z| <= band_heights H, growth, h_far = 20 rows); gauges; dt_max
+    = T/steps_per_period for ``periods`` periods; the zones' level-set relaxation, the air
+    viscosity, the generation zone's air, the redistancing."""
+    wave = fenton_target(setup)     # its height is the one it was given: [waves] rebuilds it
+    L, H, T = float(wave.wavelength), float(wave.height), setup.period
+    x_gen = setup.generation_wavelengths * L
+    x_abs = x_gen + setup.working_wavelengths * L
+    length = x_abs + setup.absorption_wavelengths * L
+    dz = H / setup.cells_per_height
+    data = case_data("wave_tank.toml")
+    data["environment"]["depth"] = setup.depth
+    data["waves"].update(height=H, period=T, n_fourier=setup.n_fourier, ramp_time=setup.ramp_periods * T)
+    fluid = data["fluid"]
+    fluid.update(duration=setup.periods * T, dt_max=T / setup.steps_per_period,
+                 elevation_gauges=[x_gen + s * L for s in setup.gauge_offsets],
+                 air_artificial_viscosity=setup.air_artificial_viscosity, generation_air=setup.air,
+                 redistance_every=setup.redistance_every)
+    fluid["tank"].update(length=length, height=setup.depth + setup.air_height, depth=setup.depth,
+                         dx=L / setup.cells_per_wavelength, h_surface=dz, band_half_width=setup.band_heights * H,
+                         growth=setup.growth, h_far=20 * dz)
+    zones = {zone["name"]: zone for zone in fluid["zones"]}
+    zones["generation"].update(x_start=0.0, x_end=x_gen, relax_level_set=setup.relax_level_set_generation)
+    zones["absorption"].update(x_start=x_abs, x_end=length, relax_level_set=setup.relax_level_set_absorption)
+    return validated(data, "wave_tank.toml"), wave
+
+
 def quick_setup() -> WaveTankSetup:
     """--quick: lambda/16 x H/6 (4,160 triangles), dt = T/400 = 2 ms, 12 periods, the last 3
     analysed (4,800 steps: about 15 minutes on one core, compiler included)."""
@@ -85,58 +121,31 @@ def full_setup() -> WaveTankSetup:
 
 def run_wave_tank(setup: WaveTankSetup, progress=None) -> dict:
     """Run the tank; returns the gauge records, the geometry and the wall time."""
-    from moorfsi.fluid.layered_mesh import layered_tank_mesh
-    from moorfsi.fluid.twophase import TwoPhaseSolver
     from moorfsi.fluid.probes import VerticalLineGauge
-    from moorfsi.fluid.wavemaker import WaveMaker, WaveZone
-    from moorfsi.waves import Ramp
-    import ngsolve
 
-    wave = fenton_target(setup)
-    L, H, T = wave.wavelength, wave.height, setup.period
-    x_gen = setup.generation_wavelengths * L
-    x_abs = x_gen + setup.working_wavelengths * L
-    length = x_abs + setup.absorption_wavelengths * L
-    dz = H / setup.cells_per_height
-    band = setup.band_heights * H
-    mesh = layered_tank_mesh(length, setup.depth + setup.air_height, setup.depth,
-                             dx=L / setup.cells_per_wavelength, dz_surface=dz, band_half_width=band,
-                             zones=[("generation", 0.0, x_gen), ("absorption", x_abs, length)],
-                             growth=setup.growth)
-    alpha_0 = 30.0 / T
-    ramped = Ramp(wave, setup.ramp_periods * T)
-    maker = WaveMaker(mesh, ramped, [
-        WaveZone("generation", 0.0, x_gen, "left", alpha_0, setup.relax_level_set_generation),
-        WaveZone("absorption", x_abs, length, "right", alpha_0, setup.relax_level_set_absorption)],
-        air=setup.air)
-    solver = TwoPhaseSolver(mesh, dz, redistance_every=setup.redistance_every,
-                            relaxation_zones=maker.relaxation_zones,
-                            air_artificial_viscosity=setup.air_artificial_viscosity,
-                            compile_forms=setup.compile_forms)
-    maker.attach(solver)
-    solver.set_initial(ngsolve.y)
-    gauges = VerticalLineGauge(mesh, [x_gen + s * L for s in setup.gauge_offsets])
-    dt = T / setup.steps_per_period
-    n_steps = int(round(setup.periods * setup.steps_per_period))
+    case, wave = wave_tank_case(setup)
+    fluid = case.fluid
+    tank, zones = fluid.tank, {zone.name: zone for zone in fluid.zones}
+    solver = build(case, compile_forms=setup.compile_forms)
+    gauges = VerticalLineGauge(solver.mesh, fluid.elevation_gauges)
+    dt = fluid.dt_max
     times, elevations, volumes, max_velocity = [0.0], [gauges(solver.phi)], [solver.target_volume], [0.0]
-    stopped = None
     start = wallclock.perf_counter()
-    for n in range(n_steps):
-        try:
-            info = solver.step(dt)
-        except FloatingPointError as error:
-            stopped = str(error)
-            break
+
+    def record(info):
         times.append(info.time)
         elevations.append(gauges(solver.phi))
         volumes.append(info.water_volume)
         max_velocity.append(info.max_velocity)
-        if progress is not None and n % setup.steps_per_period == 0:
+        if progress is not None and (solver.step_count - 1) % setup.steps_per_period == 0:
             progress(info.time, wallclock.perf_counter() - start, info.max_velocity)
+
+    stopped = fixed_steps(solver, dt, step_count(fluid), record)
     return {"wave": wave, "times": np.array(times), "elevations": np.array(elevations),
             "volumes": np.array(volumes), "max_velocity": np.array(max_velocity),
-            "gauge_x": gauges.x, "x_generation_end": x_gen, "x_absorption_start": x_abs,
-            "length": length, "dt": dt, "triangles": mesh.ne, "dz": dz, "dx": L / setup.cells_per_wavelength,
+            "gauge_x": gauges.x, "x_generation_end": zones["generation"].x_end,
+            "x_absorption_start": zones["absorption"].x_start, "length": tank.length, "dt": dt,
+            "triangles": solver.mesh.ne, "dz": tank.h_surface, "dx": tank.dx, "case": case,
             "wall_s": wallclock.perf_counter() - start, "stopped_early": stopped}
 
 
@@ -219,7 +228,9 @@ def wave_tank(ctx: ValidationContext) -> dict[str, Metric]:
         f"lambda, absorption {setup.absorption_wavelengths} lambda, alpha_0 = 30/T), air "
         f"{setup.air_height} m. Layered mesh: dx = lambda/{setup.cells_per_wavelength}, dz = "
         f"H/{setup.cells_per_height:g} in |z| <= {setup.band_heights:g} H, graded x{setup.growth} "
-        f"outside; {run['triangles']} triangles. dt = T/{setup.steps_per_period}, "
+        f"outside (h_far {run['case'].fluid.tank.h_far:.4g} m); {run['triangles']} triangles (the case "
+        "moorfsi/validation/cases/wave_tank.toml with these numbers, built by moorfsi.build.fluid). "
+        f"dt = T/{setup.steps_per_period}, "
         f"{setup.periods:g} periods, ramp {setup.ramp_periods:g} T; generation zone's air: "
         f"{setup.air!r}; level set relaxed in the zones: "
         f"generation {setup.relax_level_set_generation}, absorption {setup.relax_level_set_absorption}. Wall time {run['wall_s']:.0f} s. Analysis over the last "
