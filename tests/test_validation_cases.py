@@ -3,6 +3,8 @@ file and its validation must not silently disagree)."""
 
 from pathlib import Path
 
+import pytest
+
 from moorfsi.case import load_case
 from moorfsi.validation.registry import ValidationContext
 
@@ -19,3 +21,94 @@ def test_the_oc4_validation_model_is_the_example_case():
     for key in ("mass", "inertia", "centre_of_gravity", "hydrostatics", "pose"):
         assert validation["body"][key] == example["body"][key], key
     assert validation["dynamics"]["seabed_stiffness"] == example["dynamics"]["seabed_stiffness"]
+
+
+# --- the fluid validations: their case files and the example cases of the same tanks ---
+
+def assert_same(a, b, rel=1e-4, where="case"):
+    """Equal dumps, floats to ``rel`` (the files round the validations' exact numbers)."""
+    if isinstance(a, dict):
+        assert set(a) == set(b), f"{where}: keys {sorted(set(a) ^ set(b))}"
+        for key in a:
+            assert_same(a[key], b[key], rel, f"{where}.{key}")
+    elif isinstance(a, list):
+        assert len(a) == len(b), where
+        for k, (x, y) in enumerate(zip(a, b)):
+            assert_same(x, y, rel, f"{where}[{k}]")
+    elif isinstance(a, float) and not isinstance(b, bool):
+        assert a == pytest.approx(b, rel=rel, abs=1e-12), where
+    else:
+        assert a == b, where
+
+
+def fluid_cases():
+    from moorfsi.validation.fluid import case_data
+    return {name: case_data(name) for name in ("still_water.toml", "sloshing.toml", "wave_tank.toml")}
+
+
+def test_every_fluid_validation_case_file_loads():
+    from moorfsi.case.loader import load_case_data
+    for name, data in fluid_cases().items():
+        case = load_case_data(data, name)
+        assert case.run_kind() == "fluid", name
+
+
+def test_the_wave_tank_validation_case_is_the_example_case():
+    validation = load_case(ValidationContext.case_path("wave_tank.toml")).model_dump()
+    example = load_case(CASES / "fluid_wave_tank.toml").model_dump()
+    for key in ("name", "description"):
+        validation.pop(key), example.pop(key)
+    v_tank, e_tank = validation["fluid"]["tank"], example["fluid"]["tank"]
+    # known differences, kept explicit: the example's h_far = 0.1 m grades the rows below
+    # the band faster than the validation's 20 rows (the same 27 rows, other levels) ...
+    assert e_tank.pop("h_far") == 0.1
+    assert v_tank.pop("h_far") == pytest.approx(20 * v_tank["h_surface"], rel=1e-4)
+    # ... and its gauges are rounded to the same vertical mesh lines
+    dx = v_tank["dx"]
+    lines = [[round(x / dx) for x in case["fluid"].pop("elevation_gauges")] for case in (validation, example)]
+    assert lines[0] == lines[1]
+    assert_same(validation, example, rel=2e-4)
+
+
+def test_the_wave_tank_validation_sets_its_case_file_tank():
+    """wave_tank_case(quick_setup()) is wave_tank.toml with the exact numbers."""
+    from moorfsi.validation.wave_tank import full_setup, quick_setup, wave_tank_case
+    case, wave = wave_tank_case(quick_setup())
+    assert case.waves.height == wave.height and case.fluid.tank.h_far == 20 * case.fluid.tank.h_surface
+    assert_same(case.model_dump(), load_case(ValidationContext.case_path("wave_tank.toml")).model_dump())
+    full, _ = wave_tank_case(full_setup())
+    assert full.fluid.tank.dx == pytest.approx(case.fluid.tank.dx / 2)
+    assert full.fluid.dt_max == 1e-3 and full.fluid.duration == pytest.approx(12.8)
+
+
+def test_the_sloshing_validation_case_is_the_example_case():
+    from moorfsi.validation.fluid import GAUGE, QUICK_STEPS, REDISTANCE_INTERVAL, sloshing_case, sloshing_mode
+    validation = sloshing_case().model_dump()
+    example = load_case(CASES / "fluid_sloshing.toml").model_dump()
+    # the refinement ladder's keys (h, dt, duration, redistancing), here its first quick run
+    ladder = {"dt_max": QUICK_STEPS[0], "redistance_every": round(REDISTANCE_INTERVAL / QUICK_STEPS[0])}
+    for key, value in ladder.items():
+        assert validation["fluid"].pop(key) == value, key
+        example["fluid"].pop(key)
+    assert validation["fluid"]["tank"].pop("h_far") == 5e-3
+    example["fluid"]["tank"].pop("h_far")
+    mode = sloshing_mode(sloshing_case())
+    assert validation["fluid"].pop("duration") == pytest.approx(5 * mode.period, rel=1e-4)
+    example["fluid"].pop("duration")
+    assert tuple(validation["fluid"]["pressure_gauges"][0]) == GAUGE
+    assert validation["fluid"].pop("elevation_gauges") == []   # it records the pressure only
+    example["fluid"].pop("elevation_gauges")
+    for key in ("name", "description"):
+        validation.pop(key), example.pop(key)
+    assert_same(validation, example, rel=0.0)
+
+
+def test_the_still_water_validation_case():
+    from moorfsi.validation.fluid import STILL_WATER_FULL, still_water_case
+    quick = still_water_case(True)
+    assert quick.model_dump() == load_case(ValidationContext.case_path("still_water.toml")).model_dump()
+    assert (quick.fluid.tank.length, quick.fluid.tank.height, quick.fluid.tank.depth) == (0.2, 0.1, 0.05)
+    assert (quick.fluid.tank.h_far, quick.fluid.dt_max, quick.fluid.duration) == (1e-2, 2e-3, 5.0)
+    full = still_water_case(False).fluid
+    assert (full.tank.length, full.tank.height, full.tank.depth, full.tank.h_far, full.dt_max) == (
+        STILL_WATER_FULL["length"], STILL_WATER_FULL["height"], 0.1, STILL_WATER_FULL["h"], STILL_WATER_FULL["dt"])
