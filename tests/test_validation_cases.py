@@ -112,3 +112,24 @@ def test_the_still_water_validation_case():
     full = still_water_case(False).fluid
     assert (full.tank.length, full.tank.height, full.tank.depth, full.tank.h_far, full.dt_max) == (
         STILL_WATER_FULL["length"], STILL_WATER_FULL["height"], 0.1, STILL_WATER_FULL["h"], STILL_WATER_FULL["dt"])
+
+
+def test_fixed_steps_takes_n_steps_and_reports_a_divergence():
+    pytest.importorskip("ngsolve")
+    from moorfsi.fluid.twophase import FluidDivergenceError
+    from moorfsi.validation.fluid import fixed_steps
+
+    class Solver:      # steps() as TwoPhaseSolver's: a generator; the 4th step diverges
+        def steps(self, time_step, t_end=None):
+            assert t_end is None
+            for n in range(1, 10):
+                if n == 4:
+                    raise FluidDivergenceError("non-finite velocity at t = 0.008 s", time=0.006)
+                yield (n, time_step(self))
+
+    records = []
+    assert fixed_steps(Solver(), 2e-3, 3, records.append) is None
+    assert records == [(1, 2e-3), (2, 2e-3), (3, 2e-3)]
+    records.clear()
+    assert "non-finite" in fixed_steps(Solver(), 2e-3, 6, records.append)
+    assert len(records) == 3
