@@ -74,7 +74,7 @@ def interrupted(case: Path, out: Path, how: signal.Signals, checkpoint_every: fl
 
 
 def check_kill_and_resume(tmp_path: Path, case: Path, how: signal.Signals,
-                          checkpoint_every: float = 0.5, timeout: float = 600) -> None:
+                          checkpoint_every: float = 0.3, timeout: float = 600) -> None:
     reference = tmp_path / "uninterrupted"
     status, output = finished(moorfsi("run", case, "--out", reference), timeout)
     assert status == 0, output
@@ -107,8 +107,9 @@ def check_kill_and_resume(tmp_path: Path, case: Path, how: signal.Signals,
         assert resumed[name] == expected[name], f"{name}: the resumed series differs"
 
 
-MOORING_DYNAMICS = {"duration": "1.6"}
-MOORED_BODY = {"duration": "6.0"}
+# long enough (several wall seconds) to be stopped after a 0.3 s checkpoint interval
+MOORING_DYNAMICS = {"duration": "3.0"}
+MOORED_BODY = {"duration": "10.0"}
 
 
 @pytest.mark.parametrize("how", [signal.SIGKILL, signal.SIGINT, signal.SIGTERM])
@@ -126,7 +127,7 @@ def test_moored_body_run_resumes_after_a_stop(tmp_path, how):
 @pytest.mark.parametrize("how", [signal.SIGKILL, signal.SIGTERM])
 def test_moordyn_file_run_resumes_after_a_stop(tmp_path, how):
     text = (CASES / "oc4_moordyn.dat").read_text()
-    text, count = re.subn(r"(?m)^30\.0(\s+TMax)", r"12.0\1", text)
+    text, count = re.subn(r"(?m)^30\.0(\s+TMax)", r"150.0\1", text)
     assert count == 1
     case = tmp_path / "oc4_moordyn.dat"
     case.write_text(text)

@@ -245,7 +245,9 @@ def any_rank(flags, mesh: ngsolve.Mesh) -> list[bool]:
         return flags
     from mpi4py import MPI
 
-    return [bool(v) for v in world().allreduce(np.array(flags, dtype=np.int32), op=MPI.MAX)]
+    bits = sum(1 << k for k, flag in enumerate(flags) if flag)
+    bits = int(world().allreduce(bits, op=MPI.BOR))
+    return [bool(bits >> k & 1) for k in range(len(flags))]
 
 
 def allgather_rows(array: np.ndarray, mesh: ngsolve.Mesh) -> np.ndarray:
