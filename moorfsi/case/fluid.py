@@ -9,7 +9,8 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
-from moorfsi.case.types import FiniteFloat, NonNegativeFloat, PositiveFloat, Strict
+from moorfsi.case.types import (Count, Depth, FiniteFloat, Flag, GasDensity, KinematicViscosity,
+                                LiquidDensity, NonNegativeFloat, Number, PositiveFloat, Strict)
 
 
 class FluidTank(Strict):
@@ -23,14 +24,14 @@ class FluidTank(Strict):
 
     length: PositiveFloat
     height: PositiveFloat
-    depth: PositiveFloat
+    depth: Depth
     width: PositiveFloat | None = None
     h_far: PositiveFloat
     h_surface: PositiveFloat | None = None
     band_half_width: PositiveFloat | None = None
     mesh: Literal["netgen", "layered"] = "netgen"
     dx: PositiveFloat | None = None
-    growth: Annotated[float, Field(ge=1.0, le=3.0)] = 1.3
+    growth: Number(1.0, 3.0) = 1.3
 
     @model_validator(mode="after")
     def _depth_inside(self):
@@ -69,7 +70,7 @@ class FluidZone(Strict):
     x_end: PositiveFloat
     boundary_side: Literal["left", "right"]
     alpha_0: PositiveFloat | None = None
-    relax_level_set: bool = True
+    relax_level_set: Flag = True
 
 
 class FluidInitial(Strict):
@@ -84,20 +85,20 @@ class Fluid(Strict):
     """Two-phase flow settings (thesis Table V.2 defaults)."""
 
     tank: FluidTank
-    rho_water: PositiveFloat = 998.2
-    rho_air: PositiveFloat = 1.205
-    nu_water: NonNegativeFloat = 1.004e-6
-    nu_air: NonNegativeFloat = 1.5e-5
-    air_artificial_viscosity: NonNegativeFloat = 1e-2
+    rho_water: LiquidDensity = 998.2
+    rho_air: GasDensity = 1.205
+    nu_water: KinematicViscosity = 1.004e-6
+    nu_air: KinematicViscosity = 1.5e-5
+    air_artificial_viscosity: KinematicViscosity = 1e-2
     epsilon_factor: PositiveFloat = 1.5
-    redistance_every: Annotated[int, Field(ge=0)] = 10
+    redistance_every: Count(0) = 10
     duration: PositiveFloat
     dt_max: PositiveFloat
-    cfl_max: Annotated[float, Field(gt=0, le=1)] = 0.5
-    output_every: Annotated[int, Field(ge=0)] = 0
-    threads: Annotated[int, Field(ge=1)] | None = None   # NGSolve threads; default: all cores
+    cfl_max: Number(0, 1.0, low_open=True) = 0.5
+    output_every: Count(0) = 0
+    threads: Count(1, 4096) | None = None   # NGSolve threads; default: the free cores
     zones: list[FluidZone] = []
-    wave_inlet: bool = True
+    wave_inlet: Flag = True
     #: the air in generation zones (moorfsi.fluid.wavemaker.AIR_MODES): "free" (not
     #: relaxed; the inlet's air is still), "zero" (relaxed to rest), "surface" (to the
     #: wave's surface velocity continued upward)

@@ -12,6 +12,16 @@ class CaseError(ValueError):
     """A case file that cannot be used; the message says which key, which value and why."""
 
 
+#: what a strict field wanted, by pydantic error type
+_WANTED = {"float_type": "must be a number (an integer or a float)",
+           "int_type": "must be an integer", "bool_type": "must be true or false",
+           "string_type": "must be a string (in quotes)", "list_type": "must be a list [ ... ]",
+           "model_type": "must be a table", "dict_type": "must be a table"}
+#: TOML's names of the Python types tomllib gives
+_TOML_TYPES = {bool: "a bool (true/false)", str: "a string", list: "a list", dict: "a table",
+               int: "an integer", float: "a float"}
+
+
 def format_validation_error(error: pydantic.ValidationError) -> str:
     """One line per problem: ``key.path: value ...: message``."""
     lines = []
@@ -22,6 +32,11 @@ def format_validation_error(error: pydantic.ValidationError) -> str:
         if len(shown) > 80:
             shown = shown[:77] + "..."
         message = item["msg"]
+        if message.startswith("Value error, "):
+            message = message[len("Value error, "):]
+        kind = _TOML_TYPES.get(type(value), type(value).__name__)
+        if item["type"] in _WANTED:
+            message = f"{_WANTED[item['type']]}, not {kind}"
         if item["type"] == "extra_forbidden":
             message = "unknown key (check its spelling; see the example cases in cases/)"
             lines.append(f"{location}: {message}")

@@ -11,8 +11,9 @@ from typing import Annotated, Literal
 from pydantic import Field, model_validator
 
 from moorfsi.case.fluid import Fluid
-from moorfsi.case.types import (DOF, FiniteFloat, NonNegativeFloat, PositiveFloat,  # noqa: F401
-                                Strict, Vector3, Vector6)
+from moorfsi.case.types import (DOF, Count, Depth, FiniteFloat, Flag, Gravity,  # noqa: F401
+                                Length, LiquidDensity, Mass, NonNegativeFloat, Number,
+                                PositiveFloat, Strict, Vector3, Vector6)
 from moorfsi.case.waves import WavesSection
 from moorfsi.constants import GRAVITY, SEAWATER_DENSITY
 
@@ -20,9 +21,9 @@ from moorfsi.constants import GRAVITY, SEAWATER_DENSITY
 class Environment(Strict):
     """Water depth (m), gravity (m/s^2) and water density (kg/m^3, sea water by default)."""
 
-    depth: PositiveFloat = 200.0
-    gravity: PositiveFloat = GRAVITY
-    water_density: PositiveFloat = SEAWATER_DENSITY
+    depth: Depth = 200.0
+    gravity: Gravity = GRAVITY
+    water_density: LiquidDensity = SEAWATER_DENSITY
 
 
 class LineTypeSpec(Strict):
@@ -36,7 +37,7 @@ class LineTypeSpec(Strict):
     submerged_weight: FiniteFloat | None = None
     mass_per_length: PositiveFloat | None = None
     diameter: PositiveFloat | None = None
-    max_strain: Annotated[float, Field(gt=0, le=1.0)] = 0.2
+    max_strain: Number(0, 1.0, low_open=True) = 0.2
     # dynamics only (ANCF cables, [dynamics]): Morison coefficients, internal damping, bending
     cd_normal: NonNegativeFloat = 0.0
     cd_tangential: NonNegativeFloat = 0.0
@@ -70,7 +71,7 @@ class SegmentSpec(Strict):
     """A length (m) of one line type.  Segments are listed from anchor to fairlead."""
 
     type: Annotated[str, Field(min_length=1)]
-    length: PositiveFloat
+    length: Length
 
 
 class LineSpec(Strict):
@@ -122,7 +123,7 @@ class Body(Strict):
     roll, pitch, yaw (rad) of the reference point, where the statics are evaluated."""
 
     pose: Vector6 = Field(default_factory=lambda: [0.0] * 6)
-    mass: PositiveFloat | None = None
+    mass: Mass | None = None
     hydrostatics: Hydrostatics | None = None
     external_force: Vector6 = Field(default_factory=lambda: [0.0] * 6)
     # a free body in [dynamics] (moored rigid body): inertia about the CoG in body axes
@@ -140,8 +141,8 @@ class Statics(Strict):
     """What ``moorfsi run`` computes for a mooring case."""
 
     surge_sweep: Sweep | None = None
-    solve_equilibrium: bool = False
-    profile_points: Annotated[int, Field(ge=2, le=100000)] = 50
+    solve_equilibrium: Flag = False
+    profile_points: Count(2, 100000) = 50
 
 
 class Motion(Strict):

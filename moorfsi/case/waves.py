@@ -29,11 +29,9 @@ from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from moorfsi.waves.dispersion import fenton_breaking_height, linear_wavelength
+from moorfsi.case.types import Count, FiniteFloat, Flag, NonNegativeFloat, Number, PositiveFloat
 
-PositiveFloat = Annotated[float, Field(gt=0, allow_inf_nan=False)]
-NonNegativeFloat = Annotated[float, Field(ge=0, allow_inf_nan=False)]
-FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
+from moorfsi.waves.dispersion import fenton_breaking_height, linear_wavelength
 
 WAVE_TYPES = ("airy", "fenton", "jonswap", "pierson-moskowitz", "focused", "timeseries")
 
@@ -77,22 +75,22 @@ class WavesSection(BaseModel):
     height: PositiveFloat | None = None
     period: PositiveFloat | None = None
     phase: FiniteFloat = 0.0
-    n_fourier: Annotated[int, Field(ge=2, le=100)] = 20
+    n_fourier: Count(2, 100) = 20
     current: FiniteFloat = 0.0
     current_criterion: Literal["eulerian", "stokes"] = "eulerian"
-    height_steps: Annotated[int, Field(ge=1, le=200)] | None = None
+    height_steps: Count(1, 200) | None = None
     # spectra and random / focused waves
     hs: PositiveFloat | None = None
     tp: PositiveFloat | None = None
-    gamma: Annotated[float, Field(ge=1.0, le=10.0)] = 3.3
+    gamma: Number(1.0, 10.0) = 3.3
     normalisation: Literal["m0", "goda"] = "m0"
     spectrum: Literal["jonswap", "pierson-moskowitz"] = "jonswap"
-    n_components: Annotated[int, Field(ge=1, le=10000)] | None = None
+    n_components: Count(1, 10000) | None = None
     f_min: PositiveFloat | None = None
     f_max: PositiveFloat | None = None
     spacing: Literal["centres", "endpoints"] | None = None
-    seed: Annotated[int, Field(ge=0, lt=2**63)] = 0
-    spreading: Annotated[float, Field(gt=0, le=1000, allow_inf_nan=False)] | None = None
+    seed: Count(0, 2**63 - 1) = 0
+    spreading: Number(0, 1000.0, low_open=True) | None = None
     focus_x: FiniteFloat | None = None
     focus_time: FiniteFloat | None = None
     focus_amplitude: PositiveFloat | None = None
@@ -104,12 +102,12 @@ class WavesSection(BaseModel):
     gauge_x: FiniteFloat = 0.0
     # all types
     heading: FiniteFloat = 0.0
-    deep_water: bool = False
+    deep_water: Flag = False
     stretching: Literal["none", "wheeler"] | None = None
     ramp_time: NonNegativeFloat = 0.0
     gauges_x: Annotated[list[FiniteFloat], Field(max_length=100)] | None = None
     duration: PositiveFloat | None = None
-    allow_out_of_range: bool = False
+    allow_out_of_range: Flag = False
 
     @model_validator(mode="after")
     def _keys_fit_the_type(self):
