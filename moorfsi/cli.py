@@ -22,6 +22,13 @@ def default_case_path() -> Path:
     return Path(str(resources.files("moorfsi") / "cases" / DEFAULT_CASE))
 
 
+def _is_moordyn(path) -> bool:
+    """A MoorDyn input file: named ``*.dat``, or laid out like one (is_moordyn_file)."""
+    from moorfsi.mooring.moordyn_input import is_moordyn_file
+
+    return Path(path).suffix.lower() == ".dat" or is_moordyn_file(path)
+
+
 def _console():
     from rich.console import Console
 
@@ -35,16 +42,35 @@ def _load(path: str | None):
     return case_path, load_case(case_path)
 
 
+#: what a failed computation raises (CableDivergenceError is a RuntimeError; numpy's
+#: LinAlgError and ArithmeticError from singular or overflowing inputs)
+def _failures():
+    import numpy as np
+
+    return (ValueError, RuntimeError, ArithmeticError, np.linalg.LinAlgError)
+
+
 def _run_moordyn(args) -> int:
-    """``moorfsi run FILE.dat``: statics (static.json) and, with TMax, ANCF dynamics."""
-    from moorfsi.mooring.moordyn_input import run_moordyn_file
+    """``moorfsi run FILE.dat``: statics (static.json) and, with TMax, ANCF dynamics.
+    A refused file or output folder exits 1 with nothing written."""
+    from moorfsi.mooring.moordyn_input import read_moordyn, run_moordyn_file
+    from moorfsi.runs import check_output_folder
 
     out_dir = Path(args.out) if args.out else Path("results") / Path(args.case).stem
+    problem = check_output_folder(out_dir)
+    if problem:
+        print(f"error: {problem}", file=sys.stderr)
+        return 1
+    try:
+        read_moordyn(args.case)
+    except ValueError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
     console = _console()
     try:
         with console.status(f"solving {args.case} ..."):
             result = run_moordyn_file(args.case, out_dir)
-    except (ValueError, RuntimeError) as exc:  # CableDivergenceError is a RuntimeError
+    except _failures() as exc:
         print(f"error: {args.case}: {exc}", file=sys.stderr)
         return 1
     for line_id, line in result["lines"].items():
@@ -55,23 +81,41 @@ def _run_moordyn(args) -> int:
 
 
 def command_check(args) -> int:
+    """Exit 0 for a case ``moorfsi run`` (or, waves only, ``moorfsi waves``) accepts; 2 for
+    a refused case file, 1 for a refused MoorDyn file."""
     from moorfsi.case import CaseError
+    if args.case and _is_moordyn(args.case):
+        from moorfsi.mooring.moordyn_input import read_moordyn
 
+        try:
+            model = read_moordyn(args.case)
+        except ValueError as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return 1
+        _console().print(f"[green]ok[/green]: {args.case} is a valid MoorDyn file "
+                         f"({len(model.lines)} lines)")
+        return 0
     try:
         case_path, case = _load(args.case)
     except CaseError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    _console().print(f"[green]ok[/green]: {case_path} ({case.name}) is a valid case file")
+    if case.run_kind() is None and case.waves is None:
+        print(f"error: {case_path}: nothing to run: the case has no [mooring], [fluid] or "
+              "[waves] section", file=sys.stderr)
+        return 2
+    what = (f"a valid case file ({case.run_kind()})" if case.run_kind() is not None else
+            "a valid case file for `moorfsi waves` (no [mooring] or [fluid]: `moorfsi run` "
+            "has nothing to run)")
+    _console().print(f"[green]ok[/green]: {case_path} ({case.name}) is {what}")
     return 0
 
 
 def command_run(args) -> int:
     from moorfsi.case import CaseError
-    from moorfsi.mooring.moordyn_input import is_moordyn_file
     from moorfsi.runs import ResumeRefused, check_output_folder, run_case
 
-    if args.case and is_moordyn_file(args.case):
+    if args.case and _is_moordyn(args.case):
         return _run_moordyn(args)
     try:
         case_path, case = _load(args.case)
@@ -122,6 +166,12 @@ def command_waves(args) -> int:
         print(f"error: {case_path}: the case has no [waves] table", file=sys.stderr)
         return 2
     out_dir = Path(args.out) if args.out else Path("results") / case.name
+    from moorfsi.runs import check_output_folder
+
+    problem = check_output_folder(out_dir)
+    if problem:
+        print(f"error: {problem}", file=sys.stderr)
+        return 2
     try:
         paths = waves_command(case.waves, case.environment.depth, out_dir,
                               gravity=case.environment.gravity, base_dir=case_path.parent)
@@ -149,6 +199,12 @@ def command_validate(args) -> int:
         print(f"error: unknown validation case(s) {', '.join(unknown)}; "
               f"known: {', '.join(cases)}", file=sys.stderr)
         return 2
+    from moorfsi.runs import check_output_folder
+
+    problem = check_output_folder(Path(args.out))
+    if problem:
+        print(f"error: {problem}", file=sys.stderr)
+        return 1
     failed = 0
     for name in names:
         console.print(f"[bold]{name}[/bold]: running{' (quick)' if args.quick else ''} ...")

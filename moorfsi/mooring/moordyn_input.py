@@ -45,6 +45,7 @@ class MoorDynLineType:
     Ca: float
     CdAx: float
     CaAx: float
+    lineno: int = 0
 
 
 @dataclass
@@ -54,6 +55,7 @@ class MoorDynPoint:
     position: np.ndarray
     mass: float = 0.0
     volume: float = 0.0
+    lineno: int = 0
 
 
 @dataclass
@@ -64,6 +66,7 @@ class MoorDynLine:
     attach_b: str
     length: float
     n_segments: int
+    lineno: int = 0
 
 
 @dataclass
@@ -73,6 +76,9 @@ class MoorDynModel:
     points: dict = field(default_factory=dict)
     lines: dict = field(default_factory=dict)
     options: dict = field(default_factory=dict)
+    #: the file line of each option, of each section header
+    option_lines: dict = field(default_factory=dict)
+    sections: dict = field(default_factory=dict)
 
     def option(self, *names, default=None):
         for name in names:
@@ -83,7 +89,11 @@ class MoorDynModel:
 
     @property
     def depth(self) -> float:
-        return float(self.option("WtrDpth", "depth", default=1e6))
+        """WtrDpth (m); :func:`read_moordyn` refuses a file without it."""
+        value = self.option("WtrDpth", "depth")
+        if value is None:
+            raise ValueError(f"{self.path}: OPTIONS: no water depth (WtrDpth) given")
+        return float(value)
 
     @property
     def fluid_density(self) -> float:
@@ -110,10 +120,13 @@ def is_moordyn_file(path) -> bool:
 
 def _number(text, what, path, lineno):
     try:
-        return float(text)
+        value = float(text)
     except ValueError:
         raise ValueError(f"{path}:{lineno}: {what} = {text!r} is not a number "
                          "(nonlinear EA/BA tables are not supported)") from None
+    if not math.isfinite(value):
+        raise ValueError(f"{path}:{lineno}: {what} = {text!r} is not a finite number")
+    return value
 
 
 def read_moordyn(path) -> MoorDynModel:
@@ -123,7 +136,13 @@ def read_moordyn(path) -> MoorDynModel:
     section = None
     version1 = False
     header_rows = 0
-    for lineno, raw in enumerate(path.read_text().splitlines(), start=1):
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ValueError(f"{path}: no such file") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ValueError(f"{path}: cannot read the file: {exc}") from None
+    for lineno, raw in enumerate(text.splitlines(), start=1):
         line = raw.strip()
         if not line:
             continue
@@ -146,6 +165,8 @@ def read_moordyn(path) -> MoorDynModel:
             header_rows = 0 if section in ("types", "points", "lines") else -1
             if "ROD" in upper or "BOD" in upper:
                 section = "unsupported_geometry"
+            if section is not None:
+                model.sections.setdefault(section, lineno)
             continue
         if section in ("types", "points", "lines") and header_rows < 2:
             # two header rows (names, units) unless the row already starts with data
@@ -158,57 +179,209 @@ def read_moordyn(path) -> MoorDynModel:
                 continue
             header_rows = 2
         parts = line.split()
-        if section == "types" and version1:
-            if len(parts) < 9:
-                raise ValueError(f"{path}:{lineno}: LINE DICTIONARY row needs 9 columns "
-                                 f"(Name Diam MassDen EA BA/-zeta Can Cat Cdn Cdt), got {len(parts)}")
-            d, m, ea, ba, can, cat, cdn, cdt = [_number(p, "LINE DICTIONARY value", path, lineno) for p in parts[1:9]]
-            model.line_types[parts[0]] = MoorDynLineType(parts[0], d, m, ea, ba, 0.0, cdn, can, cdt, cat)
-        elif section == "types":
-            if len(parts) < 10:
-                raise ValueError(f"{path}:{lineno}: LINE TYPES row needs 10 columns "
-                                 f"(Name Diam Mass/m EA BA/-zeta EI Cd Ca CdAx CaAx), got {len(parts)}")
-            num = [_number(p, name, path, lineno) for p, name in zip(parts[1:10], (
-                "Diam", "Mass/m", "EA", "BA", "EI", "Cd", "Ca", "CdAx", "CaAx"))]
-            model.line_types[parts[0]] = MoorDynLineType(parts[0], *num)
-        elif section == "points":
-            if len(parts) < 5:
-                raise ValueError(f"{path}:{lineno}: POINTS row needs at least ID Attachment X Y Z")
-            pos = np.array([_number(p, "X/Y/Z", path, lineno) for p in parts[2:5]])
-            mass = _number(parts[5], "M", path, lineno) if len(parts) > 5 else 0.0
-            volume = _number(parts[6], "V", path, lineno) if len(parts) > 6 else 0.0
-            model.points[parts[0]] = MoorDynPoint(parts[0], parts[1].lower(), pos, mass, volume)
-        elif section == "lines" and version1:
-            if len(parts) < 6:
-                raise ValueError(f"{path}:{lineno}: LINE PROPERTIES row needs ID LineType UnstrLen NumSegs "
-                                 "NodeAnch NodeFair")
-            model.lines[parts[0]] = MoorDynLine(parts[0], parts[1], parts[4], parts[5],
-                                                _number(parts[2], "UnstrLen", path, lineno),
-                                                int(_number(parts[3], "NumSegs", path, lineno)))
-        elif section == "lines":
-            if len(parts) < 6:
-                raise ValueError(f"{path}:{lineno}: LINES row needs ID LineType AttachA AttachB UnstrLen NumSegs")
-            model.lines[parts[0]] = MoorDynLine(parts[0], parts[1], parts[2], parts[3],
-                                                _number(parts[4], "UnstrLen", path, lineno),
-                                                int(_number(parts[5], "NumSegs", path, lineno)))
-        elif section == "options":
-            if len(parts) >= 2:
-                try:
-                    model.options[parts[1]] = float(parts[0])
-                except ValueError:
-                    model.options[parts[1]] = parts[0]
-        elif section == "unsupported_geometry":
-            raise ValueError(f"{path}:{lineno}: rods and bodies are not supported by moorfsi's MoorDyn reader")
-    for lid, line in model.lines.items():
-        if line.line_type not in model.line_types:
-            raise ValueError(f"{path}: line {lid}: LineType {line.line_type!r} is not in LINE TYPES "
-                             f"({sorted(model.line_types)})")
-        for end in (line.attach_a, line.attach_b):
-            if end not in model.points:
-                raise ValueError(f"{path}: line {lid}: attachment {end!r} is not a point ID ({sorted(model.points)})")
+        try:
+            if section == "types" and version1:
+                if len(parts) < 9:
+                    raise ValueError(f"{path}:{lineno}: LINE DICTIONARY row needs 9 columns "
+                                     f"(Name Diam MassDen EA BA/-zeta Can Cat Cdn Cdt), got {len(parts)}")
+                d, m, ea, ba, can, cat, cdn, cdt = [_number(p, "LINE DICTIONARY value", path, lineno) for p in parts[1:9]]
+                _unique(model.line_types, parts[0], "LINE DICTIONARY", path, lineno)
+                model.line_types[parts[0]] = MoorDynLineType(parts[0], d, m, ea, ba, 0.0, cdn, can, cdt, cat, lineno)
+            elif section == "types":
+                if len(parts) < 10:
+                    raise ValueError(f"{path}:{lineno}: LINE TYPES row needs 10 columns "
+                                     f"(Name Diam Mass/m EA BA/-zeta EI Cd Ca CdAx CaAx), got {len(parts)}")
+                num = [_number(p, name, path, lineno) for p, name in zip(parts[1:10], (
+                    "Diam", "Mass/m", "EA", "BA", "EI", "Cd", "Ca", "CdAx", "CaAx"))]
+                _unique(model.line_types, parts[0], "LINE TYPES", path, lineno)
+                model.line_types[parts[0]] = MoorDynLineType(parts[0], *num, lineno)
+            elif section == "points":
+                if len(parts) < 5:
+                    raise ValueError(f"{path}:{lineno}: POINTS row needs at least ID Attachment X Y Z")
+                pos = np.array([_number(p, "X/Y/Z", path, lineno) for p in parts[2:5]])
+                for extra in parts[5:]:     # M V CdA CA (v1: M V FX FY FZ CdA CA): numbers
+                    _number(extra, "POINTS value", path, lineno)
+                mass = _number(parts[5], "M", path, lineno) if len(parts) > 5 else 0.0
+                volume = _number(parts[6], "V", path, lineno) if len(parts) > 6 else 0.0
+                _unique(model.points, parts[0], "POINTS", path, lineno)
+                model.points[parts[0]] = MoorDynPoint(parts[0], parts[1].lower(), pos, mass, volume, lineno)
+            elif section == "lines" and version1:
+                if len(parts) < 6:
+                    raise ValueError(f"{path}:{lineno}: LINE PROPERTIES row needs ID LineType UnstrLen NumSegs "
+                                     "NodeAnch NodeFair")
+                _unique(model.lines, parts[0], "LINE PROPERTIES", path, lineno)
+                model.lines[parts[0]] = MoorDynLine(parts[0], parts[1], parts[4], parts[5],
+                                                    _number(parts[2], "UnstrLen", path, lineno),
+                                                    _count(parts[3], "NumSegs", path, lineno), lineno)
+            elif section == "lines":
+                if len(parts) < 6:
+                    raise ValueError(f"{path}:{lineno}: LINES row needs ID LineType AttachA AttachB UnstrLen NumSegs")
+                _unique(model.lines, parts[0], "LINES", path, lineno)
+                model.lines[parts[0]] = MoorDynLine(parts[0], parts[1], parts[2], parts[3],
+                                                    _number(parts[4], "UnstrLen", path, lineno),
+                                                    _count(parts[5], "NumSegs", path, lineno), lineno)
+            elif section == "options":
+                if len(parts) >= 2:
+                    try:
+                        model.options[parts[1]] = float(parts[0])
+                    except ValueError:
+                        model.options[parts[1]] = parts[0]
+                    model.option_lines[parts[1]] = lineno
+            elif section == "unsupported_geometry":
+                raise ValueError(f"{path}:{lineno}: rods and bodies are not supported by moorfsi's MoorDyn reader")
+        except ValueError as exc:     # name the section of the row
+            raise _in_section(exc, path, lineno, section, version1) from None
+    if not model.line_types:
+        raise ValueError(f"{path}: no LINE TYPES found (a section headed '--- LINE TYPES ---' "
+                         "with a row per line type)")
+    if not model.points:
+        raise ValueError(f"{path}: no POINTS found (a section headed '--- POINTS ---' with the "
+                         "anchors and fairleads)")
     if not model.lines:
         raise ValueError(f"{path}: no LINES found")
+    for lid, line in model.lines.items():
+        if line.line_type not in model.line_types:
+            raise ValueError(f"{path}:{line.lineno}: LINES row {lid!r}: LineType {line.line_type!r} "
+                             f"is not in LINE TYPES ({sorted(model.line_types)})")
+        for end in (line.attach_a, line.attach_b):
+            if end not in model.points:
+                raise ValueError(f"{path}:{line.lineno}: LINES row {lid!r}: attachment {end!r} is "
+                                 f"not a point ID ({sorted(model.points)})")
+    problems = moordyn_problems(model)
+    if problems:
+        raise ValueError("\n".join(problems))
     return model
+
+
+_SECTION_NAMES = {"types": ("LINE TYPES", "LINE DICTIONARY"), "points": ("POINTS", "NODE PROPERTIES"),
+                  "lines": ("LINES", "LINE PROPERTIES"), "options": ("OPTIONS", "OPTIONS")}
+
+
+def _in_section(error, path, lineno, section, version1):
+    """``error`` of a row with the section's name after ``path:lineno:``."""
+    message = str(error)
+    prefix = f"{path}:{lineno}: "
+    names = _SECTION_NAMES.get(section)
+    if names is None or not message.startswith(prefix):
+        return error
+    name = names[1] if version1 else names[0]
+    rest = message[len(prefix):]
+    if rest.startswith(name):
+        return error
+    return ValueError(f"{prefix}{name}: {rest}")
+
+
+def _unique(table, key, section, path, lineno):
+    if key in table:
+        raise ValueError(f"{path}:{lineno}: {section}: ID {key!r} appears twice "
+                         f"(first on line {table[key].lineno})")
+
+
+def _count(text, what, path, lineno):
+    value = _number(text, what, path, lineno)
+    if not math.isfinite(value) or value != int(value):
+        raise ValueError(f"{path}:{lineno}: {what} = {text!r} is not a whole number")
+    return int(value)
+
+
+#: how far a MoorDyn line may stretch to reach its ends: the case files' default max_strain
+MAX_STRAIN = 0.2
+#: the options read as numbers, with their range (low, high, unit; None: unbounded)
+NUMERIC_OPTIONS = {"wtrdpth": (0.0, 11000.0, "m"), "depth": (0.0, 11000.0, "m"),
+                   "rho": (500.0, 3000.0, "kg/m^3"), "wtrdnsty": (500.0, 3000.0, "kg/m^3"),
+                   "g": (0.1, 100.0, "m/s^2"), "gravity": (0.1, 100.0, "m/s^2"),
+                   "kbot": (0.0, 1e15, "Pa/m"), "kb": (0.0, 1e15, "Pa/m"),
+                   "cbot": (0.0, 1e15, "Pa s/m"), "cb": (0.0, 1e15, "Pa s/m"),
+                   "frictioncoefficient": (0.0, 100.0, ""), "mu_kt": (0.0, 100.0, ""),
+                   "mu_ka": (0.0, 100.0, ""), "cv": (0.0, 1e3, "m/s"),
+                   "tmax": (0.0, 1e9, "s"), "moorfsi_dt": (0.0, 1e4, "s")}
+#: most ANCF elements moorfsi builds from one file (memory, and the band solver's time)
+MAX_ELEMENTS = 200_000
+
+
+def moordyn_problems(model: MoorDynModel) -> list[str]:
+    """What makes a parsed MoorDyn file unusable, each naming the file's section and line
+    (empty when usable): the same range checks as case files, a line that cannot reach
+    its ends even strained by MAX_STRAIN, points below the seabed, a missing depth."""
+    path = model.path
+    problems = []
+
+    def bad(lineno, section, message):
+        problems.append(f"{path}:{lineno}: {section}: {message}")
+
+    def check(value, low, high, unit, lineno, section, what, low_open=True):
+        below = value <= low if low_open else value < low
+        if not math.isfinite(value) or below or value > high:
+            left = "(" if low_open else "["
+            bad(lineno, section, f"{what} = {value:.6g} is outside {left}{low:g}, {high:g}]"
+                                 f"{' ' + unit if unit else ''}")
+
+    for name, t in model.line_types.items():
+        where = f"LINE TYPES row {name!r}"
+        check(t.diameter, 0.0, 10.0, "m", t.lineno, where, "Diam")
+        check(t.mass_per_length, 0.0, 1e6, "kg/m", t.lineno, where, "Mass/m")
+        check(t.EA, 0.0, 1e15, "N", t.lineno, where, "EA")
+        check(abs(t.BA), 0.0, 1e15, "N s (or -zeta)", t.lineno, where, "|BA|", low_open=False)
+        for what, value in (("EI", t.EI), ("Cd", t.Cd), ("Ca", t.Ca), ("CdAx", t.CdAx),
+                            ("CaAx", t.CaAx)):
+            check(value, 0.0, 1e15 if what == "EI" else 100.0, "N m^2" if what == "EI" else "",
+                  t.lineno, where, what, low_open=False)
+    if model.option("WtrDpth", "depth") is None:
+        problems.append(f"{path}: OPTIONS: no water depth: add a row '200  WtrDpth' (the depth "
+                        "of the seabed, m) to the OPTIONS section; moorfsi does not assume one")
+    for key, value in model.options.items():
+        spec = NUMERIC_OPTIONS.get(key.lower())
+        lineno = model.option_lines.get(key, 0)
+        if not isinstance(value, float):      # every MoorDyn option is a number
+            bad(lineno, "OPTIONS", f"{key} = {value!r} is not a number")
+            continue
+        if not math.isfinite(value):
+            bad(lineno, "OPTIONS", f"{key} = {value!r} is not a finite number")
+            continue
+        if spec is None:
+            continue
+        low, high, unit = spec
+        check(value, low, high, unit, lineno, "OPTIONS", key,
+              low_open=key.lower() in ("wtrdpth", "depth", "rho", "wtrdnsty", "tmax", "moorfsi_dt"))
+    depth = model.option("WtrDpth", "depth")
+    depth = depth if isinstance(depth, float) and math.isfinite(depth) else None
+    for pid, point in model.points.items():
+        where = f"POINTS row {pid!r}"
+        if point.attachment not in FIXED | MOVING:
+            bad(point.lineno, where, f"Attachment = {point.attachment!r}: only Fixed/Anchor and "
+                                     "Vessel/Coupled points are supported (free points are not)")
+        for axis, value in zip("XYZ", point.position):
+            check(float(value), -1e5, 1e5, "m", point.lineno, where, axis, low_open=False)
+        if depth is not None and point.position[2] < -depth - 1e-6 * max(depth, 1.0):
+            bad(point.lineno, where, f"Z = {point.position[2]:g} m is below the seabed "
+                                     f"(WtrDpth = {depth:g} m)")
+    if problems:
+        return problems
+    total = 0
+    for lid, line in model.lines.items():
+        where = f"LINES row {lid!r}"
+        check(line.length, 0.0, 1e5, "m", line.lineno, where, "UnstrLen")
+        if line.n_segments < 1:
+            bad(line.lineno, where, f"NumSegs = {line.n_segments}: need at least 1")
+        total += max(line.n_segments, 0)
+        if problems:
+            continue
+        a = model.points[line.attach_a].position
+        b = model.points[line.attach_b].position
+        span = float(np.linalg.norm(np.asarray(b) - np.asarray(a)))
+        if span > line.length * (1.0 + MAX_STRAIN):
+            bad(line.lineno, where, f"UnstrLen = {line.length:g} m cannot reach from point "
+                                    f"{line.attach_a} to point {line.attach_b}, {span:.6g} m apart, "
+                                    f"even stretched by {MAX_STRAIN:.0%}")
+    if total > MAX_ELEMENTS:
+        problems.append(f"{path}: LINES: NumSegs add up to {total} elements; moorfsi builds at "
+                        f"most {MAX_ELEMENTS} (about {total * 2.5e-3:.3g} MB of band matrix "
+                        "and proportionally slower steps)")
+    tmax, dt = model.option("TMax", "tmax"), model.option("moorfsi_dt")
+    if isinstance(tmax, float) and isinstance(dt, float) and dt > 0 and tmax / dt > 1e7:
+        problems.append(f"{path}:{model.option_lines.get('TMax', 0)}: OPTIONS: TMax / moorfsi_dt = "
+                        f"{tmax / dt:.3g} steps; at most 1e7")
+    return problems
 
 
 def _is_data_row(section, line):
@@ -237,8 +410,6 @@ def line_type_from(model: MoorDynModel, line: MoorDynLine) -> LineType:
 
 def seabed_from(model: MoorDynModel) -> Seabed | None:
     depth = model.depth
-    if depth >= 1e5:
-        return None
     mu_t = float(model.option("mu_kT", "FrictionCoefficient", default=0.0))
     mu_a = float(model.option("mu_kA", default=mu_t))
     return Seabed(depth=depth, stiffness=float(model.option("kBot", "kb", default=3e6)),
@@ -333,9 +504,9 @@ def run_moordyn_file(path, out_dir, motion: dict | None = None, t_end: float | N
 
     model = read_moordyn(path)
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
     cables = build_cables(model, elements)
     statics = static_lines(model, cables)
+    out.mkdir(parents=True, exist_ok=True)     # only once the file is known to be usable
     result = {"source": str(model.path), "lines": {}}
     for lid, (q, fair, anchor) in statics.items():
         result["lines"][lid] = {"fairlead_tension_N": float(np.linalg.norm(fair)),
