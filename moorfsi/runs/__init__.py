@@ -20,15 +20,25 @@ from moorfsi.runs.driver import (EXIT_COMPLETE, EXIT_REFUSED, ResumeRefused, dri
 
 
 def check_output_folder(out_dir: Path) -> str | None:
-    """Why ``out_dir`` cannot hold a run (None when it can): checked before any work."""
+    """Why ``out_dir`` cannot hold a run (None when it can): checked before any work.
+
+    Covers an ``out_dir`` that is a file, one under a file, and one whose nearest existing
+    folder cannot be written (tried by making and removing a temporary folder there, which
+    also catches read-only file systems and root on them); nothing is left behind."""
+    import tempfile
+
     out = Path(out_dir)
     for parent in [out, *out.parents]:
-        if parent.exists():
+        if parent.exists() or parent.is_symlink():
             if not parent.is_dir():
                 return (f"--out {out}: {parent} is a file, not a folder" if parent == out
                         else f"--out {out}: {parent} is a file, so no folder can be made under it")
             if not os.access(parent, os.W_OK | os.X_OK):
                 return f"--out {out}: {parent} is not writable"
+            try:
+                os.rmdir(tempfile.mkdtemp(prefix=".moorfsi-probe-", dir=parent))
+            except OSError as exc:
+                return f"--out {out}: {parent} cannot be written ({exc.strerror or exc})"
             return None
     return None
 
