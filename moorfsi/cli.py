@@ -80,6 +80,18 @@ def _run_moordyn(args) -> int:
     return 0
 
 
+def _sizes_refused(case, case_path) -> bool:
+    """Print the size estimates' errors and warnings (before any meshing); True to refuse."""
+    from moorfsi.build.estimate import size_problems
+
+    errors, warnings = size_problems(case)
+    for warning in warnings:
+        print(f"warning: {case_path}: {warning}", file=sys.stderr)
+    for error in errors:
+        print(f"error: {case_path}: {error}", file=sys.stderr)
+    return bool(errors)
+
+
 def command_check(args) -> int:
     """Exit 0 for a case ``moorfsi run`` (or, waves only, ``moorfsi waves``) accepts; 2 for
     a refused case file, 1 for a refused MoorDyn file."""
@@ -104,6 +116,8 @@ def command_check(args) -> int:
         print(f"error: {case_path}: nothing to run: the case has no [mooring], [fluid] or "
               "[waves] section", file=sys.stderr)
         return 2
+    if _sizes_refused(case, case_path):
+        return 2
     what = (f"a valid case file ({case.run_kind()})" if case.run_kind() is not None else
             "a valid case file for `moorfsi waves` (no [mooring] or [fluid]: `moorfsi run` "
             "has nothing to run)")
@@ -121,6 +135,8 @@ def command_run(args) -> int:
         case_path, case = _load(args.case)
     except CaseError as exc:
         print(f"error: {exc}", file=sys.stderr)
+        return 2
+    if case.run_kind() is not None and _sizes_refused(case, case_path):
         return 2
     out_dir = Path(args.out) if args.out else Path("results") / case.name
     problem = check_output_folder(out_dir)

@@ -11,6 +11,7 @@ once; the time-stepped kinds ("mooring-dynamics", "moored-body", "fluid") go thr
 
 from __future__ import annotations
 
+import contextlib
 import os
 import shutil
 from pathlib import Path
@@ -41,6 +42,25 @@ def check_output_folder(out_dir: Path) -> str | None:
                 return f"--out {out}: {parent} cannot be written ({exc.strerror or exc})"
             return None
     return None
+
+
+@contextlib.contextmanager
+def interrupt_stops_at_once():
+    """SIGINT ends the process at once while inside (Netgen meshes in C++ without
+    returning to Python, so a Python handler would only run when the mesh is done); there
+    is nothing to checkpoint before the first step.  The driver installs its own handler
+    for the stepping."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_DFL)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 def case_differences(old, new, prefix: str = "") -> list[str]:
@@ -159,11 +179,13 @@ def _run_fluid(case, case_path, out, console, resume, checkpoint_every) -> int:
     threads = case.fluid.threads or (1 if parallel.launched_size() > 1 else os.cpu_count() or 1)
     ngsolve.SetNumThreads(threads)
     with parallel.abort_on_error(), ngsolve.TaskManager():
-        status = console.status("meshing and initialising the tank ...") if root and console else None
+        status = (console.status("meshing and initialising the tank (Ctrl-C stops at once) ...")
+                  if root and console else None)
         if status is not None:
             status.start()
         try:
-            simulation = simulation_of(case, case_path, threads)
+            with interrupt_stops_at_once():
+                simulation = simulation_of(case, case_path, threads)
         finally:
             if status is not None:
                 status.stop()
