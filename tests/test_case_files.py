@@ -263,8 +263,10 @@ def test_cli_runs_a_fluid_case(tmp_path):
 
     mode = ThirdOrderSloshingMode(tank_length=0.1, depth=0.05, amplitude=0.005)
     assert data[0, 5] == pytest.approx(float(mode.elevation(0.0, 0.0)), abs=5e-5)
-    # NGSolve threads by default: all cores of this machine
+    # NGSolve threads by default: the free cores of this machine (moorfsi.runs.threads)
     import json
     import os
 
-    assert json.loads((out / "fluid.json").read_text())["threads_per_process"] == os.cpu_count()
+    summary = json.loads((out / "fluid.json").read_text())
+    assert 1 <= summary["threads_per_process"] <= os.cpu_count()
+    assert "cores" in summary["threads_reason"]

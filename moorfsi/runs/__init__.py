@@ -159,7 +159,7 @@ def _drive(simulation, case, case_path, out, console, resume, checkpoint_every, 
 
 
 def _run_fluid(case, case_path, out, console, resume, checkpoint_every) -> int:
-    """The fluid run on NGSolve's threads (``fluid.threads``; default all cores, one per
+    """The fluid run on NGSolve's threads (``fluid.threads``; default the free cores, one per
     process under ``mpirun``), every rank stepping its part of the mesh."""
     import ngsolve
 
@@ -176,7 +176,11 @@ def _run_fluid(case, case_path, out, console, resume, checkpoint_every) -> int:
         out.mkdir(parents=True, exist_ok=True)
         if not resume:
             shutil.copyfile(case_path, out / "case.toml")
-    threads = case.fluid.threads or (1 if parallel.launched_size() > 1 else os.cpu_count() or 1)
+    from moorfsi.runs.threads import choose_threads
+
+    threads, reason = choose_threads(case.fluid.threads, parallel.launched_size())
+    if root and console is not None:
+        console.print(f"NGSolve threads: {reason}")
     ngsolve.SetNumThreads(threads)
     with parallel.abort_on_error(), ngsolve.TaskManager():
         status = (console.status("meshing and initialising the tank (Ctrl-C stops at once) ...")
@@ -186,6 +190,7 @@ def _run_fluid(case, case_path, out, console, resume, checkpoint_every) -> int:
         try:
             with interrupt_stops_at_once():
                 simulation = simulation_of(case, case_path, threads)
+            simulation.threads_reason = reason
         finally:
             if status is not None:
                 status.stop()

@@ -114,7 +114,8 @@ class FluidRun:
                    "end_time_s": float(data[-1, 0]) if len(data) else 0.0,
                    "stopped_early": None,
                    "water_volume_change_rel": float(abs(self.last_volume / self.solver.target_volume - 1))
-                   if self.last_volume is not None else 0.0, "threads_per_process": self.threads}
+                   if self.last_volume is not None else 0.0, "threads_per_process": self.threads,
+                   "threads_reason": getattr(self, "threads_reason", None)}
         if self.distributed:
             summary["mpi_processes"] = self.solver.mesh.comm.size
         write_json(out / "fluid.json", summary)
