@@ -61,12 +61,17 @@ def build_solver(fluid: Fluid, waves=None, environment=None, base_dir=None):
     else:
         from moorfsi.fluid.twophase import FluidRelaxationZone
         relaxation = [FluidRelaxationZone(z.x_start, z.x_end, z.boundary_side, z.alpha_0) for z in zones]
+    # compile the forms to C++ only where the run is long enough to pay the compiler back
+    # (the compiled forms are cached across runs: moorfsi.fluid.compile_cache)
+    from moorfsi.fluid.compile_cache import compiling_pays
+
+    compile_forms = compiling_pays(mesh.ne, fluid.duration / fluid.dt_max)
     solver = TwoPhaseSolver(mesh, tank.h_surface,
                             FluidProperties(fluid.rho_water, fluid.rho_air, fluid.nu_water, fluid.nu_air,
                                             environment.gravity),
                             epsilon_factor=fluid.epsilon_factor, redistance_every=fluid.redistance_every,
                             relaxation_zones=relaxation, air_artificial_viscosity=fluid.air_artificial_viscosity,
-                            viscous_form=fluid.viscous_form)
+                            viscous_form=fluid.viscous_form, compile_forms=compile_forms)
     if maker is not None:
         maker.attach(solver)
     vertical = ngsolve.y if tank.dim == 2 else ngsolve.z

@@ -83,7 +83,10 @@ def compile_cf(cf, real: bool = False):
     compiled and loaded (real=True: ~3x faster assembly, ~5-10 s of compiler time per
     expression).  Falls back to the non-real compile if the compiler fails."""
     if real:
+        from moorfsi.fluid import compile_cache
+
         _put_compiler_on_path()
+        compile_cache.install()      # compiled forms kept across runs (compile_cache)
         try:
             return cf.Compile(realcompile=True, wait=True)
         except Exception as error:   # no compiler / headers: same numbers, slower

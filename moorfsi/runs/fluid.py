@@ -11,6 +11,7 @@ run writes its fields as a new collection (``fields_resumed_K``)."""
 
 from __future__ import annotations
 
+import time
 from pathlib import Path
 
 import numpy as np
@@ -61,6 +62,7 @@ class FluidRun:
         return float(self.solver.time)
 
     def attach(self, out: Path, console) -> None:
+        self.console = console
         if self.fluid.output_every:
             self.vtk_path = Path(out) / "fields"
 
@@ -89,7 +91,23 @@ class FluidRun:
                     diagnosis="the velocity grew until the CFL limit collapsed the step")
             return dt
 
+        console = getattr(self, "console", None)
+        compiling = solver.realcompile      # the forms are built (compiled) by this process's first step
+        if compiling and console is not None:
+            from moorfsi.fluid import compile_cache
+
+            compile_cache.clear_log()
+            console.print("compiling the forms to C++ before the first step: 1-3 minutes the "
+                          "first time; later runs load them from the cache "
+                          f"({compile_cache.cache_root() / 'forms'}) in seconds ...")
+        start = time.perf_counter()
         for info in solver.steps(limit, fluid.duration):
+            if compiling and console is not None:
+                stats = compile_cache.statistics()
+                console.print(f"forms ready and first step done in {time.perf_counter() - start:.1f} s "
+                              f"({stats['hit']} of {stats['hit'] + stats['miss']} compiled forms "
+                              "from the cache)")
+                compiling = False
             self.last_volume = info.water_volume
             row = [info.time, info.dt, info.cfl, solver.water_volume()]
             row += [gauge(solver) for gauge in self.gauges.values()]
