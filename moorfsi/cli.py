@@ -276,6 +276,65 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+class _NumbaCompileNotice:
+    """Say when numba compiles (a cache miss: the first use of the kernels on a machine,
+    or after an upgrade) instead of sitting silent; the kernels are cached (cache=True)
+    in __pycache__ (or $NUMBA_CACHE_DIR), so later processes load them in a second."""
+
+    def __init__(self):
+        self.depth = 0
+        self.count = 0
+        self.seconds = 0.0
+        self.started = None
+
+    def on_start(self, event):
+        import time
+
+        if self.depth == 0:
+            if self.count == 0:
+                print("compiling the numerical kernels with numba (first use only, about "
+                      "25 s; cached for later runs) ...", file=sys.stderr, flush=True)
+            self.started = time.perf_counter()
+        self.depth += 1
+        self.count += 1
+
+    def on_end(self, event):
+        import time
+
+        self.depth -= 1
+        if self.depth == 0 and self.started is not None:
+            self.seconds += time.perf_counter() - self.started
+
+    def summary(self):
+        if self.count:
+            print(f"numba compiled {self.count} kernels in {self.seconds:.1f} s (cached: the "
+                  "next run loads them)", file=sys.stderr, flush=True)
+
+
+def _with_numba_notice(func, args) -> int:
+    try:
+        from numba.core import event
+    except ImportError:                    # pragma: no cover - numba is a dependency
+        return func(args)
+
+    notice = _NumbaCompileNotice()
+
+    class Listener(event.Listener):
+        def on_start(self, ev):
+            notice.on_start(ev)
+
+        def on_end(self, ev):
+            notice.on_end(ev)
+
+    listener = Listener()
+    event.register("numba:compile", listener)
+    try:
+        return func(args)
+    finally:
+        event.unregister("numba:compile", listener)
+        notice.summary()
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -287,7 +346,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.command is None:
         parser.print_help()
         return 0
-    return args.func(args)
+    return _with_numba_notice(args.func, args)
 
 
 if __name__ == "__main__":

@@ -471,7 +471,7 @@ def _solve_batch(X, Z, seg_L, seg_w, seg_EA, n_seg, mu, seabed, tol):
 #: threads over lines
 solve_batch = njit(cache=True, parallel=True)(_solve_batch)
 #: one thread (prange runs as range), for timing one core; compiled on first use
-solve_batch_serial = njit(_solve_batch)
+solve_batch_serial = njit(cache=True)(_solve_batch)
 
 
 @njit(cache=True)
