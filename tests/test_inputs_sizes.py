@@ -94,3 +94,16 @@ def test_ctrl_c_ends_the_process_while_meshing(tmp_path, monkeypatch):
         runs.run_case(load_case(case_path), case_path, tmp_path / "out")
     assert seen["handler"] is signal.SIG_DFL
     assert signal.getsignal(signal.SIGINT) is before
+
+
+def test_a_fluid_case_refused_while_building_leaves_nothing(tmp_path, capsys):
+    """A pressure gauge outside the tank is found once the mesh exists: still no --out."""
+    case = tmp_path / "gauge.toml"
+    case.write_text(SLOSHING.replace("pressure_gauges = [[0.0, -0.025]]",
+                                     "pressure_gauges = [[5.0, -0.025]]")
+                    .replace("h_far = 2e-3", "h_far = 1e-2"))
+    out = tmp_path / "out"
+    assert main(["run", str(case), "--out", str(out)]) == 1
+    err = capsys.readouterr().err
+    assert "fluid.pressure_gauges.0" in err and "Traceback" not in err
+    assert not out.exists()

@@ -172,15 +172,11 @@ def _run_fluid(case, case_path, out, console, resume, checkpoint_every) -> int:
             if console is not None and root:
                 console.print(f"{out}: the run is already complete")
             return EXIT_COMPLETE
-    if root:
-        out.mkdir(parents=True, exist_ok=True)
-        if not resume:
-            shutil.copyfile(case_path, out / "case.toml")
     from moorfsi.runs.threads import choose_threads
 
     threads, reason = choose_threads(case.fluid.threads, parallel.launched_size())
     if root and console is not None:
-        console.print(f"NGSolve threads: {reason}")
+        console.print(f"NGSolve threads: {reason}", markup=False)
     ngsolve.SetNumThreads(threads)
     with parallel.abort_on_error(), ngsolve.TaskManager():
         status = (console.status("meshing and initialising the tank (Ctrl-C stops at once) ...")
@@ -194,6 +190,12 @@ def _run_fluid(case, case_path, out, console, resume, checkpoint_every) -> int:
         finally:
             if status is not None:
                 status.stop()
+        # the folder only once the tank is built: a case refused while building (a gauge
+        # outside the tank, a wave that cannot be made) leaves nothing under --out
+        if root:
+            out.mkdir(parents=True, exist_ok=True)
+            if not resume:
+                shutil.copyfile(case_path, out / "case.toml")
         mpi = {}
         if parallel.is_distributed(simulation.solver.mesh):
             comm = simulation.solver.mesh.comm
