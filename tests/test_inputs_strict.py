@@ -128,3 +128,86 @@ def test_type_confused_numbers_are_refused_naming_the_key(target, value):
         load_case_data(data, name)
     key = ".".join(str(part) for part in path)
     assert key in str(info.value), (key, str(info.value))
+
+
+CLI_EXAMPLES = 80
+
+
+@settings(max_examples=CLI_EXAMPLES, deadline=None,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@given(st.sampled_from(TARGETS), confused)
+def test_type_confused_case_files_are_refused_by_run_without_traces(target, value):
+    """Through ``moorfsi run`` and ``moorfsi check``: exit 2, no traceback, no --out."""
+    import contextlib
+    import copy
+    import io
+    import tempfile
+
+    name, path = target
+    data = copy.deepcopy(DATA[name])
+    _set(data, path, value)
+    text = _toml(data)
+    if text is None:          # a value TOML cannot write (NaN inside a table is fine; None is not)
+        return
+    with tempfile.TemporaryDirectory() as folder:
+        case = Path(folder) / "case.toml"
+        case.write_text(text)
+        err = io.StringIO()
+        with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+            assert main(["run", str(case), "--out", str(Path(folder) / "out")]) == 2
+            assert main(["check", str(case)]) == 2
+        assert "Traceback" not in err.getvalue()
+        assert ".".join(str(p) for p in path) in err.getvalue()
+        assert sorted(p.name for p in Path(folder).iterdir()) == ["case.toml"]
+
+
+def _toml(data) -> str | None:
+    """A minimal TOML writer for parsed case data (tables, arrays of tables, scalars)."""
+    import json
+
+    def scalar(value):
+        if isinstance(value, bool):
+            return "true" if value else "false"
+        if isinstance(value, int):
+            return str(value)
+        if isinstance(value, float):
+            if math.isnan(value):
+                return "nan"
+            if math.isinf(value):
+                return "inf" if value > 0 else "-inf"
+            return repr(value)
+        if isinstance(value, str):
+            return json.dumps(value, ensure_ascii=False)
+        if isinstance(value, list):
+            return "[" + ", ".join(scalar(v) for v in value) + "]"
+        if isinstance(value, dict):
+            return "{" + ", ".join(f"{json.dumps(k)} = {scalar(v)}" for k, v in value.items()) + "}"
+        raise TypeError(value)
+
+    lines = []
+
+    def table(node, prefix):
+        for key, value in node.items():
+            if not isinstance(value, dict) and not (isinstance(value, list) and value
+                                                    and all(isinstance(v, dict) for v in value)):
+                lines.append(f"{json.dumps(key)} = {scalar(value)}")
+        for key, value in node.items():
+            name = f"{prefix}.{json.dumps(key)}" if prefix else json.dumps(key)
+            if isinstance(value, dict):
+                lines.append(f"[{name}]")
+                table(value, name)
+            elif isinstance(value, list) and value and all(isinstance(v, dict) for v in value):
+                for item in value:
+                    lines.append(f"[[{name}]]")
+                    table(item, name)
+
+    try:
+        table(data, "")
+    except TypeError:
+        return None
+    text = "\n".join(lines) + "\n"
+    try:
+        tomllib.loads(text)
+    except tomllib.TOMLDecodeError:
+        return None
+    return text
