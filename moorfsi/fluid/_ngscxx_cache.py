@@ -43,6 +43,15 @@ def _split(args: list[str]) -> tuple[str | None, list[str], list[str]]:
     return output, inputs, shape
 
 
+def _call(real: str, args: list[str]) -> int:
+    """Run the real tool, with moorfsi's python3 shim first on PATH where there is one."""
+    env = None
+    shim = os.environ.get("MOORFSI_FORM_CACHE_SHIM")
+    if shim:
+        env = dict(os.environ, PATH=shim + os.pathsep + os.environ.get("PATH", ""))
+    return subprocess.call([real, *args], env=env)
+
+
 def main(argv: list[str]) -> int:
     tool, args = argv[1], argv[2:]
     real = os.environ.get(f"MOORFSI_REAL_{tool.upper()}")
@@ -52,7 +61,7 @@ def main(argv: list[str]) -> int:
         return 127
     output, inputs, shape = _split(args)
     if not cache or output is None or not inputs:
-        return subprocess.call([real, *args])
+        return _call(real, args)
     start = time.perf_counter()
     digest = hashlib.sha256()
     digest.update(os.environ.get("MOORFSI_FORM_CACHE_TAG", "").encode())
@@ -62,13 +71,17 @@ def main(argv: list[str]) -> int:
             with open(name, "rb") as handle:
                 digest.update(b"\0" + handle.read())
     except OSError:
-        return subprocess.call([real, *args])
+        return _call(real, args)
     stored = os.path.join(cache, digest.hexdigest() + os.path.splitext(output)[1])
     if os.path.exists(stored):
         shutil.copyfile(stored, output)
         _log("hit", tool, time.perf_counter() - start)
         return 0
-    status = subprocess.call([real, *args])
+    status = _call(real, args)
+    if os.environ.get("MOORFSI_FORM_CACHE_KEEP_SOURCES"):      # debugging: why a miss
+        for name in inputs:
+            if name.endswith(".cpp"):
+                shutil.copyfile(name, os.path.join(cache, digest.hexdigest() + ".cpp.txt"))
     if status == 0 and os.path.exists(output):
         try:
             os.makedirs(cache, exist_ok=True)

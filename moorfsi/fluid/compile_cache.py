@@ -88,7 +88,7 @@ def install() -> Path | None:
         bin_dir.mkdir(parents=True, exist_ok=True)
         forms.mkdir(parents=True, exist_ok=True)
         for tool in real:
-            text = f'#!/bin/sh\nexec "{sys.executable}" "{script}" {tool} "$@"\n'
+            text = f'#!/bin/sh\nexec "{sys.executable}" -S "{script}" {tool} "$@"\n'
             wrapper = bin_dir / tool
             if not wrapper.exists() or wrapper.read_text() != text:
                 partial = bin_dir / f".{tool}.{os.getpid()}"
@@ -97,6 +97,9 @@ def install() -> Path | None:
                 os.replace(partial, wrapper)
     except OSError:
         return None
+    shim = _python_shim(bin_dir, search)
+    if shim is not None:
+        os.environ["MOORFSI_FORM_CACHE_SHIM"] = str(shim)
     os.environ["MOORFSI_REAL_NGSCXX"] = real["ngscxx"]
     os.environ["MOORFSI_REAL_NGSLD"] = real["ngsld"]
     os.environ["MOORFSI_FORM_CACHE_DIR"] = str(forms)
@@ -111,6 +114,50 @@ def install() -> Path | None:
     os.environ["PATH"] = str(bin_dir) + os.pathsep + search
     _installed["dir"] = forms
     return forms
+
+
+#: the queries NGSolve's ngscxx / ngsld scripts make of python3 on every call (0.3-0.8 s each)
+_QUERIES = ["-cimport sysconfig;print(sysconfig.get_path('include'))",
+            "-c import ngsolve.config as c; print(c.get_compile_include_args())",
+            "-c import ngsolve.config as c; print(c.get_link_lib_args())"]
+
+
+def _python_shim(bin_dir: Path, search: str) -> Path | None:
+    """A folder with a ``python3`` that answers the compiler scripts' fixed queries with
+    the answers the real python3 gave once (and runs the real one for anything else):
+    the real tools, run on a cache miss, then start in a fraction of the time."""
+    python = shutil.which("python3", path=search)
+    if python is None:
+        return None
+    answers = []
+    for query in _QUERIES:
+        argv = [python, query] if query.startswith("-cimport") else [python, "-c", query[3:]]
+        try:
+            done = subprocess.run(argv, capture_output=True, text=True, timeout=60)
+        except (OSError, subprocess.SubprocessError):
+            return None
+        if done.returncode != 0 or "'" in done.stdout:
+            return None
+        answers.append(done.stdout.strip())
+    folder = bin_dir / "shim"
+    cases = "\n".join(f"  {_sh(query)}) echo '{answer}' ;;" for query, answer in zip(_QUERIES, answers))
+    text = f'#!/bin/sh\ncase "$*" in\n{cases}\n  *) exec "{python}" "$@" ;;\nesac\n'
+    try:
+        folder.mkdir(exist_ok=True)
+        target = folder / "python3"
+        if not target.exists() or target.read_text() != text:
+            partial = folder / f".python3.{os.getpid()}"
+            partial.write_text(text)
+            partial.chmod(0o755)
+            os.replace(partial, target)
+    except OSError:
+        return None
+    return folder
+
+
+def _sh(text: str) -> str:
+    """``text`` as a quoted shell case pattern."""
+    return "'" + text.replace("'", "'\\''") + "'"
 
 
 def statistics() -> dict:
