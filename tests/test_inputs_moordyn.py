@@ -107,9 +107,10 @@ def test_check_command_reads_moordyn_files(tmp_path, capsys):
 
 
 # --- property-based -----------------------------------------------------------------
-SECTIONS = re.split(r"(?m)^(?=-{5,}[^\n]*(?:LINE TYPES|POINTS|LINES|OPTIONS))", OC4)
-HEAD, BODY = SECTIONS[0], SECTIONS[1:]          # the title, then the four sections
-assert len(BODY) == 4
+_CLOSING = OC4.rstrip().rfind("\n") + 1
+SECTIONS = re.split(r"(?m)^(?=-{5,}[^\n]*(?:LINE TYPES|POINTS|LINES|OPTIONS))", OC4[:_CLOSING])
+HEAD, BODY, TAIL = SECTIONS[0], SECTIONS[1:], OC4[_CLOSING:]   # title, 4 sections, closing line
+assert len(BODY) == 4 and TAIL.startswith("---")
 settings_ = dict(deadline=None, suppress_health_check=[HealthCheck.too_slow,
                                                        HealthCheck.data_too_large])
 
@@ -118,13 +119,10 @@ settings_ = dict(deadline=None, suppress_health_check=[HealthCheck.too_slow,
 @given(st.integers(0, len(OC4) - 1))
 def test_truncated_files_are_refused_or_read_the_same(cut):
     text = OC4[:cut]
-    try:
-        model = _read(text)
-    except ValueError:
-        _refused(text)
+    if cut >= _CLOSING + 3:          # the cut fell inside the closing line, after its '---'
+        assert _model_summary(_read(text)) == ORIGINAL
         return
-    # the cut fell after every type, point, line and the depth: the same geometry
-    assert _model_summary(model) == ORIGINAL
+    _refused(text)
 
 
 @settings(max_examples=EXAMPLES["section dropped"], **settings_)
@@ -132,14 +130,14 @@ def test_truncated_files_are_refused_or_read_the_same(cut):
 def test_a_missing_section_is_refused(index, keep_header):
     body = list(BODY)
     body[index] = body[index].splitlines(keepends=True)[0] if keep_header else ""
-    _refused(HEAD + "".join(body))
+    _refused(HEAD + "".join(body) + TAIL)
 
 
 @settings(max_examples=EXAMPLES["sections reordered"], **settings_)
 @given(st.permutations(range(4)))
 def test_reordered_sections_read_the_same(order):
     """The sections are found by their headers: any order says the same thing."""
-    model = _read(HEAD + "".join(BODY[k] for k in order))
+    model = _read(HEAD + "".join(BODY[k] for k in order) + TAIL)
     assert _model_summary(model) == ORIGINAL
 
 

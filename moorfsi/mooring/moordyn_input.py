@@ -231,6 +231,10 @@ def read_moordyn(path) -> MoorDynModel:
                 raise ValueError(f"{path}:{lineno}: rods and bodies are not supported by moorfsi's MoorDyn reader")
         except ValueError as exc:     # name the section of the row
             raise _in_section(exc, path, lineno, section, version1) from None
+    last = next((line.strip() for line in reversed(text.splitlines()) if line.strip()), "")
+    if not (last.startswith("---") or last.upper().startswith("END")):
+        raise ValueError(f"{path}: the file ends without its closing line of dashes (MoorDyn's "
+                         f"'--- need this line ---' or 'END') after {last[:40]!r}: is it cut short?")
     if not model.line_types:
         raise ValueError(f"{path}: no LINE TYPES found (a section headed '--- LINE TYPES ---' "
                          "with a row per line type)")
