@@ -22,6 +22,13 @@ def default_case_path() -> Path:
     return Path(str(resources.files("moorfsi") / "cases" / DEFAULT_CASE))
 
 
+def _is_moordyn(path) -> bool:
+    """A MoorDyn input file: named ``*.dat``, or laid out like one (is_moordyn_file)."""
+    from moorfsi.mooring.moordyn_input import is_moordyn_file
+
+    return Path(path).suffix.lower() == ".dat" or is_moordyn_file(path)
+
+
 def _console():
     from rich.console import Console
 
@@ -35,9 +42,19 @@ def _load(path: str | None):
     return case_path, load_case(case_path)
 
 
+#: what a failed computation raises (CableDivergenceError is a RuntimeError; numpy's
+#: LinAlgError and ArithmeticError from singular or overflowing inputs)
+def _failures():
+    import numpy as np
+
+    return (ValueError, RuntimeError, ArithmeticError, np.linalg.LinAlgError)
+
+
 def _run_moordyn(args) -> int:
-    """``moorfsi run FILE.dat``: statics (static.json) and, with TMax, ANCF dynamics."""
+    """``moorfsi run FILE.dat``: statics (static.json) and, with TMax, ANCF dynamics.
+    A refused file or output folder exits 1 with nothing written."""
     from moorfsi.errors import DivergenceError
+    from moorfsi.mooring.moordyn_input import read_moordyn
     from moorfsi.runs import ResumeRefused, check_output_folder
     from moorfsi.runs.moordyn import run_moordyn_file
 
@@ -46,18 +63,19 @@ def _run_moordyn(args) -> int:
     if problem:
         print(f"error: {problem}", file=sys.stderr)
         return 1
+    try:
+        read_moordyn(args.case)          # a bad file is reported before anything is written
+    except ValueError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
     console = _console()
     try:
-        with console.status(f"solving the statics of {args.case} ..."):
-            from moorfsi.mooring.moordyn_input import read_moordyn
-
-            read_moordyn(args.case)       # a bad file is reported before anything is written
         result = run_moordyn_file(args.case, out_dir, console=console, resume=args.resume,
                                   checkpoint_every=args.checkpoint_every or 300.0)
     except ResumeRefused as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    except (ValueError, RuntimeError, DivergenceError) as exc:
+    except (*_failures(), DivergenceError) as exc:
         print(f"error: {args.case}: {exc}", file=sys.stderr)
         return 1
     for line_id, line in result["lines"].items():
@@ -67,29 +85,63 @@ def _run_moordyn(args) -> int:
     return result["exit_status"]
 
 
-def command_check(args) -> int:
-    from moorfsi.case import CaseError
+def _sizes_refused(case, case_path) -> bool:
+    """Print the size estimates' errors and warnings (before any meshing); True to refuse."""
+    from moorfsi.build.estimate import size_problems
 
+    errors, warnings = size_problems(case)
+    for warning in warnings:
+        print(f"warning: {case_path}: {warning}", file=sys.stderr)
+    for error in errors:
+        print(f"error: {case_path}: {error}", file=sys.stderr)
+    return bool(errors)
+
+
+def command_check(args) -> int:
+    """Exit 0 for a case ``moorfsi run`` (or, waves only, ``moorfsi waves``) accepts; 2 for
+    a refused case file, 1 for a refused MoorDyn file."""
+    from moorfsi.case import CaseError
+    if args.case and _is_moordyn(args.case):
+        from moorfsi.mooring.moordyn_input import read_moordyn
+
+        try:
+            model = read_moordyn(args.case)
+        except ValueError as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return 1
+        _console().print(f"[green]ok[/green]: {args.case} is a valid MoorDyn file "
+                         f"({len(model.lines)} lines)")
+        return 0
     try:
         case_path, case = _load(args.case)
     except CaseError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    _console().print(f"[green]ok[/green]: {case_path} ({case.name}) is a valid case file")
+    if case.run_kind() is None and case.waves is None:
+        print(f"error: {case_path}: nothing to run: the case has no [mooring], [fluid] or "
+              "[waves] section", file=sys.stderr)
+        return 2
+    if _sizes_refused(case, case_path):
+        return 2
+    what = (f"a valid case file ({case.run_kind()})" if case.run_kind() is not None else
+            "a valid case file for `moorfsi waves` (no [mooring] or [fluid]: `moorfsi run` "
+            "has nothing to run)")
+    _console().print(f"[green]ok[/green]: {case_path} ({case.name}) is {what}")
     return 0
 
 
 def command_run(args) -> int:
     from moorfsi.case import CaseError
-    from moorfsi.mooring.moordyn_input import is_moordyn_file
     from moorfsi.runs import ResumeRefused, check_output_folder, run_case
 
-    if args.case and is_moordyn_file(args.case):
+    if args.case and _is_moordyn(args.case):
         return _run_moordyn(args)
     try:
         case_path, case = _load(args.case)
     except CaseError as exc:
         print(f"error: {exc}", file=sys.stderr)
+        return 2
+    if case.run_kind() is not None and _sizes_refused(case, case_path):
         return 2
     out_dir = Path(args.out) if args.out else Path("results") / case.name
     problem = check_output_folder(out_dir)
@@ -135,6 +187,12 @@ def command_waves(args) -> int:
         print(f"error: {case_path}: the case has no [waves] table", file=sys.stderr)
         return 2
     out_dir = Path(args.out) if args.out else Path("results") / case.name
+    from moorfsi.runs import check_output_folder
+
+    problem = check_output_folder(out_dir)
+    if problem:
+        print(f"error: {problem}", file=sys.stderr)
+        return 2
     try:
         paths = waves_command(case.waves, case.environment.depth, out_dir,
                               gravity=case.environment.gravity, base_dir=case_path.parent)
@@ -162,6 +220,12 @@ def command_validate(args) -> int:
         print(f"error: unknown validation case(s) {', '.join(unknown)}; "
               f"known: {', '.join(cases)}", file=sys.stderr)
         return 2
+    from moorfsi.runs import check_output_folder
+
+    problem = check_output_folder(Path(args.out))
+    if problem:
+        print(f"error: {problem}", file=sys.stderr)
+        return 1
     failed = 0
     for name in names:
         console.print(f"[bold]{name}[/bold]: running{' (quick)' if args.quick else ''} ...")
@@ -217,6 +281,65 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+class _NumbaCompileNotice:
+    """Say when numba compiles (a cache miss: the first use of the kernels on a machine,
+    or after an upgrade) instead of sitting silent; the kernels are cached (cache=True)
+    in __pycache__ (or $NUMBA_CACHE_DIR), so later processes load them in a second."""
+
+    def __init__(self):
+        self.depth = 0
+        self.count = 0
+        self.seconds = 0.0
+        self.started = None
+
+    def on_start(self, event):
+        import time
+
+        if self.depth == 0:
+            if self.count == 0:
+                print("compiling the numerical kernels with numba (first use only, about "
+                      "25 s; cached for later runs) ...", file=sys.stderr, flush=True)
+            self.started = time.perf_counter()
+        self.depth += 1
+        self.count += 1
+
+    def on_end(self, event):
+        import time
+
+        self.depth -= 1
+        if self.depth == 0 and self.started is not None:
+            self.seconds += time.perf_counter() - self.started
+
+    def summary(self):
+        if self.count:
+            print(f"numba compiled {self.count} kernels in {self.seconds:.1f} s (cached: the "
+                  "next run loads them)", file=sys.stderr, flush=True)
+
+
+def _with_numba_notice(func, args) -> int:
+    try:
+        from numba.core import event
+    except ImportError:                    # pragma: no cover - numba is a dependency
+        return func(args)
+
+    notice = _NumbaCompileNotice()
+
+    class Listener(event.Listener):
+        def on_start(self, ev):
+            notice.on_start(ev)
+
+        def on_end(self, ev):
+            notice.on_end(ev)
+
+    listener = Listener()
+    event.register("numba:compile", listener)
+    try:
+        return func(args)
+    finally:
+        event.unregister("numba:compile", listener)
+        notice.summary()
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -228,7 +351,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.command is None:
         parser.print_help()
         return 0
-    return args.func(args)
+    return _with_numba_notice(args.func, args)
 
 
 if __name__ == "__main__":

@@ -11,6 +11,7 @@ once; the time-stepped kinds ("mooring-dynamics", "moored-body", "fluid") go thr
 
 from __future__ import annotations
 
+import contextlib
 import os
 import shutil
 import signal
@@ -21,17 +22,46 @@ from moorfsi.runs.driver import (EXIT_COMPLETE, EXIT_REFUSED, EXIT_SIGNAL, Resum
 
 
 def check_output_folder(out_dir: Path) -> str | None:
-    """Why ``out_dir`` cannot hold a run (None when it can): checked before any work."""
+    """Why ``out_dir`` cannot hold a run (None when it can): checked before any work.
+
+    Covers an ``out_dir`` that is a file, one under a file, and one whose nearest existing
+    folder cannot be written (tried by making and removing a temporary folder there, which
+    also catches read-only file systems and root on them); nothing is left behind."""
+    import tempfile
+
     out = Path(out_dir)
     for parent in [out, *out.parents]:
-        if parent.exists():
+        if parent.exists() or parent.is_symlink():
             if not parent.is_dir():
                 return (f"--out {out}: {parent} is a file, not a folder" if parent == out
                         else f"--out {out}: {parent} is a file, so no folder can be made under it")
             if not os.access(parent, os.W_OK | os.X_OK):
                 return f"--out {out}: {parent} is not writable"
+            try:
+                os.rmdir(tempfile.mkdtemp(prefix=".moorfsi-probe-", dir=parent))
+            except OSError as exc:
+                return f"--out {out}: {parent} cannot be written ({exc.strerror or exc})"
             return None
     return None
+
+
+@contextlib.contextmanager
+def interrupt_stops_at_once():
+    """SIGINT ends the process at once while inside (Netgen meshes in C++ without
+    returning to Python, so a Python handler would only run when the mesh is done); there
+    is nothing to checkpoint before the first step.  The driver installs its own handler
+    for the stepping."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_DFL)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 def case_differences(old, new, prefix: str = "") -> list[str]:
@@ -145,7 +175,7 @@ def _drive(simulation, case, case_path, out, console, resume, checkpoint_every, 
 
 
 def _run_fluid(case, case_path, out, console, resume, checkpoint_every) -> int:
-    """The fluid run on NGSolve's threads (``fluid.threads``; default all cores, one per
+    """The fluid run on NGSolve's threads (``fluid.threads``; default the free cores, one per
     process under ``mpirun``), every rank stepping its part of the mesh."""
     import ngsolve
 
@@ -158,25 +188,30 @@ def _run_fluid(case, case_path, out, console, resume, checkpoint_every) -> int:
             if console is not None and root:
                 console.print(f"{out}: the run is already complete")
             return EXIT_COMPLETE
-    if root:
-        out.mkdir(parents=True, exist_ok=True)
-        if not resume:
-            shutil.copyfile(case_path, out / "case.toml")
-    threads = case.fluid.threads or (1 if parallel.launched_size() > 1 else os.cpu_count() or 1)
+    from moorfsi.runs.threads import choose_threads
+
+    threads, reason = choose_threads(case.fluid.threads, parallel.launched_size())
+    if root and console is not None:
+        console.print(f"NGSolve threads: {reason}", markup=False)
     ngsolve.SetNumThreads(threads)
     with parallel.abort_on_error(), ngsolve.TaskManager():
-        status = console.status("meshing and initialising the tank ...") if root and console else None
+        status = (console.status("meshing and initialising the tank (Ctrl-C stops at once) ...")
+                  if root and console else None)
         if status is not None:
             status.start()
         try:
-            with StopRequest() as stop:    # Netgen meshes in C++: the signal is seen after it
+            with interrupt_stops_at_once():
                 simulation = simulation_of(case, case_path, threads)
+            simulation.threads_reason = reason
         finally:
             if status is not None:
                 status.stop()
-        if parallel.any_rank([stop.signal is not None], simulation.solver.mesh)[0]:
-            return _stopped_while_building(stop.signal or signal.SIGTERM, out,
-                                           console if root else None, write=root)
+        # the folder only once the tank is built: a case refused while building (a gauge
+        # outside the tank, a wave that cannot be made) leaves nothing under --out
+        if root:
+            out.mkdir(parents=True, exist_ok=True)
+            if not resume:
+                shutil.copyfile(case_path, out / "case.toml")
         mpi = {}
         if parallel.is_distributed(simulation.solver.mesh):
             comm = simulation.solver.mesh.comm

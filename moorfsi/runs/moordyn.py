@@ -135,10 +135,10 @@ def run_moordyn_file(path, out_dir, motion: dict | None = None, t_end: float | N
     if resume and (not stored.exists() or stored.read_text() != text):
         raise ResumeRefused(f"--resume refused: {path} differs from the input of the run in {out} "
                             f"({stored}); run it in a new folder")
-    out.mkdir(parents=True, exist_ok=True)
-    stored.write_text(text)
     cables = build_cables(model, elements)
     statics = static_lines(model, cables)
+    out.mkdir(parents=True, exist_ok=True)     # only once the file is known to be usable
+    stored.write_text(text)
     result = {"source": str(model.path), "lines": {}}
     for lid, (q, fair, anchor) in statics.items():
         result["lines"][lid] = {"fairlead_tension_N": float(np.linalg.norm(fair)),
