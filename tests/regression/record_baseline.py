@@ -119,6 +119,9 @@ MODIFY = {
     "moored_decay_oc4": {"dynamics.duration": 3.0},
     # TMax 30 s of 0.1 s steps -> 3 s
     "oc4_moordyn": {"TMax": 3.0},
+    # the short fluid examples (issue 13): a few dozen steps as well
+    "fluid_sloshing_short": {"fluid.duration": 0.04, "fluid.threads": 1},
+    "fluid_wave_tank_short": {"fluid.duration": 0.08, "fluid.threads": 1},
     # 5 s of 20 ms steps -> 1 s
     "two_bodies_hinged": {"dynamics.duration": 1.0},
 }
@@ -126,6 +129,7 @@ MODIFY = {
 # Validations whose quick run takes more than a few seconds, and full-length case runs.
 SLOW = {
     "run/fluid_sloshing-short", "run/fluid_wave_tank-short",
+    "run/fluid_sloshing_short-short", "run/fluid_wave_tank_short-short",
     "run/mooring_dynamics_oc4", "run/moored_decay_oc4", "run/oc4_moordyn", "run/two_bodies_hinged",
     "validate/still-water", "validate/sloshing", "validate/wave-tank",
     "validate/fenton-raschii", "validate/floating-box", "validate/oc4-moored-static",
