@@ -109,8 +109,10 @@ class FluidRun:
                               "from the cache)")
                 compiling = False
             self.last_volume = info.water_volume
-            row = [info.time, info.dt, info.cfl, solver.water_volume()]
-            row += [gauge(solver) for gauge in self.gauges.values()]
+            # t, gauges 10 digits; the volume 12 (its changes are small); dt 6, CFL 4
+            row = [f"{info.time:.10g}", f"{info.dt:.6g}", f"{info.cfl:.4g}",
+                   f"{solver.water_volume():.12g}"]
+            row += [f"{gauge(solver):.10g}" for gauge in self.gauges.values()]
             if self.vtk is not None and fluid.output_every and solver.step_count % fluid.output_every == 0:
                 self.vtk.Do(time=solver.time)
             yield {"gauges.csv": [row]}
