@@ -27,12 +27,17 @@ ROOT = Path(__file__).resolve().parents[1]
 CASES = ROOT / "cases"
 
 
-def shortened(tmp_path: Path, name: str, replacements: dict[str, str]) -> Path:
-    """A copy of ``cases/NAME`` with ``key = value`` lines replaced (by key)."""
+def shortened(tmp_path: Path, name: str, replacements: dict[str, str],
+              added: dict[str, str] | None = None) -> Path:
+    """A copy of ``cases/NAME`` with ``key = value`` lines replaced (by key), and ``added``
+    lines (``{"[table]": "key = value"}``) put right after their table's header."""
     text = (CASES / name).read_text()
     for key, value in replacements.items():
         text, count = re.subn(rf"(?m)^{re.escape(key)}\s*=.*$", f"{key} = {value}", text)
         assert count == 1, f"{name}: key {key!r} not found once"
+    for table, line in (added or {}).items():
+        text, count = re.subn(rf"(?m)^{re.escape(table)}\s*$", f"{table}\n{line}", text)
+        assert count == 1, f"{name}: table {table} not found once"
     path = tmp_path / name
     path.write_text(text)
     return path
@@ -137,7 +142,8 @@ def test_moordyn_file_run_resumes_after_a_stop(tmp_path, how):
 @pytest.mark.slow
 @pytest.mark.parametrize("how", [signal.SIGKILL, signal.SIGINT, signal.SIGTERM])
 def test_fluid_run_resumes_after_a_stop(tmp_path, how):
-    case = shortened(tmp_path, "fluid_sloshing.toml", {"duration": "0.08", "threads": "1"})
+    case = shortened(tmp_path, "fluid_sloshing.toml", {"duration": "0.08"},
+                     added={"[fluid]": "threads = 1"})
     check_kill_and_resume(tmp_path, case, how, checkpoint_every=5.0, timeout=1800)
 
 
