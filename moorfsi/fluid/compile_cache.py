@@ -89,12 +89,7 @@ def install() -> Path | None:
         forms.mkdir(parents=True, exist_ok=True)
         for tool in real:
             text = f'#!/bin/sh\nexec "{sys.executable}" -S "{script}" {tool} "$@"\n'
-            wrapper = bin_dir / tool
-            if not wrapper.exists() or wrapper.read_text() != text:
-                partial = bin_dir / f".{tool}.{os.getpid()}"
-                partial.write_text(text)
-                partial.chmod(0o755)
-                os.replace(partial, wrapper)
+            _write_executable(bin_dir / tool, text)
     except OSError:
         return None
     shim = _python_shim(bin_dir, search)
@@ -144,12 +139,7 @@ def _python_shim(bin_dir: Path, search: str) -> Path | None:
     text = f'#!/bin/sh\ncase "$*" in\n{cases}\n  *) exec "{python}" "$@" ;;\nesac\n'
     try:
         folder.mkdir(exist_ok=True)
-        target = folder / "python3"
-        if not target.exists() or target.read_text() != text:
-            partial = folder / f".python3.{os.getpid()}"
-            partial.write_text(text)
-            partial.chmod(0o755)
-            os.replace(partial, target)
+        _write_executable(folder / "python3", text)
     except OSError:
         return None
     return folder
@@ -185,3 +175,12 @@ def clear_log() -> None:
             os.remove(path)
         except OSError:
             pass
+
+
+def _write_executable(path: Path, text: str) -> None:
+    """Write a script (mode 755) atomically, unless it already holds ``text``."""
+    if not path.exists() or path.read_text() != text:
+        partial = path.with_name(f".{path.name}.{os.getpid()}")
+        partial.write_text(text)
+        partial.chmod(0o755)
+        os.replace(partial, path)
