@@ -188,12 +188,14 @@ def analyse_wave_tank(run: dict, setup: WaveTankSetup) -> dict:
 @validation_case("wave-tank", "Issue 6 item 3: regular Fenton wave (H/lambda = 0.05) in a 2D "
                  "relaxation-zone tank: gauge heights, reflection (two-gauge), mean level")
 def wave_tank(ctx: ValidationContext) -> dict[str, Metric]:
-    import os
-
     import ngsolve
 
+    from moorfsi.runs.threads import choose_threads
+
     setup = quick_setup() if ctx.quick else full_setup()
-    ngsolve.SetNumThreads(os.cpu_count() or 1)
+    threads, reason = choose_threads()       # the free cores, as `moorfsi run` chooses
+    ctx.note(f"NGSolve threads: {reason}.")
+    ngsolve.SetNumThreads(threads)
     with ngsolve.TaskManager():
         run = run_wave_tank(setup)
     if run["stopped_early"]:
