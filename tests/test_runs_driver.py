@@ -151,3 +151,16 @@ def test_series_writer_truncates_to_the_checkpoint_length(tmp_path):
     resumed.append([1.0, 3.5])
     resumed.close()
     assert (tmp_path / "s.csv").read_text().splitlines() == ["t,v", "0,1.5", "1,3.5"]
+
+
+def test_read_series_keeps_at_most_max_rows_and_the_last(tmp_path):
+    from moorfsi.io.series import read_series
+
+    writer = SeriesWriter(tmp_path / "s.csv", ["t", "v"]).open()
+    for k in range(12345):
+        writer.append([float(k), 2.0 * k])
+    writer.close()
+    data = read_series(tmp_path / "s.csv", max_rows=1000)
+    assert len(data) <= 1001
+    assert data[0].tolist() == [0.0, 0.0] and data[-1].tolist() == [12344.0, 24688.0]
+    assert np.all(np.diff(data[:, 0]) > 0)

@@ -59,3 +59,26 @@ class SeriesWriter:
         if self._handle is not None:
             self._handle.close()
             self._handle = None
+
+
+def read_series(path: str | Path, max_rows: int = 5000):
+    """The numeric columns of a series CSV as an array of at most ``max_rows`` rows: every
+    k-th row and the last one, read as a stream, so plotting a long run costs no more memory
+    than a short one (the file itself keeps every row)."""
+    import numpy as np
+
+    path = Path(path)
+    with path.open(newline="") as handle:
+        count = sum(1 for _ in handle) - 1
+    stride = max(1, -(-count // max_rows))
+    rows, last = [], None
+    with path.open(newline="") as handle:
+        reader = csv.reader(handle)
+        next(reader)
+        for index, row in enumerate(reader):
+            last = row
+            if index % stride == 0:
+                rows.append([float(v) for v in row])
+    if last is not None and (count - 1) % stride:
+        rows.append([float(v) for v in last])
+    return np.array(rows, dtype=float).reshape(len(rows), -1) if rows else np.zeros((0, 0))

@@ -18,6 +18,7 @@ import numpy as np
 
 from moorfsi.build import build_fluid_solver
 from moorfsi.fluid.twophase import FluidDivergenceError
+from moorfsi.io.series import read_series
 from moorfsi.io.results import pyplot, write_json
 
 #: the smallest time step (s) before a run is declared diverged
@@ -129,7 +130,7 @@ class FluidRun:
         self.last_volume = None if np.isnan(state["last_volume"]) else float(state["last_volume"])
 
     def finish(self, out: Path, console) -> dict:
-        data = np.loadtxt(out / "gauges.csv", delimiter=",", skiprows=1, ndmin=2)
+        data = read_series(out / "gauges.csv")
         summary = {"case": self.case.name, "steps": int(self.solver.step_count),
                    "end_time_s": float(data[-1, 0]) if len(data) else 0.0,
                    "stopped_early": None,

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from moorfsi.io.series import read_series
 from moorfsi.io.results import pyplot
 from moorfsi.mooring.dynamics import CableSimulation, write_vtk_frame, write_vtk_series_index
 from moorfsi.mooring.moordyn_input import build_cables, line_ends, read_moordyn, static_lines
@@ -92,7 +93,7 @@ class MoorDynRun:
     def finish(self, out: Path, console) -> None:
         self.save_states()
         for lid, sim in self.simulations.items():
-            data = np.loadtxt(out / f"line_{lid}_tension.csv", delimiter=",", skiprows=1, ndmin=2)
+            data = read_series(out / f"line_{lid}_tension.csv")
             files = []
             for path in sorted(self.vtk_dir.glob(f"line_{lid}_[0-9]*.vtk")):
                 title = path.read_text().split("\n", 2)[1]

@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from moorfsi.build import build_moored_body, build_multibody
+from moorfsi.io.series import read_series
 from moorfsi.io.results import pyplot, write_json
 from moorfsi.mooring.system import DOF_NAMES
 
@@ -96,7 +97,7 @@ class MooredBodyRun:
         pass
 
     def finish(self, out: Path, console) -> dict:
-        data = np.loadtxt(out / "body_motion.csv", delimiter=",", skiprows=1, ndmin=2)
+        data = read_series(out / "body_motion.csv")
         n = 6 * len(self.body_names)
         time, poses, tension = data[:, 0], data[:, 1:1 + n], data[:, 1 + n:]
         final, lowest, highest = self.extrema      # exact values (the CSV has 10 digits)

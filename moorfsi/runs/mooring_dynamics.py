@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from moorfsi.build import body_pose_function, build_cable, seabed_contact_period
+from moorfsi.io.series import read_series
 from moorfsi.io.results import pyplot, write_json
 from moorfsi.mooring.cable import PrescribedMotion, catenary_state
 from moorfsi.mooring.dynamics import (CableSimulation, solve_static, write_vtk_frame,
@@ -133,7 +134,7 @@ class MooringDynamicsRun:
 
     def finish(self, out: Path, console) -> dict:
         """dynamics.json, the tension plot and the VTK series index (from the CSV files)."""
-        fairlead = np.loadtxt(out / "fairlead_tension.csv", delimiter=",", skiprows=1, ndmin=2)
+        fairlead = read_series(out / "fairlead_tension.csv")
         summary = {"case": self.case.name, "lines": {}, "warnings": self.warnings}
         for k, name in enumerate(self.names):
             static, highest, lowest, anchor_highest = self.extrema[:, k]
