@@ -13,7 +13,7 @@ from moorfsi.mooring.catenary import Segment
 from moorfsi.mooring.seabed import Seabed
 from moorfsi.linear_hydrostatics import LinearHydrostatics
 from moorfsi.mooring.system import MooredLine, MooringSystem
-from moorfsi.rotations import DOF_NAMES, rotation_matrix
+from moorfsi.rotations import DOF_NAMES
 
 
 def system_from_case(case) -> tuple[MooringSystem, LinearHydrostatics | None]:
