@@ -4,8 +4,6 @@ import json
 
 import pytest
 
-pytest.importorskip("ngsolve")
-
 
 @pytest.mark.slow
 def test_still_water_quick(tmp_path):
@@ -28,5 +26,7 @@ def test_sloshing_quick(tmp_path):
     # the third-order reference fits better than the linear one
     assert metrics["correlation_error"]["value"] < metrics["correlation_error_vs_linear"]["value"]
     assert metrics["volume_change_rel"]["value"] < 1e-4
-    if metrics["temporal_order"]["value"] < 0.8:
-        pytest.xfail(f"temporal_order {metrics['temporal_order']['value']:.4f} < 0.8 (measured 0.7995 before the solver speed-up, 0.878 after; docs/sloshing.md)")
+    # the contract's goal, asserted (measured 0.7995 before the solver speed-up, 0.878 after;
+    # docs/sloshing.md): self-convergence of the gauge signal over the three dt
+    assert metrics["temporal_order"]["value"] >= 0.8
+    assert "amplitude_loss_per_period" in metrics

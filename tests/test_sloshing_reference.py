@@ -197,14 +197,21 @@ def test_sloshing_convergence_measures_on_synthetic_signals():
     runs = {}
     for dt in steps:
         t = np.arange(0, 5.2 * mode.period, dt)
-        runs[dt] = dict(t=t, p=mode.pressure(*GAUGE, t * (1 - 2.0 * dt)))
+        # the elevation decays by 1 % per period at the coarsest step, 0.25 % at the finest;
+        # the pressure keeps its amplitude
+        decay = np.exp(np.log(1 - 0.01 * dt / steps[0]) * t / mode.period)
+        runs[dt] = dict(t=t, p=mode.pressure(*GAUGE, t * (1 - 2.0 * dt)),
+                        eta=decay * mode.elevation(GAUGE[0], t * (1 - 2.0 * dt)))
     c = sloshing_convergence(runs, steps, mode, lin)
+    # the loss is that of the first harmonic; the phase error does not enter it
+    np.testing.assert_allclose(c["elevation_loss_per_period"], [0.01, 0.005, 0.0025], rtol=0.02)
+    assert np.all(np.abs(c["amplitude_loss_per_period"]) < 1e-3)
     assert abs(c["self_order"] - 1) < 0.05
     assert np.all(np.abs(np.array(c["self_order_per_period"]) - 1) < 0.1)
     assert abs(c["order_vs_reference"] - 2) < 0.1
     np.testing.assert_allclose(c["period"], [mode.period / (1 - 2.0 * dt) for dt in steps], rtol=1e-4)
     assert c["correlation_error_linear"][-1] > c["correlation_error"][-1]
     runs[1e-3] = dict(t=np.arange(0, 5.2 * mode.period, 1e-3))
-    runs[1e-3]["p"] = mode.pressure(*GAUGE, runs[1e-3]["t"])
+    runs[1e-3]["p"] = runs[1e-3]["eta"] = mode.pressure(*GAUGE, runs[1e-3]["t"])
     with pytest.raises(ValueError, match="divide"):
         sloshing_convergence(runs, [2.4e-3, 1e-3], mode, lin)

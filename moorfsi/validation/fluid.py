@@ -156,24 +156,53 @@ def sloshing_mode(case):
                                   rho_water=fluid.rho_water)
 
 
-def _run_sloshing(h, dt, duration):
-    """Left-wall gauge pressure of a two-phase run from the third-order initial state."""
+def amplitude_loss_per_period(t, signal, reference, period: float, periods: int) -> tuple[float, list[float]]:
+    """Numerical damping: 1 - exp(s), s the least-squares slope over k of log(A_k / R_k),
+    A_k and R_k the first-harmonic amplitudes of ``signal`` and ``reference`` (arrays on
+    the times ``t``, s) over period k = 0 .. periods - 1 of ``period`` (s).  Positive: the
+    signal loses amplitude against the reference; negative: it gains.  Returns the loss
+    per period and the ratios A_k / R_k.  Only the periods the record covers whole are
+    used (at least two are needed)."""
+    from moorfsi.analysis import first_harmonic
+    t = np.asarray(t, dtype=float)
+    periods = min(periods, int(np.floor((t[-1] - t[0]) / period * (1 + 1e-12))))
+    if periods < 2:
+        raise ValueError(f"amplitude_loss_per_period: the record ({t[-1] - t[0]:.6g} s) covers fewer than "
+                         f"two periods of {period:.6g} s")
+    ratios = []
+    for k in range(periods):
+        ours = first_harmonic(t, signal, period, k * period, 1, resample=256).amplitude
+        theirs = first_harmonic(t, reference, period, k * period, 1, resample=256).amplitude
+        ratios.append(float(ours / theirs))
+    slope = float(np.polyfit(np.arange(periods), np.log(ratios), 1)[0])
+    return 1.0 - math.exp(slope), ratios
+
+
+def run_sloshing(h, dt, duration):
+    """Left-wall gauge pressure and wall elevation of a two-phase run from the third-order
+    initial state: times (s), pressures (Pa), water volumes, elevations at x = 0 (m; the
+    exact P1 zero of the level set on the wall line) and the triangle count."""
     import ngsolve
+
+    from moorfsi.fluid.probes import VerticalLineGauge
     ngsolve.SetNumThreads(1)
     case = sloshing_case(h, dt, duration)
     solver = build(case)
     gauge = solver.mesh(*GAUGE)
+    wall = VerticalLineGauge(solver.mesh, [GAUGE[0]])
     times, pressures, volumes = [0.0], [solver.pressure(gauge)], [solver.target_volume]
+    elevations = [wall(solver.phi)[0]]
 
     def record(info):
         times.append(info.time)
         pressures.append(solver.pressure(gauge))
         volumes.append(info.water_volume)
+        elevations.append(wall(solver.phi)[0])
 
     stopped = fixed_steps(solver, dt, step_count(case.fluid), record)
     if stopped:
         raise RuntimeError(f"sloshing (h = {h} m, dt = {dt} s): the run stopped early: {stopped}")
-    return np.array(times), np.array(pressures), np.array(volumes), solver.mesh.ne
+    return np.array(times), np.array(pressures), np.array(volumes), np.array(elevations), solver.mesh.ne
 
 
 def _fmt(values, digits=4):
@@ -227,6 +256,17 @@ def sloshing_convergence(runs: dict, steps: list, mode, linear, periods: int = 5
         out["self_order_per_period"].append(
             float(math.log(dk[0] / dk[1]) / math.log(steps[0] / steps[1])) if len(dk) >= 2 else float("nan"))
     out["order_vs_reference"] = _order(steps, out["correlation_error"])
+    # numerical damping: the gauge pressure's first harmonic period by period against the
+    # third-order one (the wall elevation's, noisier on coarse meshes, beside it)
+    out["amplitude_loss_per_period"], out["amplitude_ratios"], out["elevation_loss_per_period"] = [], [], []
+    for dt in steps:
+        t = runs[dt]["t"]
+        loss, ratios = amplitude_loss_per_period(t, runs[dt]["p"], mode.pressure(*GAUGE, t), mode.period, periods)
+        out["amplitude_loss_per_period"].append(loss)
+        out["amplitude_ratios"].append(ratios)
+        if "eta" in runs[dt]:
+            out["elevation_loss_per_period"].append(amplitude_loss_per_period(
+                t, runs[dt]["eta"], mode.elevation(GAUGE[0], t), mode.period, periods)[0])
     out["period_rel_error"] = [abs(T - mode.period) / mode.period for T in out["period"]]
     out["period_rel_error_linear"] = [abs(T - linear.period) / linear.period for T in out["period"]]
     return out
@@ -253,8 +293,8 @@ def sloshing(ctx: ValidationContext) -> dict[str, Metric]:
     runs = {}
     for dt in steps:
         start = time.perf_counter()
-        t, p, vol, ne = _run_sloshing(h, dt, duration)
-        runs[dt] = dict(t=t, p=p, vol=vol, wall=time.perf_counter() - start)
+        t, p, vol, eta, ne = run_sloshing(h, dt, duration)
+        runs[dt] = dict(t=t, p=p, vol=vol, eta=eta, wall=time.perf_counter() - start)
     c = sloshing_convergence(runs, steps, mode, linear, periods)
     finest = runs[steps[-1]]
     write_csv(ctx.out_dir / "sloshing_errors.csv",
@@ -283,6 +323,12 @@ def sloshing(ctx: ValidationContext) -> dict[str, Metric]:
         f"{_fmt(c['rms_differences'])} Pa; the same order period by period {_fmt(c['self_order_per_period'], 3)}); "
         "temporal_order_vs_reference = slope of the correlation error against "
         "the third-order signal over dt (the thesis's Fig. V.4 measure, which includes the spatial error). "
+        "amplitude_loss_per_period: 1 - exp(slope) of log(A_k / A_k^TK) over the whole periods k the "
+        "record covers, A_k the first harmonic of the gauge pressure over period k (positive: numerical "
+        "damping; negative: a numerical gain); per dt "
+        f"{_fmt(c['amplitude_loss_per_period'])}, ratios A_k / A_k^TK at the finest dt "
+        f"{_fmt(c['amplitude_ratios'][-1])}; the same from the wall elevation (x = 0, the level set's zero "
+        f"on the wall line) {_fmt(c['elevation_loss_per_period'])}. "
         f"Max water-volume change {volume_drift:.2e} (relative).")
     return {
         "correlation_error": Metric(error, reference=None, source="thesis V.2.1 (Fig. V.4, figure only)",
@@ -296,6 +342,10 @@ def sloshing(ctx: ValidationContext) -> dict[str, Metric]:
                                  goal=">= 0.8", met=self_order >= 0.8),
         "temporal_order_vs_reference": Metric(c["order_vs_reference"], reference=0.8,
                                               source="thesis V.2.1 (Fig. V.4)", goal="reported", met=None),
+        "amplitude_loss_per_period": Metric(c["amplitude_loss_per_period"][-1], reference=0.005,
+                                            source="issue 14 goal (inviscid sloshing does not decay)",
+                                            goal="|loss| <= 0.005",
+                                            met=abs(c["amplitude_loss_per_period"][-1]) <= 0.005),
         "temporal_order_first_period": Metric(c["self_order_per_period"][0], reference=1.0,
                                               source="backward Euler", goal="reported", met=None),
         "volume_change_rel": Metric(volume_drift, goal="< 1e-4", met=volume_drift < 1e-4),

@@ -105,18 +105,41 @@ def wave_tank_case(setup: WaveTankSetup):
     return validated(data, "wave_tank.toml"), wave
 
 
+#: periods of a run: the ramp, then at least two round trips of the tank at the group
+#: velocity (round_trip_time) and the analysis window after them
+RUN_PERIODS = 40.0
+#: the analysis window: the last 5 periods (issue 14: heights stable within 2 % there)
+ANALYSIS_PERIODS = 5
+HEIGHT_DRIFT_GOAL = 0.02
+
+
+def group_velocity(wave) -> float:
+    """Linear group velocity (m/s) of the wave's period and depth (the speed at which a
+    reflection travels)."""
+    k, d = wave.wavenumber, wave.depth
+    return 0.5 * (2 * math.pi / wave.period / k) * (1 + 2 * k * d / math.sinh(2 * k * d))
+
+
+def round_trip_time(setup: WaveTankSetup, wave) -> float:
+    """Seconds for a wave leaving the generation zone to reach the far wall and come back
+    to the generation zone, at the group velocity."""
+    travel = (setup.working_wavelengths + setup.absorption_wavelengths) * wave.wavelength
+    return 2 * travel / group_velocity(wave)
+
+
 def quick_setup() -> WaveTankSetup:
-    """--quick: lambda/16 x H/6 (4,160 triangles), dt = T/400 = 2 ms, 12 periods, the last 3
-    analysed (4,800 steps: about 15 minutes on one core, compiler included)."""
+    """--quick: lambda/16 x H/6 (4,160 triangles), dt = T/400 = 2 ms, 40 periods (the ramp,
+    more than two round trips of the tank, 12 s each, and the window), the last 5
+    analysed (16,000 steps)."""
     return WaveTankSetup(cells_per_wavelength=16, cells_per_height=6.0, steps_per_period=400,
-                         periods=12.0, analysis_periods=3)
+                         periods=RUN_PERIODS, analysis_periods=ANALYSIS_PERIODS)
 
 
 def full_setup() -> WaveTankSetup:
-    """Full: lambda/32 x H/8 (about 4x the triangles), dt = T/800 = 1 ms, 16 periods, the
-    last 4 analysed (about 10x the quick cost; not run on the 2-core machine)."""
+    """Full: lambda/32 x H/8 (about 4x the triangles), dt = T/800 = 1 ms, 40 periods, the
+    last 5 analysed (about 8x the quick cost)."""
     return WaveTankSetup(cells_per_wavelength=32, cells_per_height=8.0, steps_per_period=800,
-                         periods=16.0, analysis_periods=4)
+                         periods=RUN_PERIODS, analysis_periods=ANALYSIS_PERIODS)
 
 
 def run_wave_tank(setup: WaveTankSetup, progress=None) -> dict:
@@ -173,14 +196,24 @@ def analyse_wave_tank(run: dict, setup: WaveTankSetup) -> dict:
                                                                 start, n)
         except ValueError as error:
             pairs[f"{i + 1}-{j + 1}"] = {"error": str(error)}
+    try:
+        three_gauges = reflection_coefficient(t, [eta[:, g] for g in range(eta.shape[1])], list(x), T, k, start, n)
+    except ValueError as error:
+        three_gauges = {"error": str(error)}
     means = np.array(means)
     periods = int(np.floor((t[-1] + 1e-9) / T))
     per_period = [[float(np.ptp(eta[analysis_window(t, p * T, T, 1), g])) / wave.height
                    for g in range(eta.shape[1])] for p in range(periods)]
+    # the crest-to-trough heights of the last n whole periods: their spread at each gauge
+    last = np.array(per_period[-n:])
+    drift = (last.max(axis=0) - last.min(axis=0)) / last.mean(axis=0)
     return {"window_start_s": start, "heights_m": heights, "height_per_period_over_H": per_period,
             "height_rel_errors": [abs(h - wave.height) / wave.height for h in heights],
             "first_harmonic_m": harmonics, "target_first_harmonic_m": float(wave.A[1]),
-            "reflection": pairs, "period_mean_levels_m": means.tolist(),
+            "reflection": pairs, "reflection_three_gauges": three_gauges,
+            "height_drift_per_gauge": drift.tolist(), "height_drift_last": float(drift.max()),
+            "round_trip_time_s": round_trip_time(setup, wave), "group_velocity_m_s": group_velocity(wave),
+            "period_mean_levels_m": means.tolist(),
             "mean_level_drift_m": float(np.max(np.abs(means[:, -1] - means[:, 0]))),
             "mean_level_m": float(np.max(np.abs(means.mean(axis=1))))}
 
@@ -198,14 +231,15 @@ def wave_tank(ctx: ValidationContext) -> dict[str, Metric]:
     ngsolve.SetNumThreads(threads)
     with ngsolve.TaskManager():
         run = run_wave_tank(setup)
-    if run["stopped_early"]:
-        raise RuntimeError(f"wave-tank: the run stopped early: {run['stopped_early']}")
-    result = analyse_wave_tank(run, setup)
     wave = run["wave"]
     t, eta = run["times"], run["elevations"]
+    # the records first, so an analysis error loses nothing
     write_csv(ctx.out_dir / "wave_tank_gauges.csv",
               ["time_s"] + [f"eta_x{x:.4f}_m" for x in run["gauge_x"]] + ["water_volume_m2", "max_velocity_m_s"],
               np.column_stack([t, eta, run["volumes"], run["max_velocity"]]).tolist())
+    if run["stopped_early"]:
+        raise RuntimeError(f"wave-tank: the run stopped early: {run['stopped_early']}")
+    result = analyse_wave_tank(run, setup)
     plt = pyplot()
     fig, axes = plt.subplots(eta.shape[1], 1, figsize=(8, 2.2 * eta.shape[1]), sharex=True)
     for g, ax in enumerate(axes):
@@ -218,10 +252,17 @@ def wave_tank(ctx: ValidationContext) -> dict[str, Metric]:
     fig.tight_layout()
     fig.savefig(ctx.out_dir / "wave_tank_gauges.png", dpi=120)
     plt.close(fig)
-    pair_12 = result["reflection"]["1-2"]
-    kr = pair_12["reflection_coefficient"]
+    three = result["reflection_three_gauges"]
+    if "error" in three:
+        raise RuntimeError(f"wave-tank: the three-gauge reflection analysis failed: {three['error']}")
+    kr = three["reflection_coefficient"]
     height_error = max(result["height_rel_errors"])
     drift = result["mean_level_drift_m"]
+    height_drift = result["height_drift_last"]
+    settled = setup.ramp_periods * wave.period + 2 * result["round_trip_time_s"]
+    if result["window_start_s"] < settled:
+        raise ValueError(f"wave-tank: the analysis window starts at {result['window_start_s']:.2f} s, before "
+                         f"the ramp and two round trips of the tank ({settled:.2f} s): run more periods")
     ctx.note(
         f"Fenton wave H = {wave.height:.5g} m, T = {wave.period} s, depth {setup.depth} m, "
         f"lambda = {wave.wavelength:.5g} m (H/lambda = {wave.height / wave.wavelength:.4f}, zero "
@@ -241,8 +282,12 @@ def wave_tank(ctx: ValidationContext) -> dict[str, Metric]:
         f"{', '.join(f'{h:.5f}' for h in result['heights_m'])} m (target {wave.height:.5f} m; "
         f"relative errors {', '.join(f'{e:.4f}' for e in result['height_rel_errors'])}); first "
         f"harmonic amplitudes {', '.join(f'{a:.5f}' for a in result['first_harmonic_m'])} m "
-        f"(Fenton A_1 = {result['target_first_harmonic_m']:.5f} m). Reflection (fundamental, "
-        f"two-gauge, per gauge pair): "
+        f"(Fenton A_1 = {result['target_first_harmonic_m']:.5f} m). The window starts after the ramp and "
+        f"two round trips of the tank at the group velocity {result['group_velocity_m_s']:.4f} m/s "
+        f"({result['round_trip_time_s']:.2f} s each: generation zone -> far wall -> generation zone), so "
+        "the far wall's reflection has come back twice and the tank is stationary. Reflection of the "
+        "fundamental, three-gauge least squares (Mansard & Funke 1980; the metric): K_r = "
+        f"{kr:.4f}, a_I = {three['incident_amplitude_m']:.5f} m; two-gauge (Goda & Suzuki 1976) per pair: "
         + "; ".join(f"{name}: " + (f"K_r = {p['reflection_coefficient']:.4f}, a_I = "
                                    f"{p['incident_amplitude_m']:.5f} m" if "error" not in p else p["error"])
                     for name, p in result["reflection"].items())
@@ -250,6 +295,9 @@ def wave_tank(ctx: ValidationContext) -> dict[str, Metric]:
         + f"{max(0, len(result['height_per_period_over_H']) - 8)}.."
         + f"{len(result['height_per_period_over_H']) - 1}: "
         + "; ".join("/".join(f"{h:.3f}" for h in row) for row in result["height_per_period_over_H"][-8:])
+        + ". Height spread over the last "
+        f"{setup.analysis_periods} periods ((max - min) / mean of the crest-to-trough heights) per gauge: "
+        f"{', '.join(f'{d:.4f}' for d in result['height_drift_per_gauge'])}"
         + f". Period-mean level drift over the window {drift:.3g} m, largest period-mean level "
         f"{result['mean_level_m']:.3g} m. Water volume change "
         f"{abs(run['volumes'][-1] / run['volumes'][0] - 1):.2e}.")
@@ -258,6 +306,8 @@ def wave_tank(ctx: ValidationContext) -> dict[str, Metric]:
                                        goal="< 0.03", met=height_error < HEIGHT_GOAL),
         "reflection_coefficient": Metric(kr, reference=REFLECTION_GOAL, source="issue 6 goal",
                                          goal="< 0.05", met=kr < REFLECTION_GOAL),
+        "height_drift_last5": Metric(height_drift, reference=HEIGHT_DRIFT_GOAL, source="issue 14 goal",
+                                     goal="< 0.02", met=height_drift < HEIGHT_DRIFT_GOAL),
         "mean_level_drift_m": Metric(drift, reference=MEAN_LEVEL_GOAL * wave.height,
                                      source="ours: 2 % of H over the analysis window",
                                      goal=f"< {MEAN_LEVEL_GOAL * wave.height:.3g}",
