@@ -143,9 +143,10 @@ def hermite(x, length, s, ds, dds):
     dds[3] = (6.0 * x - 2.0) / length
 
 
-@njit(cache=True)
-def _add_band(ab, i, j, value):
-    ab[BAND + i - j, j] += value
+@njit(cache=True, inline="always")
+def _add_band(rows, i, j, value):
+    """Accumulate A[i, j] in row-major band storage ``rows[i, BAND + j - i]``."""
+    rows[i, BAND + j - i] += value
 
 
 @njit(cache=True)
@@ -169,12 +170,29 @@ def axial_law(stretch, EA, no_compression, strain_measure):
 def assemble_cable(q, v, acc, cable, seabed, gauss, fluid, c_mass, c_damp, c_stiff, want_jacobian,
                    residual, ab):
     """Residual R = M a + f_int(q, v) - f_ext(q, v, a) and Jacobian
-    c_mass dR/da + c_damp dR/dv + c_stiff dR/dq (band storage, added to ``ab``).
+    c_mass dR/da + c_damp dR/dv + c_stiff dR/dq added to ``ab`` in LAPACK band storage
+    ``ab[BAND + i - j, j]`` (arguments as :func:`assemble_cable_rows`)."""
+    n = q.shape[0]
+    rows = np.zeros((n, 2 * BAND + 1))
+    assemble_cable_rows(q, v, acc, cable, seabed, gauss, fluid, c_mass, c_damp, c_stiff, want_jacobian,
+                        residual, rows)
+    if want_jacobian:
+        for i in range(n):
+            for j in range(max(0, i - BAND), min(n, i + BAND + 1)):
+                ab[BAND + i - j, j] += rows[i, BAND + j - i]
+
+
+@njit(cache=True)
+def assemble_cable_rows(q, v, acc, cable, seabed, gauss, fluid, c_mass, c_damp, c_stiff, want_jacobian,
+                        residual, rows):
+    """Residual R = M a + f_int(q, v) - f_ext(q, v, a) and Jacobian
+    c_mass dR/da + c_damp dR/dv + c_stiff dR/dq (row-major band storage
+    ``rows[i, BAND + j - i] = A[i, j]``, shape (n, 2 BAND + 1), added to ``rows``).
 
     q (m and -), v (m/s and 1/s), acc (m/s^2 and 1/s^2): the unknowns and their rates,
     (6 n_nodes,).  cable: ``CableProperties``; seabed: ``SeabedParameters``; gauss:
-    ``GaussRule``; fluid: ``FluidKinematicsAtNodes``.  residual (N, overwritten) and ab
-    (band storage, accumulated) are outputs.
+    ``GaussRule``; fluid: ``FluidKinematicsAtNodes``.  residual (N, overwritten) and rows
+    (row band storage, accumulated) are outputs.
     """
     length = cable.element_length
     EA = cable.EA
@@ -221,6 +239,7 @@ def assemble_cable(q, v, acc, cable, seabed, gauss, fluid, c_mass, c_damp, c_sti
     dn_dv = np.zeros((3, 3))
     kc = np.zeros((3, 3))
     dc = np.zeros((3, 3))
+    blk = np.zeros((3, 3))
     nvec = np.zeros(3)
     fvec = np.zeros(3)
     ta = np.zeros(3)
@@ -331,20 +350,22 @@ def assemble_cable(q, v, acc, cable, seabed, gauss, fluid, c_mass, c_damp, c_sti
                                     kc[c, d] = kn * nn - fr * kn * seabed_normal[d]
                                     dc[c, d] = cn * nn - fr * cn * seabed_normal[d] + fn / friction_velocity * (
                                         mu_axial * lin_a * ta[c] * ta[d] + mu_transverse * lin_b * tb[c] * tb[d])
+                            for c in range(3):
+                                for d in range(3):
+                                    blk[c, d] = c_stiff * kc[c, d] + c_damp * dc[c, d]
                             for k in range(4):
                                 for m in range(4):
                                     fac = wq * s[k] * s[m]
                                     for c in range(3):
                                         for d in range(3):
-                                            _add_band(ab, base + 3 * k + c, base + 3 * m + d,
-                                                      fac * (c_stiff * kc[c, d] + c_damp * dc[c, d]))
+                                            _add_band(rows, base + 3 * k + c, base + 3 * m + d, fac * blk[c, d])
             if want_jacobian:
                 # mass
                 for k in range(4):
                     for m in range(4):
                         fac = (c_mass + c_damp * mass_damping) * wq * mu * s[k] * s[m]
                         for c in range(3):
-                            _add_band(ab, base + 3 * k + c, base + 3 * m + c, fac)
+                            _add_band(rows, base + 3 * k + c, base + 3 * m + c, fac)
                 # axial tangents: dn/dr' and dn/dv'
                 for c in range(3):
                     for d in range(3):
@@ -352,16 +373,19 @@ def assemble_cable(q, v, acc, cable, seabed, gauss, fluid, c_mass, c_damp, c_sti
                             vp[d] - 2.0 * rate * inv_l2 * rp[d])
                         dn_dv[c, d] = damping[e] * inv_l2 * rp[c] * rp[d]
                     dn_dr[c, c] += a_tot
+                for c in range(3):
+                    for d in range(3):
+                        blk[c, d] = c_stiff * dn_dr[c, d] + c_damp * dn_dv[c, d]
                 for k in range(4):
                     for m in range(4):
                         fac = wq * ds[k] * ds[m]
                         fb = wq * EI[e] * dds[k] * dds[m]
                         for c in range(3):
                             for d in range(3):
-                                val = fac * (c_stiff * dn_dr[c, d] + c_damp * dn_dv[c, d])
+                                val = fac * blk[c, d]
                                 if c == d:
                                     val += c_stiff * fb
-                                _add_band(ab, base + 3 * k + c, base + 3 * m + d, val)
+                                _add_band(rows, base + 3 * k + c, base + 3 * m + d, val)
         # --- Morison loads: nodal values, distributed linearly along the element (IV.73-74)
         if rho_fluid > 0.0:
             area = 0.25 * math.pi * diameter[e] ** 2
@@ -418,7 +442,7 @@ def assemble_cable(q, v, acc, cable, seabed, gauss, fluid, c_mass, c_damp, c_sti
                         fac = pw[k]
                         for c in range(3):
                             for d in range(3):
-                                _add_band(ab, base + 3 * k + c, nb + d,
+                                _add_band(rows, base + 3 * k + c, nb + d,
                                           fac * (c_damp * dc[c, d] + c_mass * kc[c, d]))
                     # dependence on the nodal slope through t = r'/|r'|: df/dt (I - t t^T)/|r'|
                     if c_stiff != 0.0:
@@ -447,7 +471,7 @@ def assemble_cable(q, v, acc, cable, seabed, gauss, fluid, c_mass, c_damp, c_sti
                             fac = -pw[k] * c_stiff
                             for c in range(3):
                                 for d in range(3):
-                                    _add_band(ab, base + 3 * k + c, nb + 3 + d, fac * dc[c, d])
+                                    _add_band(rows, base + 3 * k + c, nb + 3 + d, fac * dc[c, d])
     # --- point masses / buoys at nodes
     n_nodes = n_elem + 1
     for node in range(n_nodes):
@@ -455,7 +479,7 @@ def assemble_cable(q, v, acc, cable, seabed, gauss, fluid, c_mass, c_damp, c_sti
         for c in range(3):
             residual[nb + c] += point_mass[node] * acc[nb + c] - point_force[node, c]
             if want_jacobian:
-                _add_band(ab, nb + c, nb + c, c_mass * point_mass[node])
+                _add_band(rows, nb + c, nb + c, c_mass * point_mass[node])
 
 
 @njit(cache=True)
@@ -553,7 +577,8 @@ def evaluate_points(q, length, element, xi_bar):
 
 @njit(cache=True)
 def eliminate(ab, rhs, dofs):
-    """Replace rows and columns ``dofs`` of a band matrix by the identity, rhs by 0."""
+    """Replace rows and columns ``dofs`` of a band matrix (LAPACK storage) by the
+    identity, rhs by 0."""
     n = ab.shape[1]
     for i in dofs:
         for r in range(ab.shape[0]):
@@ -563,6 +588,21 @@ def eliminate(ab, rhs, dofs):
         for j in range(lo, hi):
             ab[BAND + i - j, j] = 0.0
         ab[BAND, i] = 1.0
+        rhs[i] = 0.0
+
+
+@njit(cache=True)
+def eliminate_rows(rows, rhs, dofs):
+    """:func:`eliminate` for row-major band storage ``rows[i, BAND + j - i]``."""
+    n = rows.shape[0]
+    for i in dofs:
+        for c in range(rows.shape[1]):
+            rows[i, c] = 0.0
+        lo = max(0, i - BAND)
+        hi = min(n, i + BAND + 1)
+        for r in range(lo, hi):
+            rows[r, BAND + i - r] = 0.0
+        rows[i, BAND] = 1.0
         rhs[i] = 0.0
 
 
@@ -598,6 +638,49 @@ def band_lu_solve(ab, rhs):
 
 
 @njit(cache=True)
+def band_rows_lu_solve(rows, rhs):
+    """:func:`band_lu_solve` for row-major band storage ``rows[i, BAND + j - i]`` (the
+    same operations in the same order, so the same result to the last bit; the rows are
+    contiguous, which the compiler vectorises).  Returns False when a pivot vanishes."""
+    n = rows.shape[0]
+    scale = 0.0
+    for j in range(n):
+        scale = max(scale, abs(rows[j, BAND]))
+    for k in range(n):
+        pivot = rows[k, BAND]
+        if abs(pivot) <= 1e-13 * scale:
+            return False
+        hi = min(n - 1, k + BAND)
+        for i in range(k + 1, hi + 1):
+            factor = rows[i, BAND + k - i] / pivot
+            if factor == 0.0:
+                continue
+            rows[i, BAND + k - i] = factor
+            off_i = BAND - i
+            off_k = BAND - k
+            for j in range(k + 1, hi + 1):
+                rows[i, off_i + j] -= factor * rows[k, off_k + j]
+            rhs[i] -= factor * rhs[k]
+    for k in range(n - 1, -1, -1):
+        acc = rhs[k]
+        hi = min(n - 1, k + BAND)
+        for j in range(k + 1, hi + 1):
+            acc -= rows[k, BAND + j - k] * rhs[j]
+        rhs[k] = acc / rows[k, BAND]
+    return True
+
+
+@njit(cache=True)
+def slopes_flipped(q_old, q_new):
+    """True if any nodal slope turned by more than 90 degrees between q_old and q_new."""
+    for node in range(q_old.shape[0] // 6):
+        b = 6 * node + 3
+        if q_old[b] * q_new[b] + q_old[b + 1] * q_new[b + 1] + q_old[b + 2] * q_new[b + 2] <= 0.0:
+            return True
+    return False
+
+
+@njit(cache=True)
 def generalized_alpha_newton(q_base, v_base, acc_guess, acc_old, a_old, alpha_m, alpha_f, beta, gamma, h,
                              fixed, free_mask, prescribed_q, prescribed_v, tol, max_iterations,
                              cable, seabed, gauss, fluid):
@@ -612,7 +695,8 @@ def generalized_alpha_newton(q_base, v_base, acc_guess, acc_old, a_old, alpha_m,
     gamma_p = h * gamma * scale
     acc = acc_guess.copy()
     residual = np.zeros(n)
-    ab = np.zeros((2 * BAND + 1, n))
+    rows = np.zeros((n, 2 * BAND + 1))
+    rhs = np.zeros(n)
     q = np.zeros(n)
     v = np.zeros(n)
     a_new = np.zeros(n)
@@ -628,8 +712,8 @@ def generalized_alpha_newton(q_base, v_base, acc_guess, acc_old, a_old, alpha_m,
         for k in range(fixed.shape[0]):
             q[fixed[k]] = prescribed_q[k]
             v[fixed[k]] = prescribed_v[k]
-        ab[:, :] = 0.0
-        assemble_cable(q, v, acc, cable, seabed, gauss, fluid, 1.0, gamma_p, beta_p, True, residual, ab)
+        rows[:, :] = 0.0
+        assemble_cable_rows(q, v, acc, cable, seabed, gauss, fluid, 1.0, gamma_p, beta_p, True, residual, rows)
         norm = 0.0
         for i in range(n):
             if free_mask[i]:
@@ -645,9 +729,10 @@ def generalized_alpha_newton(q_base, v_base, acc_guess, acc_old, a_old, alpha_m,
             for i in range(n):
                 acc[i] = previous_acc[i] + relax * direction[i]
             continue
-        rhs = -residual
-        eliminate(ab, rhs, fixed)
-        if not band_lu_solve(ab, rhs):
+        for i in range(n):
+            rhs[i] = -residual[i]
+        eliminate_rows(rows, rhs, fixed)
+        if not band_rows_lu_solve(rows, rhs):
             return 2, q, v, acc, a_new, residual, it
         previous_norm = norm
         relax = 1.0

@@ -107,7 +107,8 @@ def quiet_stdout():
 
 def run_moordyn(path, period, duration, dt, n_lines=1):
     """MoorDyn run with every coupled fairlead moved in surge; returns times, fairlead
-    tensions (n, n_lines), static tensions (n_lines,) and the wall time of the time loop."""
+    tensions (n, n_lines), static tensions (n_lines,) and the wall time of the time loop.
+    A run whose tension turns non-finite stops there (its record ends early)."""
     import moordyn
 
     model = read_moordyn(path)
@@ -129,6 +130,8 @@ def run_moordyn(path, period, duration, dt, n_lines=1):
             forces = np.asarray(moordyn.Step(system, x.tolist(), v.tolist(), t, dt)).reshape(n_lines, 3)
             times.append(t + dt)
             tensions.append(np.linalg.norm(forces, axis=1))
+            if not np.all(np.isfinite(tensions[-1])):
+                break  # diverged: the caller sees a record shorter than the duration
         wall = time.perf_counter() - start
         moordyn.Close(system)
     return np.array(times), np.array(tensions), static, wall
