@@ -1,16 +1,30 @@
 """Mooring dynamics benchmark: the three-line OC4-DeepCwind system (prototype, thesis
 Table V.10), every fairlead moved with the platform in surge (8 m, period 20 s), 600 s.
 
-moorfsi (ANCF, implicit generalised-alpha) against MoorDyn (lumped mass, explicit), in
-one run, each at the coarsest of its settings whose tension amplitude stays within 1 %
-of its own finest setting (calibrated here on line 1 over 100 s).  Prints wall times,
-real-time factor and the ratio; ``--json PATH`` writes
+moorfsi (ANCF, implicit generalised-alpha) against MoorDyn (lumped mass, explicit; its default time scheme),
+each with its own ladder of discretisations, judged against one common reference:
+
+* every ladder run is the full benchmark (3 lines, ``--duration`` s), timed once;
+  MoorDyn climbs, for each segment count, through steps ``dtM = 0.05 s / n`` (so the
+  step divides the 0.05 s coupling step exactly) until a run diverges; moorfsi climbs,
+  for each element count and generalised-alpha rho_inf (0.8, the default, and 0), through
+  its steps until a run diverges;
+* accuracy: the first-harmonic amplitude of line 1's fairlead tension over the last two
+  periods; the **common reference** is the mean of one fine run of each code (line 1
+  alone: the lines are independent, so line 1 of the three-line run is the same
+  computation), and the two fine runs' difference is reported;
+* each code's setting is the fastest ladder run within ``--tolerance`` (1 %) of the
+  common reference; the two chosen settings are then timed ``--repeat`` more times,
+  interleaved (MoorDyn, moorfsi, MoorDyn, ...), and the medians give the ratio.
+
+Every run is reported (ladder and repeats).  ``--json PATH`` writes
 
     {"wall_s": {"moorfsi": .., "moordyn": ..}, "ratio_moordyn_over_moorfsi": ..,
-     "realtime_factor_moorfsi": .., ...}
+     "realtime_factor_moorfsi": .., "common_reference_amplitude_N": ..,
+     "settings": {"moordyn": {chosen.., "ladder": [...], "reference": {...}, "repeats_s": [...]},
+                  "moorfsi": {...}}, ...}
 
-"Tension amplitude" is the first-harmonic amplitude of line 1's fairlead tension.
-Times are medians of ``--repeat`` runs on one core (set OMP/numba threads to 1).
+Times are wall-clock seconds of the time loops on one core (OMP/numba threads 1).
 """
 
 from __future__ import annotations
@@ -20,6 +34,7 @@ import json
 import os
 import statistics
 import tempfile
+import time
 from pathlib import Path
 
 os.environ.setdefault("NUMBA_NUM_THREADS", "1")
@@ -28,12 +43,20 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 import numpy as np  # noqa: E402
 
 from moorfsi.analysis import first_harmonic  # noqa: E402
+from moorfsi.mooring.dynamics import CableDivergenceError  # noqa: E402
 from moorfsi.validation.oc4_moordyn import HARMONIC_SAMPLES, oc4_input, run_moordyn, run_moorfsi  # noqa: E402
 
 PERIOD = 20.0
-# (segments, dtM) for MoorDyn and (elements, step) for moorfsi, cheapest first; last = finest
-MOORDYN_LADDER = [(10, 4e-3), (20, 2e-3), (40, 1e-3), (80, 5e-4)]
-MOORFSI_LADDER = [(10, 0.4), (10, 0.2), (20, 0.4), (20, 0.2), (20, 0.1), (40, 0.1), (80, 0.05)]
+COUPLING_DT = 0.05  # MoorDyn is called every 0.05 s; its dtM divides this step
+# MoorDyn: segments -> substeps n per coupling step (dtM = 0.05 / n), climbed until divergence
+MOORDYN_LADDER = {10: [25, 12, 10, 9, 8, 7, 6, 5], 20: [25, 12, 10, 9, 8, 7, 6, 5],
+                  40: [50, 25, 12, 10, 9, 8, 7]}
+MOORDYN_REFERENCE = (80, 100)  # 80 segments, dtM = 5e-4 s
+# moorfsi: (elements, rho_inf) -> steps (s), climbed until a run diverges; rho_inf = 0
+# damps the unresolved high frequencies (seabed contact) fully, second order all the same
+MOORFSI_LADDER = {(10, 0.8): [0.1, 0.2, 0.4, 0.8], (10, 0.0): [0.1, 0.2, 0.4, 0.8],
+                  (20, 0.8): [0.2, 0.4, 0.8], (20, 0.0): [0.2, 0.4, 0.8], (40, 0.8): [0.2, 0.4, 0.8]}
+MOORFSI_REFERENCE = (80, 0.05, 0.8)
 
 
 def amplitude(t, y, t_from):
@@ -42,71 +65,151 @@ def amplitude(t, y, t_from):
     return first_harmonic(t, y, PERIOD, t_from, 2, resample=HARMONIC_SAMPLES).amplitude
 
 
-def calibrate(tmp: Path, duration: float):
-    """Coarsest setting of each code within 1 % of its finest (line 1, `duration` s)."""
-    rows = {"moordyn": [], "moorfsi": []}
-    for segments, dtm in MOORDYN_LADDER:
-        path = oc4_input(tmp / f"md_{segments}.dat", segments, dtm)
-        t, y, _, wall = run_moordyn(path, PERIOD, duration, dt=0.05)
-        rows["moordyn"].append(((segments, dtm), amplitude(t, y[:, 0], duration - 2 * PERIOD), wall))
-    for elements, step in MOORFSI_LADDER:
-        path = oc4_input(tmp / f"mf_{elements}.dat", elements, 1e-3)
-        t, y, _, wall = run_moorfsi(path, PERIOD, duration, step)
-        rows["moorfsi"].append(((elements, step), amplitude(t, y[:, 0], duration - 2 * PERIOD), wall))
-    chosen = {}
-    for code, table in rows.items():
-        reference = table[-1][1]
-        ok = [r for r in table if abs(r[1] - reference) / reference <= 0.01]
-        chosen[code] = min(ok, key=lambda r: r[2])
-    return rows, chosen
+def _moordyn(tmp: Path, segments: int, substeps: int, duration: float, n_lines: int):
+    dtm = COUPLING_DT / substeps
+    path = oc4_input(tmp / f"md_{segments}_{substeps}_{n_lines}.dat", segments, dtm, n_lines=n_lines)
+    start = time.perf_counter()
+    try:
+        t, y, _, wall = run_moordyn(path, PERIOD, duration, dt=COUPLING_DT, n_lines=n_lines)
+        stable = bool(len(t) and t[-1] >= duration - 1e-9 and np.all(np.isfinite(y))
+                      and np.max(y) < 1e3 * np.median(y[:, 0]))
+    except Exception as exc:  # MoorDyn reports a failed step as an error
+        print(f"    MoorDyn {segments} segments, dtM {dtm:.3g}: {type(exc).__name__}: {exc}")
+        t, y, wall, stable = None, None, time.perf_counter() - start, False
+    amp = amplitude(t, y[:, 0], duration - 2 * PERIOD) if stable else None
+    return {"segments": segments, "dtM_s": dtm, "substeps_per_coupling_step": substeps,
+            "amplitude_N": amp, "wall_s": wall, "stable": stable}
+
+
+def _moorfsi(tmp: Path, elements: int, step: float, rho_inf: float, duration: float, n_lines: int):
+    path = oc4_input(tmp / f"mf_{elements}_{n_lines}.dat", elements, 1e-3, n_lines=n_lines)
+    start = time.perf_counter()
+    try:
+        t, y, _, wall = run_moorfsi(path, PERIOD, duration, step, n_lines=n_lines, rho_inf=rho_inf)
+        stable = bool(np.all(np.isfinite(y)))
+    except CableDivergenceError as exc:
+        print(f"    moorfsi {elements} elements, step {step:g} s: diverged: {exc}")
+        t, y, wall, stable = None, None, time.perf_counter() - start, False
+    amp = amplitude(t, y[:, 0], duration - 2 * PERIOD) if stable else None
+    return {"elements": elements, "step_s": step, "rho_inf": rho_inf, "amplitude_N": amp, "wall_s": wall,
+            "stable": stable}
+
+
+def _error(run, reference):
+    if run["amplitude_N"] is None:
+        return None
+    return (run["amplitude_N"] - reference) / reference
+
+
+def _ladders(tmp: Path, duration: float):
+    """Both ladders, a MoorDyn segment count and a moorfsi element count in turn (so that
+    load from other jobs falls on both codes alike); each climbs until a run diverges."""
+    md_counts, mf_counts = list(MOORDYN_LADDER), list(MOORFSI_LADDER)
+    md_rows, mf_rows = [], []
+    for k in range(max(len(md_counts), len(mf_counts))):
+        if k < len(md_counts):
+            segments = md_counts[k]
+            for substeps in MOORDYN_LADDER[segments]:
+                run = _moordyn(tmp, segments, substeps, duration, 3)
+                md_rows.append(run)
+                _print_run("moordyn", run)
+                if not run["stable"]:
+                    break
+        if k < len(mf_counts):
+            elements, rho_inf = mf_counts[k]
+            for step in MOORFSI_LADDER[mf_counts[k]]:
+                run = _moorfsi(tmp, elements, step, rho_inf, duration, 3)
+                mf_rows.append(run)
+                _print_run("moorfsi", run)
+                if not run["stable"]:
+                    break
+    return md_rows, mf_rows
+
+
+def _print_run(code, run, reference=None):
+    setting = (f"{run['segments']:3d} seg., dtM {run['dtM_s']:.3e} s" if code == "moordyn"
+               else f"{run['elements']:3d} el., step {run['step_s']:.3g} s, rho {run['rho_inf']:g}")
+    amp = f"{run['amplitude_N']:12.1f}" if run["amplitude_N"] is not None else f"{'diverged':>12s}"
+    err = ""
+    if reference is not None and run["amplitude_N"] is not None:
+        err = f"{100 * _error(run, reference):+8.3f} %"
+    print(f"  {code:8s} {setting:28s} {amp} {err:>10s} {run['wall_s']:9.2f} s", flush=True)
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", type=Path, help="write the results here")
     parser.add_argument("--duration", type=float, default=600.0, help="simulated time (s)")
-    parser.add_argument("--repeat", type=int, default=3, help="timed runs per code (median)")
-    parser.add_argument("--calibration", type=float, default=100.0, help="calibration run length (s)")
+    parser.add_argument("--repeat", type=int, default=3, help="further timed runs of each chosen setting")
+    parser.add_argument("--tolerance", type=float, default=0.01,
+                        help="largest relative error of the amplitude against the common reference")
     args = parser.parse_args(argv)
     with tempfile.TemporaryDirectory() as tmp_name:
         tmp = Path(tmp_name)
-        rows, chosen = calibrate(tmp, args.calibration)
-        print("calibration (line 1, %g s): setting, tension amplitude (N), wall (s)" % args.calibration)
-        for code, table in rows.items():
-            for setting, amp, wall in table:
-                mark = "  <- chosen" if setting == chosen[code][0] else ""
-                print(f"  {code:8s} {str(setting):14s} {amp:12.1f} {wall:8.3f}{mark}")
-        (segments, dtm), (elements, step) = chosen["moordyn"][0], chosen["moorfsi"][0]
-        md_path = oc4_input(tmp / "md3.dat", segments, dtm, n_lines=3)
-        mf_path = oc4_input(tmp / "mf3.dat", elements, 1e-3, n_lines=3)
-        walls = {"moordyn": [], "moorfsi": []}
-        amps = {}
+        print(f"fine runs (line 1, {args.duration:g} s):")
+        md_ref = _moordyn(tmp, *MOORDYN_REFERENCE, args.duration, 1)
+        _print_run("moordyn", md_ref)
+        mf_ref = _moorfsi(tmp, *MOORFSI_REFERENCE, args.duration, 1)
+        _print_run("moorfsi", mf_ref)
+        reference = 0.5 * (md_ref["amplitude_N"] + mf_ref["amplitude_N"])
+        fine_diff = (mf_ref["amplitude_N"] - md_ref["amplitude_N"]) / md_ref["amplitude_N"]
+        print(f"  common reference {reference:.1f} N; the fine runs differ by {100 * fine_diff:+.3f} %")
+        print(f"ladders (3 lines, {args.duration:g} s, one run each):")
+        md_rows, mf_rows = _ladders(tmp, args.duration)
+        chosen = {}
+        for code, rows in (("moordyn", md_rows), ("moorfsi", mf_rows)):
+            for run in rows:
+                run["error_vs_reference"] = _error(run, reference)
+                run["within_tolerance"] = bool(run["error_vs_reference"] is not None
+                                               and abs(run["error_vs_reference"]) <= args.tolerance)
+            ok = [run for run in rows if run["within_tolerance"]]
+            if not ok:
+                raise SystemExit(f"{code}: no ladder run within {args.tolerance:.1%} of the common reference")
+            chosen[code] = min(ok, key=lambda run: run["wall_s"])
+        print(f"\nladders against the common reference {reference:.1f} N (line 1 first harmonic):")
+        print(f"  {'code':8s} {'setting':28s} {'amplitude N':>12s} {'error':>10s} {'wall':>11s}")
+        for code, rows in (("moordyn", md_rows), ("moorfsi", mf_rows)):
+            for run in rows:
+                _print_run(code, run, reference)
+        md, mf = chosen["moordyn"], chosen["moorfsi"]
+        print(f"\nchosen: MoorDyn {md['segments']} segments, dtM {md['dtM_s']:.3e} s; "
+              f"moorfsi {mf['elements']} elements, step {mf['step_s']:g} s, rho_inf {mf['rho_inf']:g}; "
+              f"{args.repeat} more runs each, interleaved")
+        repeats = {"moordyn": [md["wall_s"]], "moorfsi": [mf["wall_s"]]}
         for _ in range(args.repeat):
-            t, y, _, wall = run_moordyn(md_path, PERIOD, args.duration, dt=0.05, n_lines=3)
-            walls["moordyn"].append(wall)
-            amps["moordyn"] = amplitude(t, y[:, 0], args.duration - 2 * PERIOD)
-            t, y, _, wall = run_moorfsi(mf_path, PERIOD, args.duration, step, n_lines=3)
-            walls["moorfsi"].append(wall)
-            amps["moorfsi"] = amplitude(t, y[:, 0], args.duration - 2 * PERIOD)
-    wall = {k: statistics.median(v) for k, v in walls.items()}
+            run = _moordyn(tmp, md["segments"], md["substeps_per_coupling_step"], args.duration, 3)
+            repeats["moordyn"].append(run["wall_s"])
+            run = _moorfsi(tmp, mf["elements"], mf["step_s"], mf["rho_inf"], args.duration, 3)
+            repeats["moorfsi"].append(run["wall_s"])
+    wall = {k: statistics.median(v) for k, v in repeats.items()}
+    settings = {
+        "moordyn": {"segments": md["segments"], "dtM_s": md["dtM_s"], "coupling_dt_s": COUPLING_DT,
+                    "time_scheme": "MoorDyn default (no tScheme option in the file)", "amplitude_N": md["amplitude_N"],
+                    "error_vs_reference": md["error_vs_reference"], "walls_s": repeats["moordyn"],
+                    "reference": md_ref, "ladder": md_rows},
+        "moorfsi": {"elements": mf["elements"], "step_s": mf["step_s"], "rho_inf": mf["rho_inf"],
+                    "amplitude_N": mf["amplitude_N"], "error_vs_reference": mf["error_vs_reference"],
+                    "walls_s": repeats["moorfsi"], "reference": mf_ref, "ladder": mf_rows},
+    }
     result = {
         "wall_s": wall,
         "ratio_moordyn_over_moorfsi": wall["moordyn"] / wall["moorfsi"],
         "realtime_factor_moorfsi": args.duration / wall["moorfsi"],
         "realtime_factor_moordyn": args.duration / wall["moordyn"],
         "simulated_s": args.duration,
-        "settings": {"moordyn": {"segments": segments, "dtM_s": dtm, "coupling_dt_s": 0.05},
-                     "moorfsi": {"elements": elements, "step_s": step}},
-        "line1_tension_amplitude_N": amps,
+        "common_reference_amplitude_N": reference,
+        "fine_runs_relative_difference": fine_diff,
+        "tolerance": args.tolerance,
+        "settings": settings,
+        "line1_tension_amplitude_N": {"moordyn": md["amplitude_N"], "moorfsi": mf["amplitude_N"]},
         "repeats": args.repeat,
+        "timing": "wall time of the time loops, median of the ladder run and the repeats",
     }
-    print(f"\n3 lines, {args.duration:g} s, median of {args.repeat}:")
-    print(f"  {'code':8s} {'setting':22s} {'wall (s)':>9s} {'x real time':>12s}")
-    print(f"  {'moorfsi':8s} {f'{elements} el., dt {step} s':22s} {wall['moorfsi']:9.3f} "
-          f"{result['realtime_factor_moorfsi']:12.1f}")
-    print(f"  {'moordyn':8s} {f'{segments} seg., dtM {dtm} s':22s} {wall['moordyn']:9.3f} "
-          f"{result['realtime_factor_moordyn']:12.1f}")
-    print(f"  ratio moordyn / moorfsi = {result['ratio_moordyn_over_moorfsi']:.2f}")
+    print(f"\n3 lines, {args.duration:g} s, median of {args.repeat + 1} runs "
+          f"(MoorDyn {', '.join(f'{w:.2f}' for w in repeats['moordyn'])} s; "
+          f"moorfsi {', '.join(f'{w:.2f}' for w in repeats['moorfsi'])} s):")
+    print(f"  moorfsi {wall['moorfsi']:.3f} s ({result['realtime_factor_moorfsi']:.1f}x real time), "
+          f"MoorDyn {wall['moordyn']:.3f} s; ratio MoorDyn / moorfsi = {result['ratio_moordyn_over_moorfsi']:.2f}")
     if args.json:
         args.json.write_text(json.dumps(result, indent=2) + "\n")
     return result

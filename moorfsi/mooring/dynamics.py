@@ -47,9 +47,7 @@ def _eliminate(ab, rhs, dofs):
 
 def _slopes_flipped(q_old, q_new) -> bool:
     """True if any nodal slope turned by more than 90 degrees in one step."""
-    old = q_old.reshape(-1, 6)[:, 3:]
-    new = q_new.reshape(-1, 6)[:, 3:]
-    return bool(np.any(np.einsum("ij,ij->i", old, new) <= 0.0))
+    return bool(kern.slopes_flipped(np.ascontiguousarray(q_old, float), np.ascontiguousarray(q_new, float)))
 
 
 def band_solve(ab, rhs):
@@ -236,17 +234,27 @@ class CableSimulation:
         self._record()
 
     # -------------------------------------------------------------- one step
+    def _prescribed(self, t):
+        """Positions, velocities and accelerations of the prescribed unknowns at ``t``, in
+        the order of ``self.fixed`` (node by node, x y z)."""
+        nodes = sorted(self.cable.constraints)
+        if not nodes:
+            empty = np.zeros(0)
+            return empty, empty, empty
+        motions = [self.cable.constraints[n] for n in nodes]
+        return (np.concatenate([np.asarray(m.position(t), float).reshape(3) for m in motions]),
+                np.concatenate([np.asarray(m.velocity(t), float).reshape(3) for m in motions]),
+                np.concatenate([np.asarray(m.acceleration(t), float).reshape(3) for m in motions]))
+
     def _try_step(self, h):
         """One step of size h; returns (state, residual, iterations) or None on failure."""
         s, p, cable = self.state, self.scheme, self.cable
         t1 = s.t + h
         q_base = s.q + h * s.v + h * h * (0.5 - p.beta) * s.a
         v_base = s.v + h * (1 - p.gamma) * s.a
-        tmp_q, tmp_v, tmp_a = np.zeros_like(s.q), np.zeros_like(s.q), np.zeros_like(s.q)
-        apply_constraints(cable, tmp_q, tmp_v, tmp_a, t1)
-        prescribed_q, prescribed_v = tmp_q[self.fixed], tmp_v[self.fixed]
+        prescribed_q, prescribed_v, prescribed_a = self._prescribed(t1)
         acc = s.acc.copy()
-        acc[self.fixed] = tmp_a[self.fixed]
+        acc[self.fixed] = prescribed_a
         # fluid kinematics once per step, at the predicted node positions
         predicted = q_base + h * h * p.beta * s.a
         fluid = cable.fluid_at_nodes(predicted, t1)
@@ -255,9 +263,9 @@ class CableSimulation:
             q_base, v_base, acc, s.acc, s.a, p.alpha_m, p.alpha_f, p.beta, p.gamma, h, self.fixed,
             self._free_mask, prescribed_q, prescribed_v, self.tol, self.max_iterations,
             properties, seabed, gauss, fluid)
-        if status != 0 or _slopes_flipped(s.q, q):
+        if status != 0 or kern.slopes_flipped(s.q, q):
             return None  # not converged, NaN, zero pivot, or a folded ANCF branch
-        a_new[self.fixed] = tmp_a[self.fixed]
+        a_new[self.fixed] = prescribed_a
         return CableState(t1, q, v, acc, a_new), r, it
 
     def steps(self, t_end: float | None = None):

@@ -143,9 +143,10 @@ def _coupled_forces(system, n_lines):
     return [moordyn.GetPointForce(moordyn.GetPoint(system, 2 * i + 2)) for i in range(n_lines)]
 
 
-def run_moorfsi(path, period, duration, step, elements=None, n_lines=1):
+def run_moorfsi(path, period, duration, step, elements=None, n_lines=1, rho_inf=0.8):
     """Our run of the same file; returns times, tensions (n, n_lines), static tensions,
-    wall time of the time loops (all lines)."""
+    wall time of the time loops (all lines).  ``rho_inf``: the generalised-alpha
+    spectral radius at infinite frequency."""
     model = read_moordyn(path)
     cables = build_cables(model, elements)
     statics = static_lines(model, cables)
@@ -157,7 +158,7 @@ def run_moorfsi(path, period, duration, step, elements=None, n_lines=1):
         p0 = model.points[str(2 * i + 2)].position.copy()
         cable.prescribe_node(-1, PrescribedMotion.from_function(
             lambda t, p0=p0: p0 + np.array([surge(t, period), 0.0, 0.0]), step=1e-5))
-        sim = CableSimulation(cable, statics[lid][0], step=step, rho_inf=0.8)
+        sim = CableSimulation(cable, statics[lid][0], step=step, rho_inf=rho_inf)
         start = time.perf_counter()
         sim.advance(duration)
         wall += time.perf_counter() - start
