@@ -33,10 +33,12 @@ import argparse
 import json
 import os
 import statistics
+import sys
 import tempfile
 import time
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # this checkout's moorfsi
 os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
@@ -50,12 +52,12 @@ PERIOD = 20.0
 COUPLING_DT = 0.05  # MoorDyn is called every 0.05 s; its dtM divides this step
 # MoorDyn: segments -> substeps n per coupling step (dtM = 0.05 / n), climbed until divergence
 MOORDYN_LADDER = {10: [25, 12, 10, 9, 8, 7, 6, 5], 20: [25, 12, 10, 9, 8, 7, 6, 5],
-                  40: [50, 25, 12, 10, 9, 8, 7]}
+                  40: [25, 12, 10, 9, 8, 7]}
 MOORDYN_REFERENCE = (80, 100)  # 80 segments, dtM = 5e-4 s
 # moorfsi: (elements, rho_inf) -> steps (s), climbed until a run diverges; rho_inf = 0
 # damps the unresolved high frequencies (seabed contact) fully, second order all the same
 MOORFSI_LADDER = {(10, 0.8): [0.1, 0.2, 0.4, 0.8], (10, 0.0): [0.1, 0.2, 0.4, 0.8],
-                  (20, 0.8): [0.2, 0.4, 0.8], (20, 0.0): [0.2, 0.4, 0.8], (40, 0.8): [0.2, 0.4, 0.8]}
+                  (20, 0.8): [0.2, 0.4, 0.8], (20, 0.0): [0.2, 0.4, 0.8], (40, 0.8): [0.4, 0.8]}
 MOORFSI_REFERENCE = (80, 0.05, 0.8)
 
 

@@ -129,3 +129,68 @@ def test_kernel_bundles_are_built_once_and_follow_parameter_changes():
     _, ab_int = cable.assemble(q, v, a, 0.0, 1, 0, 1)
     assert np.array_equal(ab_int, ab_float)
     assert len(kern.assemble_cable.signatures) == compiled
+
+
+def _random_band(n, rng):
+    """A diagonally dominant band matrix in both storages: LAPACK (2 BAND + 1, n) and
+    row-major (n, 2 BAND + 1)."""
+    band = kern.BAND
+    ab = np.zeros((2 * band + 1, n))
+    rows = np.zeros((n, 2 * band + 1))
+    dense = np.zeros((n, n))
+    for i in range(n):
+        for j in range(max(0, i - band), min(n, i + band + 1)):
+            value = rng.standard_normal() + (30.0 if i == j else 0.0)
+            ab[band + i - j, j] = rows[i, band + j - i] = dense[i, j] = value
+    return ab, rows, dense
+
+
+def test_row_band_lu_gives_the_lapack_storage_lu_bit_for_bit():
+    rng = np.random.default_rng(3)
+    for n in (6, 30, 126):
+        ab, rows, dense = _random_band(n, rng)
+        rhs = rng.standard_normal(n)
+        x_lapack, x_rows = rhs.copy(), rhs.copy()
+        assert kern.band_lu_solve(ab, x_lapack) and kern.band_rows_lu_solve(rows, x_rows)
+        assert np.array_equal(x_lapack, x_rows)
+        assert np.allclose(dense @ x_rows, rhs, rtol=0, atol=1e-12)
+
+
+def test_row_storage_elimination_matches_lapack_storage():
+    rng = np.random.default_rng(4)
+    ab, rows, _ = _random_band(40, rng)
+    dofs = np.array([0, 1, 2, 37, 38, 39], dtype=np.int64)
+    r1 = rng.standard_normal(40)
+    r2 = r1.copy()
+    kern.eliminate(ab, r1, dofs)
+    kern.eliminate_rows(rows, r2, dofs)
+    band = kern.BAND
+    for i in range(40):
+        for j in range(max(0, i - band), min(40, i + band + 1)):
+            assert ab[band + i - j, j] == rows[i, band + j - i]
+    assert np.array_equal(r1, r2)
+
+
+def test_assemble_in_lapack_storage_equals_row_storage():
+    cable, q, v, a = _cable(fluid_density=1025.0, friction=0.4)
+    properties, seabed, gauss = cable.kernel_bundles()
+    fluid = cable.fluid_at_nodes(q, 0.3)
+    n = cable.n_dofs
+    r1, r2 = np.zeros(n), np.zeros(n)
+    ab = np.zeros((2 * kern.BAND + 1, n))
+    rows = np.zeros((n, 2 * kern.BAND + 1))
+    kern.assemble_cable(q, v, a, properties, seabed, gauss, fluid, 1.0, 0.3, 0.05, True, r1, ab)
+    kern.assemble_cable_rows(q, v, a, properties, seabed, gauss, fluid, 1.0, 0.3, 0.05, True, r2, rows)
+    assert np.array_equal(r1, r2)
+    band = kern.BAND
+    for i in range(n):
+        for j in range(max(0, i - band), min(n, i + band + 1)):
+            assert ab[band + i - j, j] == rows[i, band + j - i]
+
+
+def test_slopes_flipped_kernel():
+    q = np.tile([0.0, 0.0, 0.0, 1.0, 0.0, 0.0], 4)
+    turned = q.copy()
+    turned[6 * 2 + 3:6 * 2 + 6] = [-0.1, 1.0, 0.0]  # node 2 turned by more than 90 degrees
+    assert not kern.slopes_flipped(q, q)
+    assert kern.slopes_flipped(q, turned)
