@@ -107,7 +107,8 @@ def quiet_stdout():
 
 def run_moordyn(path, period, duration, dt, n_lines=1):
     """MoorDyn run with every coupled fairlead moved in surge; returns times, fairlead
-    tensions (n, n_lines), static tensions (n_lines,) and the wall time of the time loop."""
+    tensions (n, n_lines), static tensions (n_lines,) and the wall time of the time loop.
+    A run whose tension turns non-finite stops there (its record ends early)."""
     import moordyn
 
     model = read_moordyn(path)
@@ -129,6 +130,8 @@ def run_moordyn(path, period, duration, dt, n_lines=1):
             forces = np.asarray(moordyn.Step(system, x.tolist(), v.tolist(), t, dt)).reshape(n_lines, 3)
             times.append(t + dt)
             tensions.append(np.linalg.norm(forces, axis=1))
+            if not np.all(np.isfinite(tensions[-1])):
+                break  # diverged: the caller sees a record shorter than the duration
         wall = time.perf_counter() - start
         moordyn.Close(system)
     return np.array(times), np.array(tensions), static, wall
@@ -140,9 +143,10 @@ def _coupled_forces(system, n_lines):
     return [moordyn.GetPointForce(moordyn.GetPoint(system, 2 * i + 2)) for i in range(n_lines)]
 
 
-def run_moorfsi(path, period, duration, step, elements=None, n_lines=1):
+def run_moorfsi(path, period, duration, step, elements=None, n_lines=1, rho_inf=0.8):
     """Our run of the same file; returns times, tensions (n, n_lines), static tensions,
-    wall time of the time loops (all lines)."""
+    wall time of the time loops (all lines).  ``rho_inf``: the generalised-alpha
+    spectral radius at infinite frequency."""
     model = read_moordyn(path)
     cables = build_cables(model, elements)
     statics = static_lines(model, cables)
@@ -154,7 +158,7 @@ def run_moorfsi(path, period, duration, step, elements=None, n_lines=1):
         p0 = model.points[str(2 * i + 2)].position.copy()
         cable.prescribe_node(-1, PrescribedMotion.from_function(
             lambda t, p0=p0: p0 + np.array([surge(t, period), 0.0, 0.0]), step=1e-5))
-        sim = CableSimulation(cable, statics[lid][0], step=step, rho_inf=0.8)
+        sim = CableSimulation(cable, statics[lid][0], step=step, rho_inf=rho_inf)
         start = time.perf_counter()
         sim.advance(duration)
         wall += time.perf_counter() - start
