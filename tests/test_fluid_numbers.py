@@ -37,12 +37,13 @@ def sloshing_short():
 
 def test_still_water_stays_still_in_ci():
     """The quick still-water tank for 0.2 s (100 steps): the balanced-force split keeps the
-    velocity at roundoff (README: 1e-13 m/s over 5 s in the quick validation)."""
+    velocity at roundoff (README: 1.1e-14 m/s and a volume change of 3.5e-16 here; 1.2e-13
+    m/s over the quick validation's 5 s)."""
     case = still_water_case(quick=True, duration=0.2)
     rows, triangles, wall, stopped = run_still_water(case)
     assert stopped is None
     assert len(rows) == 100
-    assert rows[:, 1].max() < 1e-11            # m/s; the validation's goal is 1e-3
+    assert rows[:, 1].max() < 1e-12            # m/s; the validation's goal is 1e-3
     assert np.abs(rows[:, 2]).max() < 1e-13     # relative volume change
 
 

@@ -111,10 +111,10 @@ class TwoPhaseSolver:
     in 3D); h_surface: element size at the free surface (m), sets eps = epsilon_factor *
     h_surface; redistance_every: steps between geometric redistancing (0: never);
     air_artificial_viscosity (m^2/s): added to nu_air, weighted by H_eps(phi), so it acts
-    in the air and the air side of the smoothing band only.  Without it the air in the
-    band is accelerated by the water's pressure gradient (density ratio 830, P1 pressure)
-    and the flow goes unstable within 0.05 s on sloshing and slowly (x1.025 per step) on
-    still water; 1e-2 m^2/s damps it (docs/fluid.md gives the measurements).
+    in the air and the air side of the smoothing band only.  It damps the air of the band,
+    which the water's pressure gradient accelerates (density ratio 830, P1 pressure) and
+    which otherwise makes the flow unstable (docs/fluid.md, docs/sloshing.md: what it
+    balances).
     compile_forms: compile the form integrands to C++ (``Compile(realcompile=True)``:
     about 3x faster assembly, 5-10 s of compiler time per form, once); None (default)
     does so for meshes of REALCOMPILE_ELEMENTS elements and more, where it pays off.
@@ -125,22 +125,20 @@ class TwoPhaseSolver:
     for irrotational flow (the water of a wave or a sloshing mode), so there the split is
     the implicit form.  The predictor matrix is one scalar P2 matrix shared by the
     components, each solved by its own CG: a quarter of the element-matrix entries to
-    assemble (the assembly measured 2.3x faster on M1) and half the matrix entries read
-    per CG iteration.  Stability: with D the stress form and A = mu grad :
+    assemble and half the matrix entries read per CG iteration (docs/fluid.md, Speed).  Stability: with D the stress form and A = mu grad :
     grad, 0 <= D <= 2A pointwise (D - 2A is minus 2 mu |skew grad u|^2), so the viscous
     step alone, (M/dt + 2A) u^{n+1} = (M/dt + 2A - D) u^n with mu frozen, has
     amplification factors in (0, 1] at any viscosity.  Implicit A with the transposed
     part lagged (D = A + B, -A <= B <= A) would be only marginally stable (factors down
-    to -1 for pure-strain modes) and did blow up on sloshing at dt nu / h^2 = 0.8
-    (docs/fluid.md).  "full": the coupled implicit form (vector matrix, one CG), for
+    to -1 for pure-strain modes), which is why it is not used (docs/fluid.md).  "full": the coupled implicit form (vector matrix, one CG), for
     viscosity-dominated rotational flows, where the lag costs accuracy.
     """
 
     VISCOUS_FORMS = ("split", "full")
 
     REALCOMPILE_ELEMENTS = 20000
-    #: CG stop: preconditioned residual / that of the rhs.  1e-6 changed the sloshing gauge
-    #: signal by 1.2 % of its dt-halving difference (1e-7: 0.08 %; docs/fluid.md, Speed)
+    #: CG stop: preconditioned residual / that of the rhs (its effect on the sloshing gauge
+    #: signal against the dt-halving difference: docs/fluid.md, Speed)
     VELOCITY_TOLERANCE = 1e-6
     #: velocities u*^n, u*^{n-1}, ... extrapolated in time for the CG's first guess
     EXTRAPOLATION_STATES = 3
@@ -540,8 +538,7 @@ class TwoPhaseSolver:
         """Store u*^n (at self.time) and overwrite self.velocity with the Lagrange
         extrapolation to t_new (s) of the last EXTRAPOLATION_STATES stored u* (fewer after
         set_initial: constant, then linear, then quadratic in time).  Quadratic rather than
-        linear: 24 % fewer CG iterations over 30 sloshing steps (a redistancing every 10
-        steps included) on 10k triangles."""
+        linear because it needs fewer CG iterations (docs/fluid.md, Speed)."""
         history = self._velocity_history
         if len(history) >= self.EXTRAPOLATION_STATES:
             _, stored = history.pop(0)             # reuse the oldest vector
