@@ -2,9 +2,16 @@
 
 - ``fenton-raschii``: our Fenton solver against raschii (test dependency) for seven
   waves from deep to shallow water and H/H_break = 0.1 to 0.9.
-- ``jonswap-hs``: Hs = 4 sqrt(m0) of the discretised JONSWAP spectrum against the
-  input Hs, and the spectral peak against Tp.
-- ``focused-wave-V44``: the V.4.4 focused wave; the linear elevation at (x_f, t_f).
+- ``jonswap-hs``: a discretisation check, Hs = 4 sqrt(m0) of the discretised JONSWAP
+  spectrum against the input Hs (which the default normalisation makes exact over
+  (0, inf)), and the spectral peak against Tp; and the spectral shape against the
+  independent JONSWAP formula of DNV-RP-C205 (2010, 3.5.5), with the literal Goda
+  normalisation (``normalisation="goda"``) reported beside it.
+- ``focused-wave-V44``: the V.4.4 focused wave.  The elevation at (x_f, t_f) is an
+  identity check (the amplitudes are normalised to sum to a_f and the phases vanish at
+  the focus); the comparisons are the thesis's V.16 focus shift and focus time against
+  the linear group-velocity estimate, and the thesis's nonlinear crest (the Hs scale it
+  needed for a 0.06 m crest) against the second-order (Dean & Sharma) crest.
 """
 
 from __future__ import annotations
@@ -21,6 +28,8 @@ import numpy as np  # noqa: E402
 
 from moorfsi.constants import GRAVITY  # noqa: E402
 from moorfsi.validation.registry import Metric, ValidationContext, validation_case  # noqa: E402
+from moorfsi.waves.dispersion import wavenumber  # noqa: E402
+from moorfsi.waves.second_order import sum_frequency_elevation  # noqa: E402
 from moorfsi.waves import (  # noqa: E402
     JONSWAP,
     Fenton,
@@ -153,8 +162,23 @@ def _plot_fenton(ctx, rows, n, model):
     plt.close(fig)
 
 
-@validation_case("jonswap-hs", "JONSWAP (III.54-56) and Pierson-Moskowitz: Hs from m0 of "
-                 "the discretised spectrum within 1 % of Hs, peak at Tp")
+def dnv_jonswap(f, hs, tp, gamma):
+    """JONSWAP of DNV-RP-C205 (2010), 3.5.5.1-5, written independently of
+    ``moorfsi.waves.spectra``: S(omega) = A_gamma S_PM(omega) gamma^exp(-(omega - omega_p)^2
+    / (2 sigma^2 omega_p^2)), S_PM = 5/16 Hs^2 omega_p^4 omega^-5 exp(-5/4 (omega/omega_p)^-4),
+    A_gamma = 1 - 0.287 ln(gamma), sigma = 0.07 / 0.09 below / above omega_p; returned per Hz
+    (S(f) = 2 pi S(omega))."""
+    omega = 2 * np.pi * np.asarray(f, dtype=float)
+    wp = 2 * np.pi / tp
+    sigma = np.where(omega <= wp, 0.07, 0.09)
+    pm = 5.0 / 16.0 * hs**2 * wp**4 * omega**-5.0 * np.exp(-1.25 * (omega / wp) ** -4)
+    peak = gamma ** np.exp(-0.5 * ((omega - wp) / (sigma * wp)) ** 2)
+    return 2 * np.pi * (1.0 - 0.287 * math.log(gamma)) * pm * peak
+
+
+@validation_case("jonswap-hs", "JONSWAP (III.54-56) and Pierson-Moskowitz: a discretisation "
+                 "check (Hs from m0 of the discretised spectrum within 1 % of Hs, peak at Tp) "
+                 "and the spectral shape against DNV-RP-C205")
 def jonswap_hs(ctx: ValidationContext) -> dict[str, Metric]:
     hs, tp, depth = 3.0, 10.0, 100.0
     n = 100 if ctx.quick else 400
@@ -163,19 +187,31 @@ def jonswap_hs(ctx: ValidationContext) -> dict[str, Metric]:
     rows = []
     fig, ax = plt.subplots(figsize=(7, 4))
     fine = np.linspace(0.2 / tp, 4.0 / tp, 400001)
+    band = (fine >= f_min) & (fine <= f_max)
     for gamma in gammas:
         spectrum = JONSWAP(hs, tp, gamma)
         wave = Irregular(spectrum, depth, n, f_min, f_max, seed=1)
         literal = JONSWAP(hs, tp, gamma, normalisation="goda")
+        ours, dnv = spectrum(fine), dnv_jonswap(fine, hs, tp, gamma)
+        # shape: each spectrum over its own m0 on the same grid (trapezoidal rule), compared
+        # over the band relative to the peak of the normalised DNV shape
+        shape_ours = ours / np.trapezoid(ours, fine)
+        shape_dnv = dnv / np.trapezoid(dnv, fine)
+        shape_diff = float(np.max(np.abs(shape_ours - shape_dnv)[band]) / np.max(shape_dnv))
         rows.append({
             "gamma": gamma,
             "hs_m0_discrete": wave.significant_height(),
             "hs_rel_error": abs(wave.significant_height() / hs - 1),
             "peak_period_rel_error": abs(1.0 / fine[np.argmax(spectrum(fine))] / tp - 1),
             "goda_literal_hs_m0": literal.significant_height(),
+            "dnv_shape_rel_diff": shape_diff,
+            "dnv_hs_m0": 4.0 * math.sqrt(float(np.trapezoid(dnv, fine))),
+            "ours_over_dnv_level": float(np.median(ours[band] / dnv[band])),
+            "goda_over_dnv_level": float(np.median(literal(fine)[band] / dnv[band])),
         })
         ax.plot(fine[::200], spectrum(fine[::200]), label=f"gamma = {gamma:g}")
         ax.plot(wave.frequencies, wave.amplitudes**2 / (2 * wave.bandwidths), "k.", ms=2)
+    ax.plot(fine[::4000], dnv_jonswap(fine[::4000], hs, tp, 3.3), "r+", ms=4, label="DNV-RP-C205, gamma 3.3")
     pm = Irregular(PiersonMoskowitz(hs, tp), depth, n, f_min, f_max, seed=1)
     pm_error = abs(pm.significant_height() / hs - 1)
     ax.set_xlabel("f (Hz)")
@@ -193,32 +229,86 @@ def jonswap_hs(ctx: ValidationContext) -> dict[str, Metric]:
     worst = max(max(r["hs_rel_error"] for r in rows), pm_error)
     peak = max(r["peak_period_rel_error"] for r in rows)
     literal_333 = next(r["goda_literal_hs_m0"] for r in rows if r["gamma"] == 3.3) / hs - 1
+    shape = max(r["dnv_shape_rel_diff"] for r in rows)
+    level = max((r["ours_over_dnv_level"] - 1 for r in rows), key=abs)
     ctx.note(
         f"{n} components at the centres of equal bins in [{f_min:g}, {f_max:g}] Hz "
-        "(0.5 f_p to 4 f_p); Hs_m0 = 4 sqrt(sum a_i^2 / 2).  The error is the energy "
-        "outside the band (about 0.2 % of Hs) plus the midpoint rule.  The default "
+        "(0.5 f_p to 4 f_p); Hs_m0 = 4 sqrt(sum a_i^2 / 2).  hs_rel_error is a "
+        "discretisation check: the default normalisation makes 4 sqrt(m0) = Hs over (0, inf) "
+        "by construction, and the error is the energy outside the band (about 0.2 % of Hs) "
+        "plus the midpoint rule.  The default "
         "normalisation keeps Goda's shape and rescales beta so that 4 sqrt(m0) = Hs over "
         "(0, inf); Goda's beta_J of III.56 taken literally is fitted to H_1/3 and gives "
         f"4 sqrt(m0) = {1 + literal_333:.4f} Hs at gamma = 3.3 (see jonswap_hs.csv for "
         "each gamma); that literal spectrum is available as normalisation = 'goda'.")
+    ctx.note(
+        "Shape against DNV-RP-C205 (2010) 3.5.5 (a separate implementation, in omega, with "
+        "DNV's normalising factor A_gamma = 1 - 0.287 ln gamma): each spectrum divided by its "
+        "own m0, largest difference over 0.5-4 f_p relative to the peak, "
+        f"{shape:.1e} (gamma 1-7).  Levels S / S_DNV (ours, m0 normalisation; Goda's literal "
+        "beta_J, normalisation='goda'): "
+        + "; ".join(f"gamma {r['gamma']:g}: {r['ours_over_dnv_level']:.4f}, "
+                    f"{r['goda_over_dnv_level']:.4f}" for r in rows)
+        + ".  4 sqrt(m0) over 0.2-4 f_p / Hs: DNV "
+        + ", ".join(f"{r['dnv_hs_m0'] / hs:.4f}" for r in rows) + "; Goda literal (over (0, inf)) "
+        + ", ".join(f"{r['goda_literal_hs_m0'] / hs:.4f}" for r in rows) + ".")
     return {
-        "hs_rel_error": Metric(value=worst, reference=0.0, source="input Hs (issue 3)",
+        "hs_rel_error": Metric(value=worst, reference=0.0,
+                               source="discretisation check: the input Hs, exact for the "
+                                      "continuous m0-normalised spectrum by construction",
                                goal="< 0.01", met=bool(worst < 0.01)),
         "peak_period_rel_error": Metric(value=peak, reference=0.0, source="input Tp",
                                         goal="< 1e-4", met=bool(peak < 1e-4)),
+        "dnv_shape_rel_diff": Metric(value=shape, reference=0.0,
+                                     source="DNV-RP-C205 (2010) 3.5.5 JONSWAP, gamma 1-7, "
+                                            "each spectrum over its own m0",
+                                     goal="< 1e-9 (the same shape; rounding only)",
+                                     met=bool(shape < 1e-9)),
+        "dnv_level_rel_diff": Metric(value=level, reference=0.0,
+                                     source="DNV-RP-C205 (2010) 3.5.5 with its normalising factor "
+                                            "A_gamma = 1 - 0.287 ln gamma: S_ours / S_DNV - 1, "
+                                            "worst of gamma 1-7 (Goda literal: see the report)",
+                                     goal="reported (A_gamma is DNV's approximation of the m0 "
+                                          "normalisation)", met=None),
         "goda_literal_hs_rel_error": Metric(value=literal_333, reference=0.0,
-                                            source="thesis III.56 beta_J, gamma 3.3",
+                                            source="thesis III.56 beta_J, gamma 3.3 "
+                                                   "(normalisation='goda')",
                                             goal="", met=None),
     }
+
+
+#: thesis V.4.4: the numerical (nonlinear) wave with the V.16 shift focuses at x_f = 7 m at
+#: t = 20.3 s (as the experiment), and needs the Hs scale 0.0320 m instead of the analytical
+#: 0.0365 m for a 0.06 m crest
+THESIS_FOCUS_TIME = 20.3
+THESIS_FOCUS_SHIFT = 0.5
+THESIS_HS_ANALYTICAL = 0.0365
+THESIS_HS_NUMERICAL = 0.0320
+#: goal on the second-order crest: the third-order terms are O((k_p a)^2) of the crest,
+#: (4.29 x 0.053)^2 = 5 % here
+SECOND_ORDER_TOLERANCE = 0.05
+
+
+def group_velocity(omega, depth):
+    """Linear group velocity (m/s): c_g = (omega / k) (1 + 2 k d / sinh 2 k d) / 2."""
+    k = float(wavenumber(omega, depth, GRAVITY))
+    return omega / k * 0.5 * (1.0 + 2.0 * k * depth / math.sinh(2.0 * k * depth)), k
+
+
+def second_order_crest(wave, x, t):
+    """Largest eta1 + eta2 (m) of ``wave`` at x (m) over the times t (s), and eta1 there."""
+    total = wave.elevation(x, 0.0, t) + sum_frequency_elevation(wave, x, t)
+    i = int(np.argmax(total))
+    return float(total[i]), float(wave.elevation(x, 0.0, t[i]))
 
 
 @validation_case("focused-wave-V44", "Thesis V.4.4 focused wave: 29 JONSWAP components "
                  "0.6-1.6 Hz, a_f = 0.06 m at x_f = 7 m, t_f = 20 s, depth 0.4 m")
 def focused_wave_v44(ctx: ValidationContext) -> dict[str, Metric]:
     depth, x_f, t_f, a_f = 0.4, 7.0, 20.0, 0.06
-    spectrum = JONSWAP(0.0365, 1.0, 3.3)  # gamma not stated in the thesis
+    spectrum = JONSWAP(THESIS_HS_ANALYTICAL, 1.0, 3.3)  # gamma not stated in the thesis
     plain = Focused(spectrum, depth, 29, 0.6, 1.6, x_f, t_f, a_f)
-    shifted = Focused(spectrum, depth, 29, 0.6, 1.6, x_f, t_f, a_f, focus_shift=0.5)
+    shifted = Focused(spectrum, depth, 29, 0.6, 1.6, x_f, t_f, a_f, focus_shift=THESIS_FOCUS_SHIFT)
     error = abs(float(plain.elevation(x_f, 0.0, t_f)) - a_f)
     t = np.linspace(0.0, 30.0, 30001)
     eta_plain = plain.elevation(x_f, 0.0, t)
@@ -227,17 +317,43 @@ def focused_wave_v44(ctx: ValidationContext) -> dict[str, Metric]:
     profile = shifted.elevation(x, 0.0, t_f)
     focus_x_shifted = float(x[np.argmax(profile)])
     peak_time = float(t[np.argmax(eta_shifted)])
+
+    # linear group-velocity estimate: a group focused at x_f - 0.5 m at t_f reaches x_f
+    # 0.5 m / c_g(f_p) later; the thesis's wave reached it 0.3 s later
+    c_g, k_p = group_velocity(2 * math.pi * spectrum.peak_frequency, depth)
+    c_p = 2 * math.pi * spectrum.peak_frequency / k_p
+    group_time = t_f + THESIS_FOCUS_SHIFT / c_g
+    group_shift = c_g * (THESIS_FOCUS_TIME - t_f)
+
+    # second-order crest of the linear wave the thesis fed its model (Hs scale 0.0320 m:
+    # linear crest a_f 0.0320/0.0365), at its linear focus (x_f - 0.5 m, t_f)
+    scale = THESIS_HS_NUMERICAL / THESIS_HS_ANALYTICAL
+    fed = Focused(spectrum, depth, 29, 0.6, 1.6, x_f, t_f, a_f * scale, focus_shift=THESIS_FOCUS_SHIFT)
+    near = np.linspace(t_f - 1.0, t_f + 1.0, 4001)
+    crest2, crest1 = second_order_crest(fed, x_f - THESIS_FOCUS_SHIFT, near)
+    # the Hs scale whose second-order crest is a_f: eta1 + c eta1^2 = a_f (eta2 ~ eta1^2)
+    c2 = (crest2 - crest1) / crest1**2
+    linear_needed = (math.sqrt(1.0 + 4.0 * c2 * a_f) - 1.0) / (2.0 * c2)
+    hs_second_order = THESIS_HS_ANALYTICAL * linear_needed / a_f
+    hs_diff = hs_second_order / THESIS_HS_NUMERICAL - 1.0
+    crest_diff = crest2 / a_f - 1.0
+
     fig, axes = plt.subplots(2, 1, figsize=(8, 6))
     axes[0].plot(t, eta_plain, lw=0.9, label="III.61-63 (focus at 7 m)")
     axes[0].plot(t, eta_shifted, lw=0.9, label="V.16 shift 0.5 m (linear focus 6.5 m)")
+    axes[0].axvline(THESIS_FOCUS_TIME, color="k", ls=":", lw=0.8, label="thesis focus time 20.3 s")
+    axes[0].axvline(group_time, color="C3", ls="--", lw=0.8, label="t_f + 0.5 m / c_g(f_p)")
     axes[0].set_xlim(14, 26)
     axes[0].set_xlabel("t (s)")
     axes[0].set_ylabel("elevation at x = 7 m (m)")
     axes[0].legend(fontsize=8)
     axes[1].plot(x, plain.elevation(x, 0.0, t_f), lw=0.9, label="III.61-63")
     axes[1].plot(x, profile, lw=0.9, label="V.16")
+    axes[1].plot(x, fed.elevation(x, 0.0, t_f) + sum_frequency_elevation(fed, x, t_f), lw=0.9,
+                 label="V.16, Hs scale 0.0320 m, second order")
     axes[1].set_xlabel("x (m)")
     axes[1].set_ylabel(f"elevation at t = {t_f:g} s (m)")
+    axes[1].legend(fontsize=8)
     for ax in axes:
         ax.grid(alpha=0.3)
     fig.tight_layout()
@@ -247,22 +363,65 @@ def focused_wave_v44(ctx: ValidationContext) -> dict[str, Metric]:
     ctx.note(
         "Case file cases/focused_wave_V44.toml.  29 frequencies 0.6..1.6 Hz inclusive "
         "(the wavemaker's), JONSWAP gamma = 3.3 (not stated in the thesis), linear "
-        "kinematics.  With the V.16 correction the linear wave at x = 7 m peaks at "
+        "kinematics.  focus_elevation_error_m is an identity check: the amplitudes are "
+        "normalised to sum to a_f and every phase vanishes at (x_f, t_f).  With the V.16 "
+        "correction the linear wave at x = 7 m peaks at "
         f"t = {peak_time:.3f} s with {eta_shifted.max():.4f} m; the thesis's numerical "
         "(nonlinear) wave focuses at 7 m at 20.3 s.  The Hs of the same JONSWAP shape "
         f"whose sqrt(2 S df) sum to a_f is {hs_equivalent:.4f} m (thesis: about 0.0365 m; "
         "it depends on gamma and the frequency spacing).")
+    ctx.note(
+        f"Linear group velocity at f_p = 1 Hz, d = 0.4 m: k_p = {k_p:.4f} 1/m (k_p d = "
+        f"{k_p * depth:.3f}), c_g = {c_g:.4f} m/s (phase speed {c_p:.4f} m/s).  A linear "
+        "group focused 0.5 m upstream at t_f reaches x_f = 7 m at t_f + 0.5 / c_g = "
+        f"{group_time:.3f} s (thesis: 20.3 s); the thesis's 0.3 s delay is a shift of "
+        f"c_g x 0.3 s = {group_shift:.3f} m at the group velocity (thesis: 0.5 m).  The "
+        f"thesis's focus moved 0.5 m in 0.3 s, {0.5 / 0.3:.2f} m/s, faster than the linear "
+        "group: the linear estimate does not account for the thesis's V.16 shift and focus "
+        "time (the thesis attributes them to nonlinear wave-wave interaction).")
+    ctx.note(
+        "Second-order crest (moorfsi.waves.second_order, Dean & Sharma 1981 sum-frequency "
+        "terms, Forristall 2000; the difference-frequency set-down is not included) of the "
+        f"linear wave with the thesis's Hs scale 0.0320 m (linear crest {crest1:.5f} m) at "
+        f"its linear focus: {crest2:.5f} m against the thesis's nonlinear {a_f} m "
+        f"({crest_diff:+.1%}); the Hs scale whose second-order crest is 0.06 m is "
+        f"{hs_second_order:.4f} m against the thesis's 0.0320 m ({hs_diff:+.1%}).  Goal "
+        f"{SECOND_ORDER_TOLERANCE:.0%}: the size of the third-order terms, (k_p a)^2.")
     return {
         "focus_elevation_error_m": Metric(value=error, reference=0.0,
-                                          source="thesis III.61-63: eta(x_f, t_f) = a_f",
+                                          source="identity check (true by construction): "
+                                                 "amplitudes sum to a_f, phases 0 at (x_f, t_f) "
+                                                 "(thesis III.61-63)",
                                           goal="< 1e-10", met=bool(error < 1e-10), unit="m"),
         "shifted_focus_x_m": Metric(value=focus_x_shifted, reference=6.5,
-                                    source="thesis V.16: x_cf = x_f - 0.5",
+                                    source="identity check: thesis V.16 puts the linear focus "
+                                           "at x_f - 0.5",
                                     goal="within 1 mm", met=abs(focus_x_shifted - 6.5) < 1e-3,
                                     unit="m"),
-        "shifted_peak_time_at_7m_s": Metric(value=peak_time, reference=20.3,
+        "shifted_peak_time_at_7m_s": Metric(value=peak_time, reference=THESIS_FOCUS_TIME,
                                             source="thesis V.4.4 numerical focus time",
                                             goal="", met=None, unit="s"),
+        "focus_time_group_velocity_s": Metric(
+            value=group_time, reference=THESIS_FOCUS_TIME,
+            source="linear estimate t_f + 0.5 m / c_g(f_p) vs thesis V.4.4 (numerical and "
+                   "experimental focus at 7 m: 20.3 s)",
+            goal="reported (the thesis attributes its shift to nonlinear interaction)",
+            met=None, unit="s"),
+        "focus_shift_group_velocity_m": Metric(
+            value=group_shift, reference=THESIS_FOCUS_SHIFT,
+            source="linear estimate c_g(f_p) x (20.3 - 20) s vs thesis V.16 shift 0.5 m",
+            goal="reported", met=None, unit="m"),
+        "second_order_crest_m": Metric(
+            value=crest2, reference=a_f,
+            source="Dean & Sharma second-order crest of the Hs 0.0320 m linear wave vs the "
+                   "thesis's nonlinear crest 0.06 m (V.4.4)",
+            goal=f"within {SECOND_ORDER_TOLERANCE:.0%}",
+            met=bool(abs(crest_diff) <= SECOND_ORDER_TOLERANCE), unit="m"),
+        "second_order_hs_scale_m": Metric(
+            value=hs_second_order, reference=THESIS_HS_NUMERICAL,
+            source="Hs scale whose second-order crest is 0.06 m vs the thesis's 0.0320 m (V.4.4)",
+            goal=f"within {SECOND_ORDER_TOLERANCE:.0%}",
+            met=bool(abs(hs_diff) <= SECOND_ORDER_TOLERANCE), unit="m"),
         "equivalent_hs_m": Metric(value=hs_equivalent, reference=0.0365,
                                   source="thesis V.4.4 analytical Hs", goal="", met=None,
                                   unit="m"),
