@@ -216,24 +216,64 @@ def stabilisation_1dof(ctx: ValidationContext) -> dict[str, Metric]:
     fig.savefig(ctx.out_dir / "stabilisation_1dof.png", dpi=120)
     plt.close(fig)
 
-    metrics, met_count, lines = {}, 0, []
+    # Two readings of "swing": half a period (extremum to extremum, as the thesis defines
+    # it for the roll decay of V.4.2, Fig. V.16b) and a full period; the full-period gain
+    # is (1 + g_half)^2 - 1.  Each threshold is scored by the ratio thesis / ours of C_am
+    # and, since C_am >= 1 (a factor band on C_am cannot fail from below near 1), counted
+    # as met when the overestimation C_am - 1 is within a factor THRESHOLD_FACTOR.
+    readings = {"half": lambda g: g, "full": lambda g: (1.0 + g) ** 2 - 1.0}
+    metrics, counts, lines = {}, {"half": 0, "full": 0}, []
     for dt, (gain_bound, period_bound) in THESIS_THRESHOLDS.items():
         gains, errors = results[1.0, dt]
-        for kind, values, bound in (("gain", gains, gain_bound), ("period", errors, period_bound)):
-            ours = first_crossing(scales, values, 0.01)
-            ok = bool(np.isfinite(ours) and abs(math.log(ours / bound)) <= math.log(THRESHOLD_FACTOR))
-            met_count += ok
-            name = f"{kind}_1pct_C_am_dt_{dt:.0e}".replace("-0", "-")
-            metrics[name] = Metric(value=ours, reference=bound, source="thesis V.3.3.2 (m = m_a)",
-                                   goal=f"within a factor {THRESHOLD_FACTOR} of the thesis bound",
-                                   met=ok)
-            lines.append(f"dt = {dt:g} T, {kind}: ours {ours:.3g}, thesis {bound:g}")
+        for reading, convert in readings.items():
+            for kind, values, bound in (("gain", convert(gains), gain_bound), ("period", errors, period_bound)):
+                if kind == "period" and reading == "full":
+                    continue            # the period error does not depend on the reading
+                ours = first_crossing(scales, values, 0.01)
+                ok = bool(np.isfinite(ours) and ours > 1.0
+                          and abs(math.log((ours - 1.0) / (bound - 1.0))) <= math.log(THRESHOLD_FACTOR))
+                counts[reading] += ok
+                if kind == "period":
+                    counts["full"] += ok
+                name = f"{kind}_1pct_C_am_dt_{dt:.0e}".replace("-0", "-")
+                if reading == "full":
+                    name = name.replace("gain_", "gain_full_period_")
+                metrics[name] = Metric(
+                    value=ours, reference=bound, source="thesis V.3.3.2 (m = m_a)"
+                    + ("; gain per full period" if reading == "full" else
+                       ("; gain per half period (swing)" if kind == "gain" else "")),
+                    goal=(f"C_am - 1 within a factor {THRESHOLD_FACTOR} of the thesis's"
+                          if reading == "half" else "reported (counted in thresholds_met_full_period)"),
+                    met=ok if reading == "half" else None)
+                metrics[name + "_ratio"] = Metric(
+                    value=bound / ours if np.isfinite(ours) else math.nan, reference=1.0,
+                    source="thesis / ours, C_am of the 1 % crossing", goal="reported", met=None)
+                lines.append(f"dt = {dt:g} T, {kind}" + (f" ({reading} period)" if kind == "gain" else "")
+                             + f": ours {ours:.3g}, thesis {bound:g}, thesis/ours {bound / ours:.3f}")
     plateau = float(np.nanmax(results[1.0, 1e-4][0]))
-    metrics = {"thresholds_met": Metric(value=met_count, reference=6, source="thesis V.3.3.2",
-                                        goal="6 of 6", met=met_count == 6), **metrics}
+    metrics = {"thresholds_met": Metric(value=counts["half"], reference=6,
+                                        source="thesis V.3.3.2, swing = half period",
+                                        goal="6 of 6", met=counts["half"] == 6),
+               "thresholds_met_full_period": Metric(value=counts["full"], reference=6,
+                                                    source="thesis V.3.3.2, swing = full period",
+                                                    goal="reported", met=None),
+               **metrics}
+    gain_half = float(np.interp(2.0, scales, results[1.0, 1e-2][0]))
+    gain_full = (1.0 + gain_half) ** 2 - 1.0
     metrics["gain_at_C_am_2_dt_1e-2"] = Metric(
-        value=float(np.interp(2.0, scales, results[1.0, 1e-2][0])), reference=0.10,
-        source="thesis V.3.3.2 ('approximately 10 % per swing')", goal="reported", met=None)
+        value=gain_half, reference=0.10,
+        source="thesis V.3.3.2 ('approximately 10 % per swing'), swing = half period",
+        goal="reported", met=None)
+    metrics["gain_at_C_am_2_dt_1e-2_ratio"] = Metric(
+        value=0.10 / gain_half, reference=1.0, source="thesis / ours, swing = half period",
+        goal="reported", met=None)
+    metrics["gain_full_period_at_C_am_2_dt_1e-2"] = Metric(
+        value=gain_full, reference=0.10,
+        source="thesis V.3.3.2 ('approximately 10 % per swing'), swing = full period",
+        goal="reported", met=None)
+    metrics["gain_full_period_at_C_am_2_dt_1e-2_ratio"] = Metric(
+        value=0.10 / gain_full, reference=1.0, source="thesis / ours, swing = full period",
+        goal="reported", met=None)
     metrics["gain_plateau_dt_1e-4"] = Metric(value=plateau, reference=5.0,
                                              source="thesis V.3.3.2 (plateau eps ~ 5)",
                                              goal="reported", met=None)
@@ -246,9 +286,15 @@ def stabilisation_1dof(ctx: ValidationContext) -> dict[str, Metric]:
              "states backward Euler for all models, V.1, and V.10 evaluates the force at x(n)).  "
              "This reading gives a constant amplitude at C_am = 1, as the thesis expects; a fully "
              "implicit spring would damp 18 % per period at dt = 1e-2 T.  'Swing' = half period "
-             "(extremum to extremum), gain = exp(log increment - log increment at C_am = 1) - 1.  "
-             "A threshold counts as reproduced when our 1 % crossing is within a factor "
-             f"{THRESHOLD_FACTOR} of the thesis value (the thesis reads them off a log plot).  "
+             "(extremum to extremum; the thesis's definition in V.4.2), gain = exp(log increment "
+             "- log increment at C_am = 1) - 1; the full-period reading is (1 + gain)^2 - 1.  "
+             "At C_am = 2, dt = 1e-2 T the thesis's 'approximately 10 % per swing' compares with "
+             f"{gain_half:.4f} per half period (thesis/ours {0.1 / gain_half:.2f}) and "
+             f"{gain_full:.4f} per full period (thesis/ours {0.1 / gain_full:.2f}).  "
+             "A threshold counts as reproduced when our overestimation C_am - 1 at the 1 % "
+             f"crossing is within a factor {THRESHOLD_FACTOR} of the thesis's (the thesis reads "
+             "them off a log plot; a band on C_am itself could not fail from below for the "
+             "thresholds near 1); the ratio thesis/ours of C_am is reported for each.  "
              + "; ".join(lines) + f".  Gain plateau at large C_am (dt = 1e-4 T): {plateau:.2f} "
              "(thesis: eps ~ 5).  C_am grid: 2^k, k step " f"{step}, plus 1.1, 1.2, 1.5, 3, 5, 20, 40, 300.")
     return metrics
