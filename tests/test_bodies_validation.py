@@ -36,10 +36,7 @@ def test_validation_case_meets_its_goals(name, tmp_path):
 
 @pytest.mark.slow
 def test_oc4_moored_static_meets_its_goals(tmp_path):
-    """Runs once the ANCF cable and the quasi-static system are merged (else skipped)."""
-    from moorfsi.validation import bodies_oc4
-    if not bodies_oc4.AVAILABLE:
-        pytest.skip("moorfsi.mooring.cable / moorfsi.mooring.system not available")
-    metrics = run_validation("oc4-moored-static", tmp_path, quick=True)["metrics"]
+    """A consistency check (moorfsi's ANCF multibody path against its quasi-static system)."""
+    metrics = run_validation("oc4-moored-static-consistency", tmp_path, quick=True)["metrics"]
     for key in ("offset_rel_diff", "tension_rel_diff_max", "surge_period_rel_diff", "pitch_period_rel_diff"):
         assert metrics[key]["met"] is True, (key, metrics[key])

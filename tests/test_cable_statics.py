@@ -33,9 +33,13 @@ def test_layout_converges_towards_finer_cable():
 
 
 def test_compressed_start_reaches_the_catenary_equilibrium():
-    c3, q3, _ = hc.equilibrium_catenary(8)
-    c2, q2, _ = hc.equilibrium_compressed(8, step=0.05, duration=40.0)
-    assert hc.layout_error(c2, q2, c3, q3, 8) / 100.0 < 1e-8
+    """The compressed start comes to rest on the catenary equilibrium by itself (before the
+    Newton polish: 9.4e-9 L at 32 elements after 60 s, thesis V.5.2 threshold 1e-6 L); the
+    polish then lands on the same equilibrium to round-off."""
+    c3, q3, _ = hc.equilibrium_catenary(32)
+    c2, q2, _, at_rest = hc.equilibrium_compressed(32, step=0.05, duration=60.0)
+    assert hc.layout_error(c2, at_rest, c3, q3, 32) / 100.0 < 1e-6
+    assert hc.layout_error(c2, q2, c3, q3, 32) / 100.0 < 1e-10
 
 
 def test_grounded_line_on_seabed_matches_catenary():

@@ -21,9 +21,14 @@ def test_mooring_damping_quick(tmp_path):
     values = [m[f"EL_norm_case_{c}"]["value"] for c in cases]
     # damping grows with pretension (thesis Fig. V.34, numerical)
     assert all(b > a for a, b in zip(values[1:], values[2:]))
-    # within 0.05 of the experiment for the weakly damped cases 2-10
-    for c in (2, 6, 8, 10):
-        assert abs(m[f"EL_norm_case_{c}"]["value"] - m[f"EL_norm_case_{c}"]["reference"]) < 0.05
+    # the weakly damped cases 6-12 within 15 % (relative) of the thesis's numerical E_L
+    # (Table V.8, Chrono ANCF, printed to 3 decimals: 0.011 is +-4.5 %; quick run: +13 %,
+    # +3 %, +0.5 %, -0.5 %).  Not asserted, because they disagree: case 2 (ours 0.0054,
+    # thesis 0.003 printed, +81 %) and the fully lifted cases 14-16 (-17 % .. -35 %); the
+    # experiment's cases 2-8 (0.004-0.009) differ from both codes by factors of 2-3.
+    for c in (6, 8, 10, 12):
+        rel = m[f"EL_norm_case_{c}_rel_diff_thesis_num"]["value"]
+        assert abs(rel) < 0.15, (c, rel)
 
 
 @pytest.mark.xfail(strict=True, reason="moorfsi's E_L for the fully lifted cases 15-16 is below the "

@@ -8,12 +8,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-pytest.importorskip("ngsolve")
+import ngsolve  # noqa: F401  (a hard dependency: a broken install fails, it is not skipped)
 
-from moorfsi.case import CaseError, load_case_text  # noqa: E402
-from moorfsi.build.fluid import build_solver  # noqa: E402
-from moorfsi.case.fluid import fluid_wave_problems  # noqa: E402
-from moorfsi.cli import main  # noqa: E402
+from moorfsi.case import CaseError, load_case_text
+from moorfsi.build.fluid import build_solver
+from moorfsi.case.fluid import fluid_wave_problems
+from moorfsi.cli import main
 
 CASE = Path(__file__).resolve().parents[1] / "cases" / "fluid_wave_tank.toml"
 TEXT = CASE.read_text()

@@ -116,11 +116,29 @@ def test_batched_multi_segment_padding():
     assert batch.fairlead_horizontal == pytest.approx([single.fairlead_tension[0]] * 2, rel=1e-9)
 
 
-def test_horizontal_stiffness_is_positive_and_matches_a_finite_difference():
-    h = 1e-5
-    plus = solve_line(6.2 + h, 2.651, [CHAIN]).fairlead_tension[0]
-    minus = solve_line(6.2 - h, 2.651, [CHAIN]).fairlead_tension[0]
-    assert (plus - minus) / (2 * h) > 0
+def test_horizontal_stiffness_finite_difference_matches_the_closed_form():
+    """dH/dX of the solver (central difference, h = 1e-5 m) against the derivative of the
+    closed-form elastic catenary on a frictionless seabed, by implicit differentiation of
+    X = L - Ls + (H/w) asinh(w Ls/H) + H L/EA and Z = (H/w)(sqrt(1 + (w Ls/H)^2) - 1)
+    + w Ls^2/(2 EA) at fixed Z (Ls: suspended length).  Partly grounded at X = 6.2 m."""
+    h, x, z = 1e-5, 6.2, 2.651
+    plus = solve_line(x + h, z, [CHAIN]).fairlead_tension[0]
+    minus = solve_line(x - h, z, [CHAIN]).fairlead_tension[0]
+    fd = (plus - minus) / (2 * h)
+    sol = solve_line(x, z, [CHAIN])
+    assert sol.grounded_length > 0
+    H, V = sol.fairlead_tension
+    w, L, EA = CHAIN.weight, CHAIN.length, CHAIN.EA
+    ls = V / w
+    u = w * ls / H
+    r = math.sqrt(1 + u * u)
+    dx_dh = math.asinh(u) / w - ls / (H * r) + L / EA
+    dx_dls = -1 + 1 / r
+    dz_dh = (r - 1 - u * u / r) / w
+    dz_dls = u / r + w * ls / EA
+    closed_form = 1 / (dx_dh - dx_dls * dz_dh / dz_dls)
+    assert closed_form > 0
+    assert fd == pytest.approx(closed_form, rel=1e-6)
 
 
 @pytest.mark.parametrize("bad, message", [

@@ -170,7 +170,7 @@ def test_gauge_signal_helpers_and_bad_input():
 
 
 def test_initial_state_for_the_solver():
-    ngsolve = pytest.importorskip("ngsolve")
+    import ngsolve
     from netgen.occ import OCCGeometry, Rectangle
     from moorfsi.fluid.sloshing import third_order_initial_state
     mode = _mode()

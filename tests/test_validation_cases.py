@@ -15,7 +15,11 @@ def test_the_oc4_validation_model_is_the_example_case():
     validation = load_case(ValidationContext.case_path("oc4_moored_1to50.toml")).model_dump()
     example = load_case(CASES / "moored_decay_oc4.toml").model_dump()
     statics = load_case(CASES / "mooring_statics_oc4.toml").model_dump()
-    assert validation["environment"] == example["environment"] == statics["environment"]
+    dynamics = load_case(CASES / "mooring_dynamics_oc4.toml").model_dump()
+    assert (validation["environment"] == example["environment"] == statics["environment"]
+            == dynamics["environment"])
+    # the OC4 1:50 model was tested in fresh water (thesis Table V.2): 998.2 kg/m^3
+    # everywhere (1025 is the prototype's sea water, oc4_moordyn.dat)
     assert validation["environment"]["water_density"] == 998.2
     assert validation["mooring"] == example["mooring"]
     for key in ("mass", "inertia", "centre_of_gravity", "hydrostatics", "pose"):
@@ -115,7 +119,6 @@ def test_the_still_water_validation_case():
 
 
 def test_fixed_steps_takes_n_steps_and_reports_a_divergence():
-    pytest.importorskip("ngsolve")
     from moorfsi.fluid.twophase import FluidDivergenceError
     from moorfsi.validation.fluid import fixed_steps
 

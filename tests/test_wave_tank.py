@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-ngsolve = pytest.importorskip("ngsolve")
+import ngsolve  # a hard dependency: a broken install fails, it is not skipped
 
 from moorfsi import analysis  # noqa: E402
 from moorfsi.fluid.probes import VerticalLineGauge  # noqa: E402

@@ -57,7 +57,8 @@ def equilibrium_catenary(n_elements: int):
 
 def equilibrium_extended(n_elements: int, speed: float, step: float):
     """Initialisation 1: straight, fully extended (ends at -L/2, +L/2), both ends moved
-    at ``speed`` (m/s) to -L/4 and +L/4, then held until at rest; Newton polish."""
+    at ``speed`` (m/s) to -L/4 and +L/4, then held until at rest; Newton polish.
+    Returns (cable, polished q, Newton info, q at rest before the polish)."""
     cable = make_chain(n_elements, relaxing=True)
     start_a, start_b = np.array([-LENGTH / 2, 0, 0.0]), np.array([LENGTH / 2, 0, 0.0])
     travel = (LENGTH - SPAN) / 2
@@ -83,13 +84,14 @@ def equilibrium_extended(n_elements: int, speed: float, step: float):
     sim.advance(10.0)
     sim.step = step
     sim.advance(duration + 60.0)
-    return _polish(n_elements, sim.state.q)
+    return _polish(n_elements, sim.state.q) + (sim.state.q.copy(),)
 
 
 def equilibrium_compressed(n_elements: int, step: float, duration: float):
     """Initialisation 2: ends at their final positions, nodes equidistant on the 50 m chord
     (the cable compressed to half its length), released without compression stiffness
-    until at rest; Newton polish."""
+    until at rest; Newton polish.  Returns (cable, polished q, Newton info, q at rest
+    before the polish)."""
     cable = make_chain(n_elements, relaxing=True, no_compression=True)
     anchor, fairlead = ends()
     cable.fix_node(0, anchor)
@@ -100,7 +102,7 @@ def equilibrium_compressed(n_elements: int, step: float, duration: float):
     q0.reshape(-1, 6)[:, 2] -= 1e-3 * np.sin(np.pi * s)
     sim = CableSimulation(cable, q0, step=step, rho_inf=0.0, tol=1e-6, output_every=10)
     sim.advance(duration)
-    return _polish(n_elements, sim.state.q)
+    return _polish(n_elements, sim.state.q) + (sim.state.q.copy(),)
 
 
 def _polish(n_elements, q):
@@ -150,8 +152,14 @@ def hanging_chain(ctx: ValidationContext) -> dict[str, Metric]:
     n_init = 32 if ctx.quick else 100
     speed = 0.25 if ctx.quick else 0.01
     c3, q3, _ = equilibrium_catenary(n_init)
-    c1, q1, _ = equilibrium_extended(n_init, speed=speed, step=0.5 if ctx.quick else 1.0)
-    c2, q2, _ = equilibrium_compressed(n_init, step=0.05, duration=60.0)
+    c1, q1, _, q1_rest = equilibrium_extended(n_init, speed=speed, step=0.5 if ctx.quick else 1.0)
+    c2, q2, _, q2_rest = equilibrium_compressed(n_init, step=0.05, duration=60.0)
+    # before the Newton polish: what the dynamic initialisations reach on their own (the
+    # thesis's comparison); after it: the same static equations, so the same equilibrium
+    raw_diffs = (layout_error(c1, q1_rest, c3, q3, n_init) / LENGTH,
+                 layout_error(c2, q2_rest, c3, q3, n_init) / LENGTH,
+                 layout_error(c1, q1_rest, c2, q2_rest, n_init) / LENGTH)
+    raw_diff = max(raw_diffs)
     init_diff = max(layout_error(c1, q1, c3, q3, n_init), layout_error(c2, q2, c3, q3, n_init)) / LENGTH
 
     with open(ctx.out_dir / "convergence.csv", "w") as fh:
@@ -183,18 +191,28 @@ def hanging_chain(ctx: ValidationContext) -> dict[str, Metric]:
              f"to +-L/4, (2) compressed to the 50 m chord and released (no compression stiffness), "
              f"(3) on the catenary. (1) and (2) are brought to rest dynamically (generalised-alpha, "
              f"rho_inf = 0, mass-proportional damping 1/s and material damping 1e-3 EA s, both vanishing at rest) and polished by the static Newton; "
-             f"largest layout difference from (3): {init_diff:.3e} L.")
+             f"layout differences before the polish: (1)-(3) {raw_diffs[0]:.3e} L, (2)-(3) "
+             f"{raw_diffs[1]:.3e} L, (1)-(2) {raw_diffs[2]:.3e} L; after it (the same static "
+             f"equations from three starts) {init_diff:.3e} L.")
     ctx.note(f"Top tension at n_E = 100: {tensions[i100]:.6f} N; elastic catenary {top_ref:.6f} N.")
     return {
         "layout_error_over_L_100": Metric(value=float(errors[i100]), reference=1e-6, source="thesis V.5.2 (Fig. V.29)",
                                           goal="< 1e-6", met=bool(errors[i100] < 1e-6)),
-        "convergence_order": Metric(value=order, reference=1.0, source="thesis V.5.2", goal=">= 1",
-                                    met=bool(order >= 1.0)),
+        "convergence_order": Metric(value=order, reference=4.0,
+                                    source="cubic Hermite elements: O(h^4) positions (the thesis's "
+                                           "Chrono cable reports order 1, V.5.2)",
+                                    goal=">= 3.5", met=bool(order >= 3.5)),
         "top_tension_rel_error": Metric(value=float(top_err), reference=0.0,
                                         source="moorfsi.mooring.catenary elastic catenary",
                                         goal="< 1e-4", met=bool(top_err < 1e-4)),
         "initialisations_layout_diff_over_L": Metric(value=float(init_diff), reference=0.0,
-                                                     source="thesis V.5.2: the three initialisations agree",
+                                                     source="after the Newton polish: one static "
+                                                            "equilibrium from three starts (uniqueness check)",
                                                      goal="< 1e-6", met=bool(init_diff < 1e-6)),
+        "initialisations_layout_diff_before_polish_over_L": Metric(
+            value=float(raw_diff), reference=0.0,
+            source="thesis V.5.2: the three initialisations give identical results (at rest, "
+                   "before any static solve)",
+            goal="< 1e-6 (the thesis's accuracy at n_E >= 100)", met=bool(raw_diff < 1e-6)),
         "top_tension_N": Metric(value=tensions[i100], reference=top_ref, source="elastic catenary", unit="N"),
     }

@@ -187,6 +187,24 @@ def mooring_damping(ctx: ValidationContext) -> dict[str, Metric]:
     fig.savefig(ctx.out_dir / "indicator_diagrams.png", dpi=110)
     plt.close(fig)
 
+    # against the thesis's numerical E_L (Table V.8, Chrono ANCF): the same model in another
+    # code, so the closest evidence we have; printed to 3 decimals (0.003 is +-17 %)
+    for case, row, loss, _ in results:
+        metrics[f"EL_norm_case_{case}_rel_diff_thesis_num"] = Metric(
+            value=loss / row["EL_num_norm"] - 1.0, reference=0.0,
+            source=f"thesis Table V.8, numerical E_L/(w0 h a) = {row['EL_num_norm']}",
+            goal="reported", met=None)
+    rel_num = np.array([loss / row["EL_num_norm"] - 1.0 for _, row, loss, _ in results])
+    metrics["mean_abs_rel_diff_thesis_num"] = Metric(
+        value=float(np.mean(np.abs(rel_num))), reference=0.0,
+        source="thesis Table V.8 numerical E_L column, all nine cases",
+        goal="reported (no goal set; compare the thesis's own mean |num/exp - 1|, "
+             "mean_abs_rel_diff_thesis_num_vs_exp)", met=None)
+    metrics["mean_abs_rel_diff_thesis_num_vs_exp"] = Metric(
+        value=float(np.mean([abs(row["EL_num_norm"] / row["EL_exp_norm"] - 1.0) for _, row, _, _ in results])),
+        reference=0.0, source="thesis Table V.8: its numerical against its experimental column",
+        goal="reported", met=None)
+
     sel = [r for r in results if r[0] >= 10]
     ours = float(np.mean([abs(loss - row["EL_exp_norm"]) for _, row, loss, _ in sel]))
     thesis = float(np.mean([abs(row["EL_num_norm"] - row["EL_exp_norm"]) for _, row, _, _ in sel]))
@@ -228,4 +246,8 @@ def mooring_damping(ctx: ValidationContext) -> dict[str, Metric]:
              "w0 = 1.036 N/m.  Motion X(t) = X0 - a (1 - cos omega t) (see module docstring for why X0 is the "
              "outermost position).")
     ctx.note(f"Mean |E_L - E_L^exp| over cases 10-16: moorfsi {ours:.4f}, thesis {thesis:.4f}.")
+    ctx.note("Against the thesis's numerical E_L (ours / thesis - 1): "
+             + ", ".join(f"case {c}: {loss / row['EL_num_norm'] - 1:+.1%}" for c, row, loss, _ in results)
+             + f"; mean |.| {float(np.mean(np.abs(rel_num))):.1%} (the thesis's numerical against its "
+             f"experiment: {metrics['mean_abs_rel_diff_thesis_num_vs_exp'].value:.1%}).")
     return metrics

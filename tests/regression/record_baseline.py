@@ -132,7 +132,7 @@ SLOW = {
     "run/fluid_sloshing_short-short", "run/fluid_wave_tank_short-short",
     "run/mooring_dynamics_oc4", "run/moored_decay_oc4", "run/oc4_moordyn", "run/two_bodies_hinged",
     "validate/still-water", "validate/sloshing", "validate/wave-tank",
-    "validate/fenton-raschii", "validate/floating-box", "validate/oc4-moored-static",
+    "validate/fenton-raschii", "validate/floating-box", "validate/oc4-moored-static-consistency",
     "validate/mooring-damping", "validate/stabilisation-1dof",
 }
 
