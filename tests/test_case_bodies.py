@@ -236,8 +236,9 @@ def test_the_example_hinge_holds(example_run):
     out, result = example_run
     assert result.returncode == 0, result.stderr
     summary = json.loads((out / "moored_body.json").read_text())
-    assert summary["joint_gap_max_m"]["hinge"] < 1e-8
-    assert summary["hinge_misalignment_max_rad"]["hinge"] < 1e-8
+    # the README's "together to 1e-13 m, ... to 2e-12 rad" (measured 4.7e-14 m, 1.3e-12 rad)
+    assert summary["joint_gap_max_m"]["hinge"] < 1e-13
+    assert summary["hinge_misalignment_max_rad"]["hinge"] < 2e-12
     data = np.loadtxt(out / "body_motion.csv", delimiter=",", skiprows=1)
     offsets = {"a": np.array([0.45, 0.0, 0.05]), "b": np.array([-0.45, 0.0, 0.05])}  # hinge - CoG
     gaps, off_axis, folds = [], [], []
