@@ -10,7 +10,7 @@ pytestmark = pytest.mark.slow
 def test_hanging_chain_quick(tmp_path):
     m = run_validation("hanging-chain", tmp_path, quick=True)["metrics"]
     for key in ("layout_error_over_L_100", "convergence_order", "top_tension_rel_error",
-                "initialisations_layout_diff_over_L"):
+                "initialisations_layout_diff_over_L", "initialisations_layout_diff_before_polish_over_L"):
         assert m[key]["met"], (key, m[key])
 
 
