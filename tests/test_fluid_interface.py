@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-ngsolve = pytest.importorskip("ngsolve")
+import ngsolve
 
 from moorfsi.fluid import interface  # noqa: E402
 from moorfsi.fluid.mesh import Tank, tank_mesh  # noqa: E402

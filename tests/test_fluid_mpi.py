@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-pytest.importorskip("ngsolve")
+import ngsolve  # noqa: F401  (a hard dependency: a broken import fails here)
 
 CASE = Path(__file__).resolve().parents[1] / "cases" / "fluid_sloshing.toml"
 

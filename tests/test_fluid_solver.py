@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-ngsolve = pytest.importorskip("ngsolve")
+import ngsolve
 
 from moorfsi.fluid.mesh import Tank, tank_mesh  # noqa: E402
 from moorfsi.fluid.twophase import FluidProperties, FluidRelaxationZone, TwoPhaseSolver  # noqa: E402
