@@ -3,7 +3,8 @@
 Each run is the validation's tank (moorfsi/validation/cases/sloshing.toml) with one
 setting changed: the surface element size ``h`` (m; h_far = h, or ``--h-far``), the fixed
 step ``dt`` (s), the smoothing width factor ``eps`` (eps = factor h), the air artificial
-viscosity ``nu_art`` (m^2/s), the mesh kind and the time scheme.  Every run is scored
+viscosity ``nu_art`` (m^2/s) or ``nu_speed`` (m/s; nu = nu_speed h), the redistancing
+interval and the mesh kind.  Every run is scored
 against the third-order Tadjbakhsh & Keller (1960) gauge signal (docs/sloshing.md) over
 the first ``--periods`` periods:
 
@@ -19,7 +20,8 @@ the first ``--periods`` periods:
         [--periods 5] [--json study.json]
 
 A run is a comma-separated list of key=value among h, h_far, dt, eps, nu_art, mesh
-(netgen|layered), scheme, periods, redistance (s between redistancings).  Runs go one
+(netgen|layered), periods, redistance (s between redistancings), nu_speed (m/s: the
+air artificial viscosity nu_speed x h instead of nu_art).  Runs go one
 after another in this process (one NGSolve thread each); the table is printed as they
 finish and the JSON rewritten after each.
 """
@@ -38,7 +40,7 @@ from moorfsi.validation.fluid import (GAUGE, SLOSHING_PERIOD_BAND, amplitude_los
                                       fixed_steps, sloshing_mode, validated)
 
 KEYS = {"h": float, "h_far": float, "dt": float, "eps": float, "nu_art": float, "mesh": str,
-        "scheme": str, "periods": int, "redistance": float}
+        "periods": int, "redistance": float, "nu_speed": float}
 
 
 def parse_run(text: str) -> dict:
@@ -69,8 +71,8 @@ def study_case(run: dict, periods: int):
         fluid["epsilon_factor"] = run["eps"]
     if "nu_art" in run:
         fluid["air_artificial_viscosity"] = run["nu_art"]
-    if "scheme" in run:
-        fluid["time_scheme"] = run["scheme"]
+    if "nu_speed" in run:
+        fluid["air_artificial_viscosity_speed"] = run["nu_speed"]
     case = validated(data, "sloshing.toml")
     mode = sloshing_mode(case)
     fluid = case.fluid.model_copy(update={"duration": periods * mode.period})

@@ -118,6 +118,34 @@ def test_fluid_case_section_parses_and_rejects_bad_input():
         Fluid(**dict(data["fluid"], unknown_key=1))
 
 
+def test_air_artificial_viscosity_speed_scales_with_the_surface_mesh():
+    """air_artificial_viscosity_speed (m/s) x h_surface is the viscosity the solver gets;
+    both keys at once are refused, naming both."""
+    import tomllib
+    from pathlib import Path
+
+    from pydantic import ValidationError
+
+    from moorfsi.build.fluid import build_solver
+    from moorfsi.case.loader import load_case_data
+    data = tomllib.loads((Path(__file__).parents[1] / "cases" / "fluid_sloshing.toml").read_text())
+    data["fluid"].pop("air_artificial_viscosity", None)
+    data["fluid"]["tank"].update(h_far=0.01, h_surface=0.01)
+    data["fluid"]["air_artificial_viscosity_speed"] = 2.0
+    case = load_case_data(data, "test")
+    assert case.fluid.air_artificial_viscosity_value == pytest.approx(0.02)
+    solver = build_solver(case.fluid, case.waves, case.environment)
+    props = solver.props
+    # in the air (H = 1) mu = rho_air (nu_air + nu_art)
+    assert solver.mu(solver.mesh(0.05, 0.04)) == pytest.approx(props.rho_air * (props.nu_air + 0.02), rel=1e-12)
+    data["fluid"]["air_artificial_viscosity"] = 1e-2
+    with pytest.raises(Exception, match="air_artificial_viscosity .*air_artificial_viscosity_speed"):
+        load_case_data(data, "test")
+    with pytest.raises(ValidationError, match="air_artificial_viscosity_speed"):
+        from moorfsi.case.fluid import Fluid
+        Fluid(**dict(data["fluid"], air_artificial_viscosity_speed=-1.0))
+
+
 def test_level_set_transport_gmres_matches_direct_solve(mesh):
     """The persistent SUPG transport (GMRES + Jacobi from phi^n) equals the direct solve."""
     space = ngsolve.H1(mesh, order=1)

@@ -74,7 +74,7 @@ def build_solver(fluid: Fluid, waves=None, environment=None, base_dir=None, *,
                             FluidProperties(fluid.rho_water, fluid.rho_air, fluid.nu_water, fluid.nu_air,
                                             environment.gravity),
                             epsilon_factor=fluid.epsilon_factor, redistance_every=fluid.redistance_every,
-                            relaxation_zones=relaxation, air_artificial_viscosity=fluid.air_artificial_viscosity,
+                            relaxation_zones=relaxation, air_artificial_viscosity=fluid.air_artificial_viscosity_value,
                             viscous_form=fluid.viscous_form, compile_forms=compile_forms)
     if maker is not None:
         maker.attach(solver)

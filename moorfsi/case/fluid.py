@@ -90,6 +90,12 @@ class Fluid(Strict):
     nu_water: KinematicViscosity = 1.004e-6
     nu_air: KinematicViscosity = 1.5e-5
     air_artificial_viscosity: KinematicViscosity = 1e-2
+    #: m/s: when set, the air artificial viscosity is this speed times the surface element
+    #: size, speed x h_surface (m^2/s), instead of the fixed air_artificial_viscosity, so it
+    #: vanishes as the mesh is refined (docs/sloshing.md, refinement study: with 2 m/s,
+    #: 1e-2 m^2/s at h = 5 mm, the sloshing amplitude and period converge; with the fixed
+    #: 1e-2 they stall below h = 2.5 mm)
+    air_artificial_viscosity_speed: PositiveFloat | None = None
     epsilon_factor: PositiveFloat = 1.5
     redistance_every: Count(0) = 10
     duration: PositiveFloat
@@ -110,6 +116,22 @@ class Fluid(Strict):
     initial: FluidInitial = FluidInitial()
     pressure_gauges: list[list[FiniteFloat]] = []
     elevation_gauges: list[FiniteFloat] = []
+
+    @property
+    def air_artificial_viscosity_value(self) -> float:
+        """The air artificial viscosity the solver gets (m^2/s)."""
+        if self.air_artificial_viscosity_speed is None:
+            return self.air_artificial_viscosity
+        h_surface = self.tank.h_surface if self.tank.h_surface is not None else self.tank.h_far
+        return self.air_artificial_viscosity_speed * h_surface
+
+    @model_validator(mode="after")
+    def _one_air_viscosity(self):
+        if self.air_artificial_viscosity_speed is not None and "air_artificial_viscosity" in self.model_fields_set:
+            raise ValueError(f"fluid.air_artificial_viscosity ({self.air_artificial_viscosity} m^2/s) and "
+                             f"fluid.air_artificial_viscosity_speed ({self.air_artificial_viscosity_speed} m/s) "
+                             "both given: give one (the speed sets the viscosity to speed x h_surface)")
+        return self
 
     @model_validator(mode="after")
     def _zones_inside(self):
