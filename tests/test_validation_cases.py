@@ -71,6 +71,10 @@ def test_the_wave_tank_validation_case_is_the_example_case():
     dx = v_tank["dx"]
     lines = [[round(x / dx) for x in case["fluid"].pop("elevation_gauges")] for case in (validation, example)]
     assert lines[0] == lines[1]
+    # ... and it runs 12 periods (a first look), the validation 40 (two round trips of the
+    # tank before its 5-period window)
+    assert example["fluid"].pop("duration") == pytest.approx(12 * 0.8)
+    assert validation["fluid"].pop("duration") == pytest.approx(40 * 0.8)
     assert_same(validation, example, rel=2e-4)
 
 
@@ -82,7 +86,7 @@ def test_the_wave_tank_validation_sets_its_case_file_tank():
     assert_same(case.model_dump(), load_case(ValidationContext.case_path("wave_tank.toml")).model_dump())
     full, _ = wave_tank_case(full_setup())
     assert full.fluid.tank.dx == pytest.approx(case.fluid.tank.dx / 2)
-    assert full.fluid.dt_max == 1e-3 and full.fluid.duration == pytest.approx(12.8)
+    assert full.fluid.dt_max == 1e-3 and full.fluid.duration == pytest.approx(32.0)
 
 
 def test_the_sloshing_validation_case_is_the_example_case():
