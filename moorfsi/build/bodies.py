@@ -39,6 +39,10 @@ class MultibodyModel:
     reference_offsets: dict[str, np.ndarray]
     line_joints: list[tuple[str, PointJoint]] = field(default_factory=list)
     joints: dict[str, object] = field(default_factory=dict)
+    #: the potential-flow loads (``moorfsi.hydro.PotentialFlowLoads``) of the body, when
+    #: ``hydrodynamics = "potential"``: record() after each step, snapshot() / restore()
+    hydro: object = None
+    coefficients: object = None
 
     def reference_pose(self, name: str) -> np.ndarray:
         """surge, sway, heave (m), roll, pitch, yaw (rad) of body ``name``'s reference point."""
@@ -59,8 +63,11 @@ class MultibodyModel:
         return np.array([np.linalg.norm(joint.reaction) for _, joint in self.line_joints])
 
 
-def build_moored_body(case) -> MultibodyModel:
-    """The single ``[body]`` of a case with ``[dynamics]`` and ``body.inertia``."""
+def build_moored_body(case, base_dir=None, log=None) -> MultibodyModel:
+    """The single ``[body]`` of a case with ``[dynamics]`` and ``body.inertia``; with
+    ``hydrodynamics = "potential"`` also its radiation-diffraction loads (A_inf in the mass
+    matrix, radiation memory, wave excitation, drag; ``moorfsi.build.hydro``), with
+    ``base_dir`` the folder relative paths of ``[potential]`` are read from."""
     env, spec = case.environment, case.body
     quasi_static, hydrostatics = system_from_case(case)
     # release from the quasi-static equilibrium (lines, hydrostatics, weight, steady force)
@@ -78,9 +85,24 @@ def build_moored_body(case) -> MultibodyModel:
     external = np.array(spec.external_force, dtype=float)
     if np.any(external):
         forces.append(lambda body, t: external)
+    hydro = coefficients = added_mass = None
+    if case.hydrodynamics == "potential":
+        from moorfsi.build.hydro import build_coefficients, build_potential_loads
+        from moorfsi.build.waves import build_wave
+
+        coefficients = build_coefficients(case, base_dir, log)
+        if case.potential.restoring == "mesh":
+            forces[0] = LinearHydrostatics(coefficients.stiffness, rest_cog,
+                                           displaced_volume=coefficients.volume,
+                                           density=env.water_density, gravity=env.gravity)
+        wave = None if case.waves is None else build_wave(case.waves, env.depth, env.gravity,
+                                                          base_dir)
+        hydro = build_potential_loads(case, coefficients, wave)
+        forces.append(hydro)
+        added_mass = hydro.added_mass_infinite
     body = RigidBody("body", spec.mass, spec.inertia, position=start[:3] + R @ cog_body,
                      orientation=rotations.from_euler(*start[3:]), free_dofs=spec.free_dofs,
-                     forces=forces)
+                     forces=forces, added_mass=added_mass, added_mass_frame="global")
     components, joints, line_joints = [], [], []
     for line in case.mooring.lines:
         cable = build_cable(case, line)
@@ -98,7 +120,8 @@ def build_moored_body(case) -> MultibodyModel:
         elements = [DofDamper(body, i, c) for i, c in enumerate(spec.damping) if c > 0]
     system = MultibodySystem([body], components=components, joints=joints, elements=elements,
                              gravity=(0, 0, -env.gravity))
-    return MultibodyModel(system, {"body": body}, {"body": -cog_body}, line_joints)
+    return MultibodyModel(system, {"body": body}, {"body": -cog_body}, line_joints,
+                          hydro=hydro, coefficients=coefficients)
 
 
 def linear_stiffness(spec, mass: float, environment) -> np.ndarray:

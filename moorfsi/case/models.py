@@ -12,6 +12,7 @@ from pydantic import Field, model_validator
 
 from moorfsi.case.bodies import MultibodySections
 from moorfsi.case.fluid import Fluid
+from moorfsi.case.potential import Potential
 from moorfsi.case.types import (DOF, Count, Depth, FiniteFloat, Flag, Gravity,  # noqa: F401
                                 Length, LiquidDensity, Mass, NonNegativeFloat, Number,
                                 PositiveFloat, Strict, Vector3, Vector6)
@@ -207,6 +208,10 @@ class Case(MultibodySections):
     mooring: Mooring | None = None
     waves: WavesSection | None = None
     fluid: Fluid | None = None
+    #: body loads of a moored-body run: "cfd" (the fluid solver; without [fluid], none
+    #: beyond the hydrostatics) or "potential" (linear radiation-diffraction, [potential])
+    hydrodynamics: Literal["cfd", "potential"] = "cfd"
+    potential: Potential | None = None
     body: Body = Field(default_factory=Body)
     statics: Statics = Field(default_factory=Statics)
     dynamics: Dynamics | None = None
@@ -226,6 +231,32 @@ class Case(MultibodySections):
             return "statics"
         return None
 
+    def _potential_problems(self) -> list[str]:
+        if self.hydrodynamics != "potential":
+            if self.potential is not None:
+                return ["[potential] is used with hydrodynamics = 'potential' only; add it or "
+                        "remove the table"]
+            return []
+        problems = []
+        if self.potential is None:
+            problems.append("hydrodynamics = 'potential' needs a [potential] table "
+                            "([[potential.shapes]] with panel_size, or wamit = 'prefix')")
+        else:
+            problems += self.potential.frequency_problems(self.environment.gravity)
+        if self.bodies:
+            problems.append("hydrodynamics = 'potential': the single [body] only for now; "
+                            "[[bodies]] are not supported")
+        if self.fluid is not None:
+            problems.append("hydrodynamics = 'potential' replaces [fluid]; remove the [fluid] "
+                            "table or use hydrodynamics = 'cfd'")
+        if self.dynamics is None or self.body.inertia is None:
+            problems.append("hydrodynamics = 'potential' runs a free body: it needs [dynamics] "
+                            "and body.inertia (kind = 'moored-body')")
+        if any(self.body.pose[3:]):
+            problems.append(f"body.pose = {self.body.pose}: hydrodynamics = 'potential' "
+                            "meshes the body at zero roll, pitch and yaw")
+        return problems
+
     @model_validator(mode="after")
     def _consistent(self):
         problems = []
@@ -241,6 +272,7 @@ class Case(MultibodySections):
         if self.fluid is not None and self.dynamics is not None and self.kind is None:
             problems.append("the case has both [fluid] and [dynamics]: say which to run with "
                             "kind = 'fluid', 'mooring-dynamics' or 'moored-body'")
+        problems += self._potential_problems()
         if self.waves is not None:
             problems += self.waves.environment_problems(self.environment.depth,
                                                         self.environment.gravity)

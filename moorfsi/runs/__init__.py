@@ -112,7 +112,7 @@ def simulation_of(case, case_path: Path, threads: int = 1):
     if kind == "moored-body":
         from moorfsi.runs.moored_body import MooredBodyRun
 
-        return MooredBodyRun(case)
+        return MooredBodyRun(case, Path(case_path).parent)
     if kind == "fluid":
         from moorfsi.runs.fluid import FluidRun
 

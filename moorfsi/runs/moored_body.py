@@ -23,14 +23,16 @@ class MooredBodyRun:
     by ``dynamics.time_step`` (backward Euler, L-stable: unlike the generalised-alpha cable
     runs, steps longer than the seabed contact period damp the contact out)."""
 
-    def __init__(self, case):
+    def __init__(self, case, base_dir=None, log=None):
         dyn = case.dynamics
         self.case = case
         self.duration = dyn.duration
         self.time_step = dyn.time_step
         self.n_steps = int(round(dyn.duration / dyn.time_step))
         self.multibody = bool(case.bodies)
-        self.model = build_multibody(case) if self.multibody else build_moored_body(case)
+        self.model = (build_multibody(case) if self.multibody
+                      else build_moored_body(case, base_dir, log))
+        self.hydro = self.model.hydro
         self.body_names = list(self.model.bodies)
         self.names = [name for name, _ in self.model.line_joints]
         self.joint_names = list(self.model.joints)
@@ -42,6 +44,10 @@ class MooredBodyRun:
                 if self.multibody else list(DOF_NAMES))
         self.series = {"body_motion.csv": ["t_s"] + dofs
                        + [f"fairlead_tension_{n}_N" for n in self.names]}
+        if self.hydro is not None:
+            self.series["potential_loads.csv"] = (
+                ["t_s"] + [f"{part}_{dof}" for part in ("excitation", "radiation", "drag")
+                           for dof in DOF_NAMES])
 
     @property
     def time(self) -> float:
@@ -68,22 +74,38 @@ class MooredBodyRun:
         self.extrema[2] = np.fmax(self.extrema[2], row)
         return row.tolist()
 
+    def _loads_row(self):
+        last = self.hydro.last
+        return [[self.time] + [float(v) for part in ("excitation", "radiation", "drag")
+                               for v in last[part]]]
+
     def steps(self):
         system = self.model.system
+        body = next(iter(self.model.bodies.values()))
         if self.step_index == 0:
             # joint reactions exist after the first step
-            yield {"body_motion.csv": [self._track(self._row([np.nan] * len(self.names)))]}
+            rows = {"body_motion.csv": [self._track(self._row([np.nan] * len(self.names)))]}
+            if self.hydro is not None:
+                self.hydro.record(body)          # the velocity at t = 0
+                rows["potential_loads.csv"] = [[0.0] + [0.0] * 18]
+            yield rows
         while self.step_index < self.n_steps:
             system.step(self.time_step)
             self.step_index += 1
             self._track_joints()
-            yield {"body_motion.csv": [self._track(self._row(self.model.fairlead_tensions()))]}
+            rows = {"body_motion.csv": [self._track(self._row(self.model.fairlead_tensions()))]}
+            if self.hydro is not None:
+                rows["potential_loads.csv"] = self._loads_row()   # loads of this step
+                self.hydro.record(body)
+            yield rows
 
     def snapshot(self) -> dict:
         state = {"step_index": self.step_index, "system": self.model.system.snapshot(),
                  "extrema": self.extrema.copy()}
         if self.joint_names:
             state["joint_extrema"] = self.joint_extrema.copy()
+        if self.hydro is not None:
+            state["hydro"] = self.hydro.snapshot()
         return state
 
     def restore(self, state: dict) -> None:
@@ -92,6 +114,8 @@ class MooredBodyRun:
         self.model.system.restore(state["system"])
         if self.joint_names:
             self.joint_extrema = np.array(state["joint_extrema"], dtype=float)
+        if self.hydro is not None:
+            self.hydro.restore(state["hydro"])
 
     def attach(self, out: Path, console) -> None:
         pass

@@ -1,0 +1,112 @@
+"""The ``[potential]`` table: the body loads of ``hydrodynamics = "potential"`` (issue 17).
+
+The coefficients come from Capytaine on a panel mesh of ``[[potential.shapes]]``, or from
+WAMIT files (``wamit = "path/prefix"`` for prefix.1, prefix.3, prefix.hst).  Shapes are in
+the body frame relative to the body's reference point (like the fairleads of
+``[[mooring.lines]]``), at the body's ``pose``:
+
+- ``type = "column"``: a vertical axisymmetric column at ``centre = [x, y]`` (m), a stack of
+  ``sections = [[radius, z_top, z_bottom], ...]`` (m) from the top down;
+- ``type = "box"``: ``length`` (x) x ``width`` (y) x ``height`` (z) m at ``centre`` (m).
+
+Frequencies (rad/s): ``n_frequencies`` evenly spaced from ``omega_min`` to ``omega_max``;
+``panel_size`` (m) must resolve the shortest wave (about a sixth of its length or less:
+checked).  ``memory`` (s): the length of the radiation memory; ``restoring``: the
+hydrostatic stiffness of the case's ``[body.hydrostatics]`` ("case", default, so the
+moorings and the statics are those of the CFD runs) or of the mesh ("mesh");
+``[[potential.drag_members]]``: Morison drag on slender members (global axes at the pose).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Literal, Union
+
+from pydantic import Field, model_validator
+
+from moorfsi.case.types import (Count, FiniteFloat, Flag, NonNegativeFloat, PositiveFloat,
+                                Strict, Vector3)
+
+
+class ColumnShape(Strict):
+    type: Literal["column"]
+    sections: Annotated[list[Annotated[list[FiniteFloat], Field(min_length=3, max_length=3)]],
+                        Field(min_length=1, max_length=20)]
+    centre: Annotated[list[FiniteFloat], Field(min_length=2, max_length=2)] = [0.0, 0.0]
+
+    @model_validator(mode="after")
+    def _sections(self):
+        for k, (radius, top, bottom) in enumerate(self.sections):
+            if radius <= 0:
+                raise ValueError(f"sections.{k}: radius {radius} must be > 0 (m)")
+            if bottom >= top:
+                raise ValueError(f"sections.{k}: z_bottom {bottom} must be below z_top {top}")
+            if k and abs(self.sections[k - 1][2] - top) > 1e-9:
+                raise ValueError(f"sections.{k}: z_top {top} must equal the z_bottom "
+                                 f"{self.sections[k - 1][2]} of the section above")
+        if self.sections[-1][2] >= 0:
+            raise ValueError("the column does not reach below the still water (z = 0)")
+        return self
+
+
+class BoxShape(Strict):
+    type: Literal["box"]
+    length: PositiveFloat
+    width: PositiveFloat
+    height: PositiveFloat
+    centre: Vector3 = [0.0, 0.0, 0.0]
+
+    @model_validator(mode="after")
+    def _wet(self):
+        if self.centre[2] - self.height / 2 >= 0:
+            raise ValueError(f"box at {self.centre}: entirely above the still water")
+        return self
+
+
+Shape = Annotated[Union[ColumnShape, BoxShape], Field(discriminator="type")]
+
+
+class DragMember(Strict):
+    end_a: Vector3
+    end_b: Vector3
+    diameter: PositiveFloat
+    cd: NonNegativeFloat = 1.0
+
+
+class Potential(Strict):
+    shapes: Annotated[list[Shape], Field(min_length=1)] | None = None
+    wamit: Annotated[str, Field(min_length=1)] | None = None
+    wamit_length: PositiveFloat = 1.0
+    panel_size: PositiveFloat | None = None
+    omega_min: PositiveFloat = 0.1
+    omega_max: PositiveFloat = 10.0
+    n_frequencies: Count(4, 2000) = 40
+    memory: PositiveFloat = 20.0
+    restoring: Literal["case", "mesh"] = "case"
+    lid: Flag = True
+    cache: Annotated[str, Field(min_length=1)] | None = None
+    drag_members: list[DragMember] = Field(default_factory=list)
+    drag_strip_length: PositiveFloat = 0.05
+
+    @model_validator(mode="after")
+    def _source(self):
+        if (self.shapes is None) == (self.wamit is None):
+            raise ValueError("give [[potential.shapes]] (Capytaine) or wamit = 'prefix' "
+                             "(WAMIT .1/.3/.hst files), exactly one")
+        if self.shapes is not None and self.panel_size is None:
+            raise ValueError("[[potential.shapes]] need panel_size (m)")
+        if self.omega_max <= self.omega_min:
+            raise ValueError(f"omega_max = {self.omega_max} must exceed omega_min = "
+                             f"{self.omega_min} (rad/s)")
+        return self
+
+    def frequency_problems(self, gravity: float) -> list[str]:
+        """The panel size against the shortest (deep-water) wavelength of the band."""
+        if self.panel_size is None:
+            return []
+        wavelength = 2 * math.pi * gravity / self.omega_max ** 2
+        if self.panel_size > wavelength / 5:
+            return [f"potential.panel_size = {self.panel_size} m: too coarse for omega_max = "
+                    f"{self.omega_max} rad/s (wavelength {wavelength:.4g} m); allowed: at most "
+                    f"{wavelength / 5:.4g} m (5 panels per wavelength), or lower omega_max"]
+        return []

@@ -1,0 +1,243 @@
+"""Linear hydrodynamic coefficients of one rigid body, from Capytaine or WAMIT files.
+
+:class:`HydroCoefficients` holds, for the six rigid-body DOFs about ``reference`` (the
+CoG: surge, sway, heave in m, roll, pitch, yaw in rad, global axes), at angular
+frequencies ``omegas`` (rad/s):
+
+- ``added_mass`` A(omega) (n, 6, 6) and ``damping`` B(omega) (n, 6, 6) (kg, kg m, kg m^2;
+  N s/m, ...): the radiation force is ``-A xdd - B xd`` for harmonic motion;
+- ``excitation`` X(omega, beta) (n, n_headings, 6), complex, the force (N, N m) of a
+  unit-amplitude incident wave of heading ``headings`` (rad from +x) whose elevation is
+  ``eta = Re(e^{i(k (x cos b + y sin b) - omega t)})``: the force is ``Re(a X e^{-i omega t})``
+  (the ``moorfsi.waves`` convention ``eta = a cos(k x - omega t + phi)`` gives
+  ``Re(a e^{i phi} X e^{-i omega t})``); ``froude_krylov`` and ``diffraction`` its parts;
+- ``added_mass_infinite`` A(inf) (6, 6) where the solver gave it (Capytaine, deep water),
+  else None (then :func:`moorfsi.hydro.cummins.infinite_frequency_added_mass` estimates it);
+- ``stiffness`` the 6x6 hydrostatic restoring matrix (N/m, N/rad, N m/rad) about the
+  reference, including the weight's moment for the mass given, and ``volume`` (m^3).
+
+:func:`capytaine_coefficients` solves the radiation and diffraction problems of a panel
+mesh (``moorfsi.hydro.geometry``) and caches the result on disk under a SHA-256 of the
+mesh, the frequencies, the headings, the reference point, rho, g, the depth and the
+Capytaine version, so a second run (or every job of a sweep) reads it back in
+milliseconds.  Capytaine is imported only there (the ``potential`` extra).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import os
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+DOFS = ("Surge", "Sway", "Heave", "Roll", "Pitch", "Yaw")
+FORMAT = 1          # bump when the cached content changes
+
+
+def missing_extra(package: str) -> ImportError:
+    return ImportError(f"hydrodynamics = 'potential' needs {package}: pip install "
+                       "'moorfsi[potential]' (or pip install capytaine dask[distributed] "
+                       "xarray)")
+
+
+@dataclass
+class HydroCoefficients:
+    omegas: np.ndarray
+    added_mass: np.ndarray
+    damping: np.ndarray
+    excitation: np.ndarray
+    headings: np.ndarray
+    stiffness: np.ndarray
+    reference: np.ndarray
+    volume: float
+    density: float
+    gravity: float
+    depth: float
+    froude_krylov: np.ndarray | None = None
+    diffraction: np.ndarray | None = None
+    added_mass_infinite: np.ndarray | None = None
+    source: str = ""
+    info: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        self.omegas = np.asarray(self.omegas, float)
+        order = np.argsort(self.omegas)
+        if np.any(np.diff(self.omegas[order]) <= 0) or np.any(self.omegas <= 0):
+            raise ValueError("frequencies must be positive and distinct (rad/s)")
+        self.omegas = self.omegas[order]
+        self.added_mass = np.asarray(self.added_mass, float)[order]
+        self.damping = np.asarray(self.damping, float)[order]
+        self.excitation = np.asarray(self.excitation, complex)[order]
+        for name in ("froude_krylov", "diffraction"):
+            value = getattr(self, name)
+            if value is not None:
+                setattr(self, name, np.asarray(value, complex)[order])
+        self.headings = np.atleast_1d(np.asarray(self.headings, float))
+        self.stiffness = np.asarray(self.stiffness, float)
+        self.reference = np.asarray(self.reference, float)
+        n = self.omegas.size
+        for name, shape in (("added_mass", (n, 6, 6)), ("damping", (n, 6, 6)),
+                            ("excitation", (n, self.headings.size, 6)), ("stiffness", (6, 6))):
+            if getattr(self, name).shape != shape:
+                raise ValueError(f"{name}: shape {getattr(self, name).shape}, expected {shape}")
+
+    # ---------------------------------------------------------------- interpolation
+    def excitation_at(self, omegas, heading: float = 0.0) -> np.ndarray:
+        """X (len(omegas), 6) at the given frequencies (rad/s) and heading (rad): linear
+        interpolation of the real and imaginary parts in frequency, nearest heading; zero
+        outside the solved band, where the caller is told by :meth:`band_warning`."""
+        omegas = np.atleast_1d(np.asarray(omegas, float))
+        diff = np.angle(np.exp(1j * (self.headings - heading)))
+        j = int(np.argmin(np.abs(diff)))
+        X = self.excitation[:, j, :]
+        out = np.empty((omegas.size, 6), complex)
+        for i in range(6):
+            out[:, i] = (np.interp(omegas, self.omegas, X[:, i].real, left=np.nan, right=0.0)
+                         + 1j * np.interp(omegas, self.omegas, X[:, i].imag, left=np.nan, right=0.0))
+        # below the band: the long-wave limit is the hydrostatic force, take the lowest
+        low = np.isnan(out.real)
+        out[low] = np.broadcast_to(X[0], out.shape)[low]
+        return out
+
+    def added_mass_at(self, omega: float) -> np.ndarray:
+        return _interp_matrix(self.omegas, self.added_mass, omega)
+
+    def damping_at(self, omega: float) -> np.ndarray:
+        return _interp_matrix(self.omegas, self.damping, omega)
+
+    # ---------------------------------------------------------------- storage
+    def save(self, path: Path) -> None:
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        arrays = {k: getattr(self, k) for k in ("omegas", "added_mass", "damping", "excitation",
+                                                "headings", "stiffness", "reference")}
+        for k in ("froude_krylov", "diffraction", "added_mass_infinite"):
+            if getattr(self, k) is not None:
+                arrays[k] = getattr(self, k)
+        meta = {"volume": self.volume, "density": self.density, "gravity": self.gravity,
+                "depth": self.depth, "source": self.source, "info": self.info, "format": FORMAT}
+        tmp = path.with_name(path.name + f".tmp{os.getpid()}")
+        with open(tmp, "wb") as f:
+            np.savez(f, meta=json.dumps(meta), **arrays)
+        os.replace(tmp, path)       # atomic: parallel sweep jobs may race on one cache
+
+    @classmethod
+    def load(cls, path: Path) -> "HydroCoefficients":
+        with np.load(path, allow_pickle=False) as data:
+            meta = json.loads(str(data["meta"]))
+            arrays = {k: data[k] for k in data.files if k != "meta"}
+        return cls(volume=meta["volume"], density=meta["density"], gravity=meta["gravity"],
+                   depth=meta["depth"], source=meta["source"], info=meta.get("info", {}),
+                   **arrays)
+
+
+def _interp_matrix(omegas, values, omega):
+    flat = values.reshape(len(omegas), -1)
+    return np.array([np.interp(omega, omegas, column) for column in flat.T]).reshape(6, 6)
+
+
+def default_cache_dir() -> Path:
+    """``$MOORFSI_HYDRO_CACHE``, else ``~/.cache/moorfsi/hydro``."""
+    env = os.environ.get("MOORFSI_HYDRO_CACHE")
+    if env:
+        return Path(env)
+    return Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "moorfsi" / "hydro"
+
+
+def cache_key(vertices, faces, omegas, headings, reference, mass, density, gravity, depth,
+              solver_version: str) -> str:
+    """SHA-256 of everything the coefficients depend on (mesh to 1e-9 m)."""
+    digest = hashlib.sha256()
+    digest.update(f"moorfsi-hydro-{FORMAT}-{solver_version}".encode())
+    digest.update(np.round(np.asarray(vertices, float), 9).tobytes())
+    digest.update(np.asarray(faces, np.int64).tobytes())
+    for values in (omegas, headings, reference, [mass, density, gravity, depth]):
+        digest.update(np.asarray(values, float).round(12).tobytes())
+    return digest.hexdigest()
+
+
+def capytaine_coefficients(vertices, faces, omegas, *, headings=(0.0,), reference=(0.0, 0.0, 0.0),
+                           mass: float | None = None, density: float = 1000.0,
+                           gravity: float = 9.81, depth: float = math.inf,
+                           cache_dir: Path | None = None, use_cache: bool = True,
+                           lid: bool = True, log=None) -> HydroCoefficients:
+    """Radiation, diffraction and hydrostatics of the wetted mesh ``(vertices, faces)``
+    (global axes, normals into the water) about ``reference`` (the CoG), at ``omegas``
+    (rad/s), waves of ``headings`` (rad), by Capytaine; read from / written to the cache
+    (``cache_dir``, default :func:`default_cache_dir`).  ``mass`` (kg, default the
+    displaced mass) enters the roll/pitch stiffness through the weight's moment."""
+    try:
+        import capytaine as cpt
+        import xarray as xr
+    except ImportError:
+        raise missing_extra("Capytaine") from None
+    omegas = np.asarray(omegas, float)
+    headings = np.atleast_1d(np.asarray(headings, float))
+    reference = np.asarray(reference, float)
+    finite = math.isfinite(depth)
+    key = cache_key(vertices, faces, omegas, headings, reference,
+                    -1.0 if mass is None else mass, density, gravity,
+                    depth if finite else -1.0, f"{cpt.__version__}-lid{int(lid)}")
+    path = Path(cache_dir or default_cache_dir()) / f"{key}.npz"
+    if use_cache and path.exists():
+        try:
+            coefficients = HydroCoefficients.load(path)
+            coefficients.info["cache"] = f"read {path}"
+            return coefficients
+        except (OSError, ValueError, KeyError):
+            pass        # a damaged cache file: solve again and overwrite it
+    cpt.set_logging("ERROR")
+    start = time.perf_counter()
+    mesh = cpt.Mesh(vertices=np.asarray(vertices, float), faces=np.asarray(faces, int))
+    # a lid on the waterplane removes the irregular frequencies of the interior problem
+    lid = mesh.generate_lid(z=mesh.lowest_lid_position(omega_max=float(np.max(omegas)))) if lid else None
+    body = cpt.FloatingBody(mesh, lid_mesh=lid, dofs=cpt.rigid_body_dofs(rotation_center=tuple(reference)),
+                            center_of_mass=tuple(reference),
+                            mass=None if mass is None else float(mass))
+    frequencies = list(omegas) + ([] if finite else [math.inf])
+    problems = xr.Dataset(coords={"omega": frequencies, "wave_direction": list(headings),
+                                  "radiating_dof": list(DOFS),
+                                  "water_depth": [depth if finite else math.inf],
+                                  "rho": [density], "g": [gravity]})
+    dataset = cpt.BEMSolver().fill_dataset(problems, body, progress_bar=False)
+    dims = ("omega", "radiating_dof", "influenced_dof")
+    ds = dataset.squeeze(drop=True) if not {"water_depth", "rho", "g"}.isdisjoint(dataset.dims) else dataset
+
+    def matrix(name, omega_values):
+        da = ds[name].sel(omega=omega_values, radiating_dof=list(DOFS), influenced_dof=list(DOFS))
+        # Capytaine's A[radiating, influenced]: the force on ``influenced`` by motion of
+        # ``radiating``; our A[i, j] = force on i per acceleration of j
+        return np.transpose(da.transpose(*dims).values, (0, 2, 1))
+
+    def vector(name):
+        da = ds[name].sel(omega=list(omegas), influenced_dof=list(DOFS))
+        return da.transpose("omega", "wave_direction", "influenced_dof").values
+
+    A = matrix("added_mass", list(omegas))
+    B = matrix("radiation_damping", list(omegas))
+    A_inf = None if finite else matrix("added_mass", [math.inf])[0]
+    fk, diffraction = vector("Froude_Krylov_force"), vector("diffraction_force")
+    if mass is None:
+        mass = density * body.mesh.volume
+    body.mass = float(mass)
+    stiffness = np.asarray(body.compute_hydrostatic_stiffness(rho=density, g=gravity).values,
+                           float)
+    wall = time.perf_counter() - start
+    coefficients = HydroCoefficients(
+        omegas=omegas, added_mass=A, damping=B, excitation=fk + diffraction, headings=headings,
+        stiffness=stiffness, reference=reference, volume=float(body.mesh.volume),
+        density=density, gravity=gravity, depth=depth if finite else math.inf,
+        froude_krylov=fk, diffraction=diffraction, added_mass_infinite=A_inf,
+        source=f"capytaine {cpt.__version__}, {len(faces)} panels",
+        info={"panels": int(len(faces)), "solve_wall_s": round(wall, 3), "cache": f"wrote {path}"})
+    if use_cache:
+        coefficients.save(path)
+    if log is not None:
+        log(f"Capytaine: {len(faces)} panels, {len(frequencies)} frequencies x "
+            f"{len(headings)} headings in {wall:.1f} s; cached as {path}")
+    return coefficients
