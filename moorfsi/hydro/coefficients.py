@@ -193,9 +193,17 @@ def capytaine_coefficients(vertices, faces, omegas, *, headings=(0.0,), referenc
             pass        # a damaged cache file: solve again and overwrite it
     cpt.set_logging("ERROR")
     start = time.perf_counter()
+    # (a ReflectionSymmetricMesh about y = 0 gave the same numbers, no faster: measured
+    # 10.5 s vs 9.0 s for 708 OC4 panels at 3 frequencies, Capytaine 3.0)
     mesh = cpt.Mesh(vertices=np.asarray(vertices, float), faces=np.asarray(faces, int))
     # a lid on the waterplane removes the irregular frequencies of the interior problem
-    lid = mesh.generate_lid(z=mesh.lowest_lid_position(omega_max=float(np.max(omegas)))) if lid else None
+    if lid:
+        with np.errstate(invalid="ignore"):
+            z_lid = float(mesh.lowest_lid_position(omega_max=float(np.max(omegas))))
+        # (NaN when no depth keeps the lid's own irregular frequencies above the band)
+        lid = mesh.generate_lid(z=z_lid if math.isfinite(z_lid) else 0.0)
+    else:
+        lid = None
     body = cpt.FloatingBody(mesh, lid_mesh=lid, dofs=cpt.rigid_body_dofs(rotation_center=tuple(reference)),
                             center_of_mass=tuple(reference),
                             mass=None if mass is None else float(mass))

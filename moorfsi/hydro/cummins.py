@@ -96,7 +96,9 @@ class RadiationMemory:
 
     def __init__(self, kernel, dt: float):
         self.dt = float(dt)
-        self.kernel = np.ascontiguousarray(np.asarray(kernel, float)[::-1])   # oldest first
+        kernel = np.asarray(kernel, float)[::-1]                          # oldest first
+        # (6, n*6): the convolution is one matrix-vector product
+        self.kernel = np.ascontiguousarray(kernel.transpose(1, 0, 2).reshape(6, -1))
         self.history = np.zeros((len(kernel), 6))             # u(t - (n-1) dt) .. u(t)
         self.count = 0
 
@@ -113,7 +115,7 @@ class RadiationMemory:
         if self.count <= n:
             weights[:n - self.count] = 0.0                   # before t = 0: no motion
             weights[n - self.count] *= 0.5                   # u(0): half an interval
-        return -np.einsum("t,tij,tj->i", weights, self.kernel, self.history)
+        return -(self.kernel @ (weights[:, None] * self.history).reshape(-1))
 
     def snapshot(self) -> dict:
         return {"history": self.history.copy(), "count": self.count}

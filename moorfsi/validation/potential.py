@@ -161,3 +161,209 @@ if AVAILABLE:
                 abs(r["decrement"] / root["decrement"] - 1), reference=root["decrement"],
                 source="root of s^2 (M + A_inf) + s K^(s) + C (same kernel)", goal="reported"),
         }
+
+
+# ------------------------------------------------------------------ OC4-DeepCwind 1:50
+#: natural periods of the 1:50 model (s, model scale): the MARIN free-decay tests as
+#: tabulated in the OC4 Phase II definition (Robertson et al. 2014, NREL/TP-5000-60601):
+#: surge 107 s, heave 17.5 s, pitch 26.8 s at full scale, / sqrt(50).  Quoted from the
+#: report, not from the project's reference files: check them before relying on them.
+OC4_EXPERIMENT_PERIODS = {"surge": 107.0 / math.sqrt(50), "heave": 17.5 / math.sqrt(50),
+                          "pitch": 26.8 / math.sqrt(50)}
+
+
+def _shifted_stiffness(K_ref, d):
+    """A 6x6 stiffness given about a reference point, expressed about the CoG:
+    ``T^T K T`` with ``x_ref = x_cog + theta x d``, ``d`` = reference - CoG (m)."""
+    from moorfsi.rotations import skew
+
+    T = np.eye(6)
+    T[:3, 3:] = -skew(np.asarray(d, float))
+    return T.T @ K_ref @ T
+
+
+def oc4_natural_periods(case, coefficients):
+    """Natural periods (s) of surge, heave and pitch: linear eigen-analysis with M + A(omega),
+    the case's hydrostatics and the quasi-static mooring stiffness at the equilibrium."""
+    from moorfsi.build import system_from_case
+    from moorfsi.hydro.frequency import natural_modes
+
+    qs, hydrostatics = system_from_case(case)
+    rest = qs.equilibrium(hydrostatics, initial_pose=np.zeros(6))
+    cog = np.array(case.body.centre_of_gravity, float)
+    K = _shifted_stiffness(qs.stiffness(rest), -cog) + hydrostatics.stiffness
+    mass = case.body.mass
+    M = np.zeros((6, 6))
+    M[:3, :3] = mass * np.eye(3)
+    M[3:, 3:] = np.diag(case.body.inertia)
+    modes = natural_modes(coefficients, M, free_dofs=[0, 2, 4], stiffness=K)
+    out = {}
+    for name, dof in (("surge", 0), ("heave", 2), ("pitch", 4)):
+        mode = max(modes, key=lambda m: abs(m["shape"][dof]) / np.linalg.norm(m["shape"]))
+        out[name] = mode["period"]
+    return out, rest, K, M
+
+
+def _oc4_case_text(quick: bool, cache: str) -> str:
+    text = ValidationContext.case_path("oc4_potential_1to50.toml").read_text()
+    text = text.replace('\nrestoring = "case"\n', f'\nrestoring = "case"\ncache = "{cache}"\n')
+    if quick:
+        for old, new in (("duration = 44.5", "duration = 12.0"),
+                         ("panel_size = 0.08", "panel_size = 0.16"),
+                         ("omega_max = 9.0", "omega_max = 6.0"),
+                         ("n_frequencies = 24", "n_frequencies = 12")):
+            if old not in text:
+                raise RuntimeError(f"oc4_potential_1to50.toml: {old!r} not found")
+            text = text.replace(old, new)
+    return text
+
+
+if AVAILABLE:
+    @validation_case("oc4-potential",
+                     "OC4-DeepCwind 1:50 with potential-flow body loads (Capytaine + Cummins), "
+                     "three ANCF lines, 44.5 s of the thesis V.6 regular wave: wall time, mean "
+                     "offset, natural periods, motions and tensions")
+    def oc4_potential(ctx: ValidationContext) -> dict[str, Metric]:
+        from moorfsi.analysis import first_harmonic
+        from moorfsi.build import build_wave
+        from moorfsi.case.loader import load_case_text
+        from moorfsi.hydro.frequency import response_amplitude_operators
+        from moorfsi.io.series import read_series
+        from moorfsi.runs import run_case
+
+        out = ctx.out_dir
+        case_path = out / "oc4_potential.toml"
+        case_path.write_text(_oc4_case_text(ctx.quick, str(out / "bem_cache")))
+        case = load_case_text(case_path.read_text(), source=str(case_path))
+        from rich.console import Console
+
+        start = time.perf_counter()
+        with open(out / "run.log", "w") as log:
+            status = run_case(case, case_path, out / "run",
+                              console=Console(file=log, width=100, force_terminal=False))
+        wall = time.perf_counter() - start
+        if status != 0:
+            raise RuntimeError(f"the OC4 potential-flow run ended with status {status}")
+        from moorfsi.build.hydro import build_coefficients
+        coefficients = build_coefficients(case, out)          # from the cache
+        bem = coefficients.info
+        data = read_series(out / "run" / "body_motion.csv")
+        with open(out / "run" / "body_motion.csv") as f:
+            header = f.readline().strip().split(",")
+        t = data[:, 0]
+        col = {name: data[:, k] for k, name in enumerate(header)}
+        T_wave = case.waves.period
+        n_last = 10 if not ctx.quick else 3
+        window_start = t[-1] - n_last * T_wave
+        harmonics = {name: first_harmonic(t, col[name], T_wave, window_start, n_last)
+                     for name in ("surge", "heave", "pitch")}
+        tensions = {name: first_harmonic(t, col[name], T_wave, window_start, n_last)
+                    for name in header if name.startswith("fairlead_tension")}
+        mean_surge = harmonics["surge"].mean
+        # frequency-domain check of the first harmonics: RAO x wave first harmonic
+        wave = build_wave(case.waves, case.environment.depth, case.environment.gravity)
+        eta = wave.elevation(np.zeros(512), np.zeros(512), np.linspace(0, T_wave, 513)[:-1])
+        eta1 = abs(2 * np.mean(eta * np.exp(2j * math.pi * np.linspace(0, 1, 513)[:-1])))
+        periods, rest, K, M = oc4_natural_periods(case, coefficients)
+        omega = 2 * math.pi / T_wave
+        _, rao = response_amplitude_operators(coefficients, M, [omega], free_dofs=[0, 2, 4],
+                                              stiffness=K)
+        fd_amplitudes = {name: abs(rao[0, dof]) * eta1 for name, dof in
+                         (("surge", 0), ("heave", 2), ("pitch", 4))}
+        pretension = {"fairlead_tension_1_N": 8.992, "fairlead_tension_2_N": 8.54,
+                      "fairlead_tension_3_N": 8.52}
+        with open(out / "oc4_potential.csv", "w", newline="") as f:
+            writer = csv.writer(f)
+            writer.writerow(["quantity", "moorfsi_potential", "reference", "reference_source"])
+            writer.writerow(["mean_surge_offset_m", mean_surge, 0.062, "thesis V.6.3, experiment"])
+            writer.writerow(["mean_surge_offset_m", mean_surge, 0.073, "thesis V.6.3, CFD"])
+            for name in ("surge", "heave", "pitch"):
+                writer.writerow([f"{name}_first_harmonic_amplitude", harmonics[name].amplitude,
+                                 fd_amplitudes[name], "frequency-domain RAO x wave first harmonic"])
+                writer.writerow([f"{name}_period_s", periods[name], OC4_EXPERIMENT_PERIODS[name],
+                                 "MARIN free decay (OC4 Phase II report), / sqrt(50)"])
+            for name, h in tensions.items():
+                writer.writerow([f"{name}_mean", h.mean, pretension[name],
+                                 "measured pretension (thesis V.6, still water)"])
+                writer.writerow([f"{name}_amplitude", h.amplitude, "", ""])
+        plt = pyplot()
+        fig, axes = plt.subplots(4, 1, figsize=(9, 10), sharex=True)
+        for ax, name, unit in ((axes[0], "surge", "m"), (axes[1], "heave", "m"),
+                               (axes[2], "pitch", "rad")):
+            ax.plot(t, col[name], label=f"moorfsi potential flow")
+            ax.set_ylabel(f"{name} ({unit})")
+        axes[0].axhline(0.062, color="k", ls="--", lw=0.8, label="experiment mean 0.062 m")
+        axes[0].axhline(0.073, color="r", ls=":", lw=0.8, label="thesis CFD mean 0.073 m")
+        axes[0].legend(fontsize=8)
+        for name in tensions:
+            axes[3].plot(t, col[name], label=name.replace("fairlead_tension_", "line ")
+                         .replace("_N", ""))
+        axes[3].set_ylabel("fairlead tension (N)")
+        axes[3].set_xlabel("t (s)")
+        axes[3].legend(fontsize=8)
+        fig.suptitle("OC4-DeepCwind 1:50, potential flow, H = 0.206 m, T = 1.71 s "
+                     "(experiment series: thesis Figs. V.40-V.41, not in the text)")
+        fig.tight_layout()
+        fig.savefig(out / "oc4_potential.png", dpi=110)
+        plt.close(fig)
+        ctx.note(
+            f"The case file validation/cases/oc4_potential_1to50.toml (= cases/oc4_potential.toml) "
+            f"run by moorfsi.runs.run_case like `moorfsi run`: statics, then {case.dynamics.duration} s "
+            f"at dt {case.dynamics.time_step} s, three ANCF lines of "
+            f"{math.ceil(16.674 / case.dynamics.element_length)} elements, rigid body with "
+            f"A_inf, radiation memory ({case.potential.memory} s), linear excitation of the Fenton "
+            f"wave's Fourier harmonics at the platform axis, Morison drag on columns and "
+            f"pontoons, the case's linear hydrostatics.  Capytaine: {bem.get('panels')} panels "
+            f"(braces left out), {len(coefficients.omegas)} frequencies "
+            f"{coefficients.omegas[0]:.3g}-{coefficients.omegas[-1]:.3g} rad/s, "
+            f"{coefficients.source}; {bem.get('cache', '')}.  Wall time (BEM + run, "
+            f"this 2-core machine shared with other work): {wall:.1f} s.  "
+            f"Mean surge over the last {n_last} wave periods: {mean_surge:.4f} m (experiment "
+            f"0.062 m, thesis CFD 0.073 m): linear potential flow has no mean wave drift force "
+            f"(second order), so here the mean offset comes only from the members' quadratic "
+            f"drag; a low value is the expected failure of this model, not a tuning target.  "
+            f"First-harmonic amplitudes (time domain vs frequency-domain RAO times the "
+            f"wave's first harmonic {eta1:.4f} m at the axis): "
+            + ", ".join(f"{n} {harmonics[n].amplitude:.4g} vs {fd_amplitudes[n]:.4g}"
+                        for n in harmonics)
+            + ".  The thesis gives the experimental motion and tension series only in figures "
+              "(V.40, V.41), so amplitudes are compared with the frequency-domain model, and "
+              "mean tensions with the measured still-water pretensions (a weak reference: "
+              "the mean in waves differs).  Natural periods: linear eigen-analysis of "
+              "M + A(omega) with the quasi-static mooring stiffness at the equilibrium and "
+              "the case's hydrostatics, against the MARIN free-decay periods quoted from the "
+              "OC4 Phase II report (full scale 107 / 17.5 / 26.8 s, / sqrt(50); from that "
+              "report, not from the project's reference files).")
+        metrics = {
+            "wall_time_s": Metric(wall, reference=168 * 3600.0,
+                                  source="thesis V.6: 168 h on 4,800 cores (CFD)",
+                                  goal="< 300 s including the BEM solve", met=bool(wall < 300),
+                                  unit="s"),
+            "mean_surge_offset_m": Metric(mean_surge, reference=0.062,
+                                          source="thesis V.6.3, experiment (CFD 0.073 m)",
+                                          goal="within 25 % of the experiment",
+                                          met=bool(abs(mean_surge / 0.062 - 1) <= 0.25), unit="m"),
+        }
+        for name in ("heave", "pitch", "surge"):
+            ref = OC4_EXPERIMENT_PERIODS[name]
+            metrics[f"{name}_period_s"] = Metric(
+                periods[name], reference=ref,
+                source="MARIN free decay, OC4 Phase II report (full scale / sqrt(50))",
+                goal="within 10 %", met=bool(abs(periods[name] / ref - 1) <= 0.10), unit="s")
+        for name in ("surge", "heave", "pitch"):
+            # surge (16 s) and pitch (3.9 s) keep the transient of the start from rest for
+            # longer than the run, so only heave has a goal against the linear RAO
+            value, ref = harmonics[name].amplitude, fd_amplitudes[name]
+            metrics[f"{name}_amplitude"] = Metric(
+                value, reference=ref, source="frequency-domain RAO x wave first harmonic",
+                goal="within 15 %" if name == "heave" else "reported (transient of the start)",
+                met=bool(abs(value / ref - 1) <= 0.15) if name == "heave" else None,
+                unit="m" if name != "pitch" else "rad")
+        for name, h in tensions.items():
+            metrics[name.replace("fairlead_tension", "mean_tension").replace("_N", "_N")] = Metric(
+                h.mean, reference=pretension[name],
+                source="measured pretension, thesis V.6 (still water)", goal="within 10 %",
+                met=bool(abs(h.mean / pretension[name] - 1) <= 0.10), unit="N")
+            metrics[name.replace("fairlead_tension", "tension_amplitude")] = Metric(
+                h.amplitude, source="first harmonic, last periods", goal="reported", unit="N")
+        return metrics
