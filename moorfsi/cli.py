@@ -245,6 +245,24 @@ def command_validate(args) -> int:
     return 1 if failed else 0
 
 
+def command_sweep(args) -> int:
+    """Exit 0 when every job completed, 1 when some failed (reported), 2 for a refused sweep."""
+    from moorfsi.runs.sweep import SweepError, run_sweep
+
+    out = Path(args.out) if args.out else Path("results") / (Path(args.case).stem + "-sweep")
+    try:
+        summary = run_sweep(args.case, out, args.over, zipped=args.zip, scheduler=args.scheduler,
+                            workers=args.workers, serial=args.serial, periods=args.periods,
+                            checkpoint_every=args.checkpoint_every, console=_console())
+    except (SweepError, FileNotFoundError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    _console().print(f"{summary['jobs']} jobs: {summary['ran']} ran, {summary['skipped']} "
+                     f"complete earlier, {summary['failed']} failed, {summary['wall_s']:.1f} s; "
+                     f"wrote {out / 'sweep.csv'}, {out / 'sweep.nc'}", markup=False)
+    return 1 if summary["failed"] else 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="moorfsi",
@@ -278,6 +296,27 @@ def build_parser() -> argparse.ArgumentParser:
     validate.add_argument("--quick", action="store_true", help="coarse, fast version")
     validate.add_argument("--out", default="validation", help="output folder (default validation/)")
     validate.set_defaults(func=command_validate)
+
+    sweep = sub.add_parser("sweep", help="run a grid of variants of a case as independent jobs "
+                                         "on a Dask cluster")
+    sweep.add_argument("case", help="case file (TOML)")
+    sweep.add_argument("--over", action="append", required=True, metavar="KEY=V1,V2,...",
+                       help="a case key and its values (repeat, or KEY=..,KEY2=.. in one); "
+                            "the jobs are their grid")
+    sweep.add_argument("--zip", action="store_true",
+                       help="pair the --over lists (same length) instead of their grid")
+    sweep.add_argument("--out", help="output folder (default results/<case>-sweep)")
+    sweep.add_argument("--scheduler", metavar="ADDRESS",
+                       help="a running dask.distributed scheduler (default: a local cluster)")
+    sweep.add_argument("--workers", type=int, default=2,
+                       help="worker processes of the local cluster (default 2)")
+    sweep.add_argument("--serial", action="store_true",
+                       help="run the jobs one after another in this process (no Dask)")
+    sweep.add_argument("--periods", type=int, default=10,
+                       help="wave periods at the end of each run for the first harmonics")
+    sweep.add_argument("--checkpoint-every", type=float, metavar="WALL_SECONDS",
+                       help="checkpoint interval of each job (wall seconds)")
+    sweep.set_defaults(func=command_sweep)
     return parser
 
 

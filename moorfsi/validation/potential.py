@@ -262,8 +262,10 @@ if AVAILABLE:
         mean_surge = harmonics["surge"].mean
         # frequency-domain check of the first harmonics: RAO x wave first harmonic
         wave = build_wave(case.waves, case.environment.depth, case.environment.gravity)
-        eta = wave.elevation(np.zeros(512), np.zeros(512), np.linspace(0, T_wave, 513)[:-1])
-        eta1 = abs(2 * np.mean(eta * np.exp(2j * math.pi * np.linspace(0, 1, 513)[:-1])))
+        # the wave's first harmonic at the axis over the last period (after the ramp)
+        phase = np.linspace(0, 1, 513)[:-1]
+        eta = wave.elevation(np.zeros(512), np.zeros(512), t[-1] - T_wave + T_wave * phase)
+        eta1 = abs(2 * np.mean(eta * np.exp(2j * math.pi * phase)))
         periods, rest, K, M = oc4_natural_periods(case, coefficients)
         omega = 2 * math.pi / T_wave
         _, rao = response_amplitude_operators(coefficients, M, [omega], free_dofs=[0, 2, 4],
