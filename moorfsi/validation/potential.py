@@ -369,3 +369,126 @@ if AVAILABLE:
             metrics[name.replace("fairlead_tension", "tension_amplitude")] = Metric(
                 h.amplitude, source="first harmonic, last periods", goal="reported", unit="N")
         return metrics
+
+
+# ------------------------------------------------------------------ caisson V.4.3
+CAISSON = dict(beam=0.3, width=0.9, height=0.1, draft=0.05, inertia=0.236, depth=0.9,
+               density=998.2, omega_n_experiment=6.78)
+
+
+def caisson_rao(panel_size=0.03, omegas=None, cache_dir=None):
+    """Roll (our pitch: rotation about the hinge's y axis) RAO of the hinged caisson."""
+    from moorfsi.hydro.frequency import response_amplitude_operators
+    from moorfsi.waves.dispersion import wavenumber
+
+    p = CAISSON
+    omegas = np.linspace(2.5, 13.0, 36) if omegas is None else np.asarray(omegas, float)
+    box = geometry.Box(p["beam"], p["width"], p["height"], (0.0, 0.0, p["height"] / 2 - p["draft"]))
+    vertices, faces = geometry.wetted_mesh([box], panel_size)
+    mass = p["density"] * p["beam"] * p["width"] * p["draft"]
+    start = time.perf_counter()
+    c = capytaine_coefficients(vertices, faces, omegas, reference=(0, 0, 0), mass=mass,
+                               density=p["density"], gravity=G, depth=p["depth"],
+                               cache_dir=cache_dir)
+    wall = time.perf_counter() - start
+    M = np.diag([mass] * 3 + [p["inertia"]] * 3)
+    # natural frequency of the hinged roll and the hinge damper of C_d x critical there
+    fd = complex_natural_frequency(c, p["inertia"], 4)
+    omega_n = fd["omega"].real
+    critical = 2 * math.sqrt(c.stiffness[4, 4] * (p["inertia"] + c.added_mass_at(omega_n)[4, 4]))
+    k = wavenumber(omegas, p["depth"], G)
+    raos = {}
+    for cd in (0.0, 0.275):
+        B = np.zeros((6, 6))
+        B[4, 4] = cd * critical
+        _, rao = response_amplitude_operators(c, M, omegas, free_dofs=[4], extra_damping=B)
+        raos[cd] = np.abs(rao[:, 4]) / k          # phi / (k a)
+    return {"coefficients": c, "omegas": omegas, "raos": raos, "omega_n": omega_n,
+            "fd": fd, "panels": len(faces), "bem_wall_s": wall, "mass": mass}
+
+
+if AVAILABLE:
+    @validation_case("caisson-rao-potential",
+                     "Hinged caisson of V.4.2/V.4.3 as a 3D body spanning the 0.9 m tank width: "
+                     "linear (Capytaine) roll RAO vs the thesis's CFD (Table V.5)")
+    def caisson_rao_potential(ctx: ValidationContext) -> dict[str, Metric]:
+        if ctx.quick:
+            r = caisson_rao(panel_size=0.05, omegas=np.linspace(3.0, 12.6, 14),
+                            cache_dir=ctx.out_dir / "bem_cache")
+        else:
+            r = caisson_rao(cache_dir=ctx.out_dir / "bem_cache")
+        lines = [line for line in ctx.reference_path("roll_rao_tableV5.csv").read_text().splitlines()
+                 if line and not line.startswith("#")]
+        rows = list(csv.DictReader(lines))
+        table = {key: np.array([float(row[key]) for row in rows]) for key in rows[0]}
+        omega_t = table["omega_rad_s"]
+        thesis = {0.0: table["phi_Cd0_rad"] / table["ka"],
+                  0.275: table["phi_Cd0275_rad"] / table["ka"]}
+        ours = {cd: np.interp(omega_t, r["omegas"], rao) for cd, rao in r["raos"].items()}
+        omega_n = r["omega_n"]
+        high = omega_t / CAISSON["omega_n_experiment"] > 1.1
+        with open(ctx.out_dir / "caisson_rao.csv", "w", newline="") as f:
+            writer = csv.writer(f)
+            writer.writerow(["case", "T_s", "omega_rad_s", "H_m", "rao_thesis_cfd_cd0",
+                             "rao_potential_cd0", "rao_thesis_cfd_cd0275", "rao_potential_cd0275",
+                             "rao_moorfsi_cfd"])
+            for i in range(len(omega_t)):
+                writer.writerow([int(table["case"][i]), table["T_s"][i], omega_t[i], table["H_m"][i],
+                                 thesis[0.0][i], ours[0.0][i], thesis[0.275][i], ours[0.275][i],
+                                 "not available (the FSI issue's CFD does not exist yet)"])
+        plt = pyplot()
+        fig, ax = plt.subplots(figsize=(8, 4.5))
+        x = r["omegas"] / CAISSON["omega_n_experiment"]
+        ax.plot(x, r["raos"][0.0], "b-", label="moorfsi potential flow, C_d = 0")
+        ax.plot(x, r["raos"][0.275], "g-", label="moorfsi potential flow, C_d = 0.275")
+        xt = omega_t / CAISSON["omega_n_experiment"]
+        ax.plot(xt, thesis[0.0], "bo", mfc="none", label="thesis CFD, C_d = 0 (Table V.5)")
+        ax.plot(xt, thesis[0.275], "gs", mfc="none", label="thesis CFD, C_d = 0.275 (Table V.5)")
+        ax.set_xlabel("omega / omega_n (omega_n = 6.78 rad/s, experiment)")
+        ax.set_ylabel("roll RAO phi / (k a)")
+        ax.set_title("moorfsi CFD of the FSI issue: not yet available")
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        fig.savefig(ctx.out_dir / "caisson_rao.png", dpi=110)
+        plt.close(fig)
+        rel = {cd: np.abs(ours[cd] / thesis[cd] - 1) for cd in ours}
+        high_median = {cd: float(np.median(rel[cd][high])) for cd in rel}
+        peak_ours = float(np.max(r["raos"][0.275]))
+        peak_thesis = float(np.max(thesis[0.275]))
+        c = r["coefficients"]
+        ctx.note(
+            f"Box {CAISSON['beam']} m (x, the beam) x {CAISSON['width']} m (y, the tank width) x "
+            f"{CAISSON['height']} m, draft {CAISSON['draft']} m (the thesis states neither the "
+            f"draft nor the mass: half the height is assumed, and the resulting natural "
+            f"frequency is the first metric), mass rho V = {r['mass']:.3f} kg, hinged at the "
+            f"still-water line through the CoM, I = {CAISSON['inertia']} kg m^2 (experiment), "
+            f"depth {CAISSON['depth']} m (finite-depth Green function).  Capytaine: "
+            f"{r['panels']} panels, {len(c.omegas)} frequencies, {r['bem_wall_s']:.1f} s.  "
+            f"A 3D body of the tank's width in open water: Capytaine has no side walls, so the "
+            f"tank's 2D flow (walls mirroring the body) is not reproduced; the flow around the "
+            f"ends lowers the added mass and the damping relative to the 2D slice.  Linear "
+            f"RAO phi/(k a) with only roll free and the hinge friction C_d as a linear damper "
+            f"of C_d x critical (at the natural frequency).  Thesis values: phi/ka of Table "
+            f"V.5 (its CFD, both C_d).  The CFD of this project (the FSI issue) does not exist "
+            f"yet, so it is not on the plot.  Median |ours/thesis - 1| for omega/omega_n > 1.1 "
+            f"(where the thesis says linear theory and experiment agree): C_d = 0: "
+            f"{high_median[0.0]:.3f}, C_d = 0.275: {high_median[0.275]:.3f}.  Peak RAO, "
+            f"C_d = 0.275: ours {peak_ours:.3f} vs thesis {peak_thesis:.3f}; with C_d = 0 linear "
+            f"theory has only the radiation damping and overshoots at resonance.")
+        return {
+            "natural_frequency_rad_s": Metric(
+                omega_n, reference=CAISSON["omega_n_experiment"],
+                source="Jung et al. 2006 via thesis V.4.2 (experiment)", goal="within 5 %",
+                met=bool(abs(omega_n / CAISSON["omega_n_experiment"] - 1) <= 0.05), unit="rad/s"),
+            "rao_rel_diff_high_frequency_cd0": Metric(
+                high_median[0.0], reference=thesis[0.0][high].tolist(),
+                source="thesis Table V.5 (CFD), omega/omega_n > 1.1, median", goal="<= 0.25",
+                met=bool(high_median[0.0] <= 0.25)),
+            "rao_rel_diff_high_frequency_cd0275": Metric(
+                high_median[0.275], reference=thesis[0.275][high].tolist(),
+                source="thesis Table V.5 (CFD), omega/omega_n > 1.1, median", goal="<= 0.25",
+                met=bool(high_median[0.275] <= 0.25)),
+            "rao_peak_cd0275": Metric(peak_ours, reference=peak_thesis,
+                                      source="thesis Table V.5 (CFD), C_d = 0.275",
+                                      goal="reported"),
+        }

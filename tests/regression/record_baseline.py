@@ -125,12 +125,17 @@ MODIFY = {
     # 5 s of 20 ms steps -> 1 s
     "two_bodies_hinged": {"dynamics.duration": 1.0},
 }
+# cases/oc4_potential.toml (issue 17) is recorded by its waves/ entry only: its run starts
+# with a Capytaine solve, whose threaded LAPACK gives run-to-run differences of ~1e-9
+# (measured on the -short variant: heave 3e-12 m of 7e-3 m), above the 1e-10 of this
+# baseline; tests/test_hydro.py checks the run (physics, resume bit for bit in a process)
 
 # Validations whose quick run takes more than a few seconds, and full-length case runs.
 SLOW = {
     "run/fluid_sloshing-short", "run/fluid_wave_tank-short",
     "run/fluid_sloshing_short-short", "run/fluid_wave_tank_short-short",
     "run/mooring_dynamics_oc4", "run/moored_decay_oc4", "run/oc4_moordyn", "run/two_bodies_hinged",
+    "run/oc4_potential",
     "validate/still-water", "validate/sloshing", "validate/wave-tank",
     "validate/fenton-raschii", "validate/floating-box", "validate/oc4-moored-static",
     "validate/mooring-damping", "validate/stabilisation-1dof",
