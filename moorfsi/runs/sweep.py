@@ -148,8 +148,8 @@ def _summary(out: Path, case, periods: int) -> dict:
     height = getattr(case.waves, "height", None) if case.waves is not None else None
     for k, name in enumerate(header[1:], 1):
         y = data[:, k]
-        good = np.isfinite(y)
-        if period and t[-1] - periods * period >= t[0]:
+        good = np.isfinite(y)          # (the tensions have no value at t = 0)
+        if period and good.any() and t[-1] - periods * period >= t[good][0]:
             h = first_harmonic(t[good], y[good], period, t[-1] - periods * period, periods)
             result[f"{name}_mean"] = h.mean
             result[f"{name}_amplitude"] = h.amplitude
@@ -193,7 +193,10 @@ def run_job(job: dict) -> dict:
             from moorfsi.runs.driver import write_run_json
             write_run_json(out, wall_s=wall)
             record.update(status="resumed" if resume else "ran", wall_s=wall)
-        record["results"] = _summary(out, case, job["periods"])
+        try:
+            record["results"] = _summary(out, case, job["periods"])
+        except (ValueError, OSError) as error:     # the run is complete: keep it so
+            record["message"] = f"summary: {error}"
     except (CaseError, Exception) as error:       # noqa: BLE001 - reported per job
         record.update(status="failed", wall_s=time.perf_counter() - start,
                       message=f"{type(error).__name__}: {error}".strip(),
