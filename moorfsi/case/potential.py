@@ -20,7 +20,7 @@ moorings and the statics are those of the CFD runs) or of the mesh ("mesh");
 from __future__ import annotations
 
 import math
-from typing import Annotated, Literal, Union
+from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
@@ -28,42 +28,54 @@ from moorfsi.case.types import (Count, FiniteFloat, Flag, NonNegativeFloat, Posi
                                 Strict, Vector3)
 
 
-class ColumnShape(Strict):
-    type: Literal["column"]
+class ShapeSpec(Strict):
+    """One ``[[potential.shapes]]`` entry: ``type = "column"`` (``sections``, ``centre =
+    [x, y]``) or ``type = "box"`` (``length``, ``width``, ``height``, ``centre = [x, y, z]``).
+    (One model rather than a tagged union, so an error names the key as written.)"""
+
+    type: Literal["column", "box"]
     sections: Annotated[list[Annotated[list[FiniteFloat], Field(min_length=3, max_length=3)]],
-                        Field(min_length=1, max_length=20)]
-    centre: Annotated[list[FiniteFloat], Field(min_length=2, max_length=2)] = [0.0, 0.0]
+                        Field(min_length=1, max_length=20)] | None = None
+    centre: Annotated[list[FiniteFloat], Field(min_length=2, max_length=3)] | None = None
+    length: PositiveFloat | None = None
+    width: PositiveFloat | None = None
+    height: PositiveFloat | None = None
 
     @model_validator(mode="after")
-    def _sections(self):
-        for k, (radius, top, bottom) in enumerate(self.sections):
-            if radius <= 0:
-                raise ValueError(f"sections.{k}: radius {radius} must be > 0 (m)")
-            if bottom >= top:
-                raise ValueError(f"sections.{k}: z_bottom {bottom} must be below z_top {top}")
-            if k and abs(self.sections[k - 1][2] - top) > 1e-9:
-                raise ValueError(f"sections.{k}: z_top {top} must equal the z_bottom "
-                                 f"{self.sections[k - 1][2]} of the section above")
-        if self.sections[-1][2] >= 0:
-            raise ValueError("the column does not reach below the still water (z = 0)")
-        return self
-
-
-class BoxShape(Strict):
-    type: Literal["box"]
-    length: PositiveFloat
-    width: PositiveFloat
-    height: PositiveFloat
-    centre: Vector3 = [0.0, 0.0, 0.0]
-
-    @model_validator(mode="after")
-    def _wet(self):
+    def _shape(self):
+        box_keys = [k for k in ("length", "width", "height") if getattr(self, k) is not None]
+        if self.type == "column":
+            if self.sections is None:
+                raise ValueError("a column needs sections = [[radius, z_top, z_bottom], ...] (m)")
+            if box_keys:
+                raise ValueError(f"a column has no {', '.join(box_keys)}; remove them")
+            if self.centre is None:
+                self.centre = [0.0, 0.0]
+            if len(self.centre) != 2:
+                raise ValueError(f"centre = {self.centre}: a column's centre is [x, y] (m)")
+            for k, (radius, top, bottom) in enumerate(self.sections):
+                if radius <= 0:
+                    raise ValueError(f"sections.{k}: radius {radius} must be > 0 (m)")
+                if bottom >= top:
+                    raise ValueError(f"sections.{k}: z_bottom {bottom} must be below z_top {top}")
+                if k and abs(self.sections[k - 1][2] - top) > 1e-9:
+                    raise ValueError(f"sections.{k}: z_top {top} must equal the z_bottom "
+                                     f"{self.sections[k - 1][2]} of the section above")
+            if self.sections[-1][2] >= 0:
+                raise ValueError("the column does not reach below the still water (z = 0)")
+            return self
+        if self.sections is not None:
+            raise ValueError("a box has no sections; remove them or use type = 'column'")
+        missing = [k for k in ("length", "width", "height") if getattr(self, k) is None]
+        if missing:
+            raise ValueError(f"a box needs {', '.join(missing)} (m)")
+        if self.centre is None:
+            self.centre = [0.0, 0.0, 0.0]
+        if len(self.centre) != 3:
+            raise ValueError(f"centre = {self.centre}: a box's centre is [x, y, z] (m)")
         if self.centre[2] - self.height / 2 >= 0:
             raise ValueError(f"box at {self.centre}: entirely above the still water")
         return self
-
-
-Shape = Annotated[Union[ColumnShape, BoxShape], Field(discriminator="type")]
 
 
 class DragMember(Strict):
@@ -74,7 +86,7 @@ class DragMember(Strict):
 
 
 class Potential(Strict):
-    shapes: Annotated[list[Shape], Field(min_length=1)] | None = None
+    shapes: Annotated[list[ShapeSpec], Field(min_length=1)] | None = None
     wamit: Annotated[str, Field(min_length=1)] | None = None
     wamit_length: PositiveFloat = 1.0
     panel_size: PositiveFloat | None = None
