@@ -288,3 +288,21 @@ def test_potential_run_snapshot_restore_continues_bit_for_bit(tmp_path):
         assert a["potential_loads.csv"] == b["potential_loads.csv"]
     # the wave moves the body: a run that ignored the potential loads would not
     assert abs(straight[-1]["potential_loads.csv"][0][1]) > 0
+
+
+def test_ogilvie_infinite_frequency_added_mass_matches_capytaine(cylinder):
+    """Without the solver's A(inf) (WAMIT files without PER = 0, finite depth) it comes
+    from A(omega) and the retardation function: against Capytaine's own value."""
+    import dataclasses
+
+    from moorfsi.hydro.cummins import infinite_frequency_added_mass
+
+    _, _, c = cylinder
+    without = dataclasses.replace(c, added_mass_infinite=None)
+    estimate = infinite_frequency_added_mass(without, memory=30.0, dt=0.01)
+    # heave: B has vanished by the band's end (5 rad/s), the relation holds to 0.1 %
+    assert estimate[2, 2] == pytest.approx(c.added_mass_infinite[2, 2], rel=0.001)
+    # surge and pitch still radiate there: the truncated B leaves 4 % and 9 % (measured);
+    # the band must reach where B vanishes for this estimate
+    assert estimate[0, 0] == pytest.approx(c.added_mass_infinite[0, 0], rel=0.06)
+    assert estimate[4, 4] == pytest.approx(c.added_mass_infinite[4, 4], rel=0.12)

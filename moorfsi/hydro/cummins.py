@@ -68,7 +68,9 @@ def retardation_function(omegas, damping, times, tail: float | None = None) -> n
 
 def infinite_frequency_added_mass(coefficients, memory: float, dt: float) -> np.ndarray:
     """A_inf by Ogilvie's relation, averaged over the upper half of the band (the
-    coefficients' own A_inf when the solver gave one)."""
+    coefficients' own A_inf when the solver gave one).  It needs a band that reaches the
+    frequencies where B has vanished: on a cylinder solved to 5 rad/s it gives heave to
+    0.04 % but surge 4 % and pitch 9 % high, where B is still large at 5 rad/s."""
     if coefficients.added_mass_infinite is not None:
         return np.asarray(coefficients.added_mass_infinite, float)
     t = np.arange(0.0, memory + dt / 2, dt)

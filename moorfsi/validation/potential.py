@@ -259,7 +259,10 @@ if AVAILABLE:
                      for name in ("surge", "heave", "pitch")}
         tensions = {name: first_harmonic(t, col[name], T_wave, window_start, n_last)
                     for name in header if name.startswith("fairlead_tension")}
-        mean_surge = harmonics["surge"].mean
+        # the offset from the still-water equilibrium the run starts from (t = 0, at rest:
+        # the shorter upstream line holds it 0.017 m upstream of the pose)
+        rest_surge = float(col["surge"][0])
+        mean_surge = harmonics["surge"].mean - rest_surge
         # frequency-domain check of the first harmonics: RAO x wave first harmonic
         wave = build_wave(case.waves, case.environment.depth, case.environment.gravity)
         # the wave's first harmonic at the axis over the last period (after the ramp)
@@ -294,8 +297,10 @@ if AVAILABLE:
                                (axes[2], "pitch", "rad")):
             ax.plot(t, col[name], label=f"moorfsi potential flow")
             ax.set_ylabel(f"{name} ({unit})")
-        axes[0].axhline(0.062, color="k", ls="--", lw=0.8, label="experiment mean 0.062 m")
-        axes[0].axhline(0.073, color="r", ls=":", lw=0.8, label="thesis CFD mean 0.073 m")
+        axes[0].axhline(rest_surge + 0.062, color="k", ls="--", lw=0.8,
+                        label="experiment mean offset 0.062 m")
+        axes[0].axhline(rest_surge + 0.073, color="r", ls=":", lw=0.8,
+                        label="thesis CFD mean offset 0.073 m")
         axes[0].legend(fontsize=8)
         for name in tensions:
             axes[3].plot(t, col[name], label=name.replace("fairlead_tension_", "line ")
@@ -303,8 +308,8 @@ if AVAILABLE:
         axes[3].set_ylabel("fairlead tension (N)")
         axes[3].set_xlabel("t (s)")
         axes[3].legend(fontsize=8)
-        fig.suptitle("OC4-DeepCwind 1:50, potential flow, H = 0.206 m, T = 1.71 s "
-                     "(experiment series: thesis Figs. V.40-V.41, not in the text)")
+        fig.suptitle("OC4-DeepCwind 1:50, potential flow, H = 0.206 m, T = 1.71 s\n"
+                     "(experiment series: thesis Figs. V.40-V.41, not in the text)", fontsize=10)
         fig.tight_layout()
         fig.savefig(out / "oc4_potential.png", dpi=110)
         plt.close(fig)
@@ -320,7 +325,8 @@ if AVAILABLE:
             f"{coefficients.omegas[0]:.3g}-{coefficients.omegas[-1]:.3g} rad/s, "
             f"{coefficients.source}; {bem.get('cache', '')}.  Wall time (BEM + run, "
             f"this 2-core machine shared with other work): {wall:.1f} s.  "
-            f"Mean surge over the last {n_last} wave periods: {mean_surge:.4f} m (experiment "
+            f"Mean surge over the last {n_last} wave periods, from the still-water equilibrium "
+            f"(surge {rest_surge:.4f} m at t = 0): {mean_surge:.4f} m (experiment "
             f"0.062 m, thesis CFD 0.073 m): linear potential flow has no mean wave drift force "
             f"(second order), so here the mean offset comes only from the members' quadratic "
             f"drag; a low value is the expected failure of this model, not a tuning target.  "
