@@ -226,6 +226,9 @@ def test_potential_decay_validation_meets_its_goal(tmp_path):
     result = run_validation("potential-decay", tmp_path, quick=True)
     metrics = result["metrics"]
     assert metrics["period_rel_error"]["met"] and metrics["decrement_rel_error"]["met"], metrics
+    # the README's CI numbers (quick version; recorded 2026-12-17): 0.042 % and 0.64 %
+    assert metrics["period_rel_error"]["value"] == pytest.approx(4.2e-4, abs=0.5e-4)
+    assert metrics["decrement_rel_error"]["value"] == pytest.approx(6.4e-3, abs=0.5e-3)
     # the real-axis estimate ignores the frequency dependence of B: it is measurably off
     assert metrics["decrement_rel_error_real_axis"]["value"] > metrics["decrement_rel_error"]["value"]
 
