@@ -5,11 +5,14 @@ Laboratory scale: depth 0.4 m, T = 0.8 s, H/lambda = 0.05 (H = 0.0505 m, lambda 
 Fenton with zero depth-mean mass transport, so the closed tank needs no return flow),
 generation zone 1 lambda at the left wall, working section 2 lambda, absorption zone
 2 lambda at the right wall, alpha_0 = 30/T, half-cosine ramp over 2 T.  Three gauges in the
-working section at 0.75, 1.0 and 1.5 lambda from the generation zone.  After the ramp and
-the transit of the wave (and of its reflection) to the gauges, over whole periods at the
-end of the run: the zero-crossing wave height at each gauge against the target H, the
-reflection coefficient of the fundamental by the two-gauge method (Goda & Suzuki 1976)
-and the drift of the period-mean level.
+working section at 0.75, 1.0 and 1.5 lambda from the generation zone.  Over the last 5
+periods of a 40-period run, which start after the ramp and two round trips of the tank at
+the group velocity (the far wall's reflection has come back twice; the analysis refuses an
+earlier window): the zero-crossing wave height at each gauge against the target H, the
+spread of the per-period heights (``height_drift_last5``), the reflection coefficient of
+the fundamental by a least-squares fit to all three gauges (Mansard & Funke 1980; the
+two-gauge values of Goda & Suzuki 1976 per pair reported beside it) and the drift of the
+period-mean level.
 
 The tank is the case ``moorfsi/validation/cases/wave_tank.toml`` with every number set from
 the :class:`WaveTankSetup` (:func:`wave_tank_case`), validated by
@@ -219,7 +222,8 @@ def analyse_wave_tank(run: dict, setup: WaveTankSetup) -> dict:
 
 
 @validation_case("wave-tank", "Issue 6 item 3: regular Fenton wave (H/lambda = 0.05) in a 2D "
-                 "relaxation-zone tank: gauge heights, reflection (two-gauge), mean level")
+                 "relaxation-zone tank, 40 periods: gauge heights and their stability, reflection "
+                 "(three gauges) over a stationary window, mean level")
 def wave_tank(ctx: ValidationContext) -> dict[str, Metric]:
     import ngsolve
 
