@@ -25,6 +25,27 @@ def test_tank_mesh_names():
         Tank(length=1, height=0.5, depth=0.6)
 
 
+def test_a_lost_free_surface_is_a_divergence_with_the_state_restored():
+    """The mass correction finds no element within the smoothing band (here: phi moved
+    far into the air by a level-set hook): the step restores its last good state and
+    raises FluidDivergenceError, which a run reports as a stopped run with its rows kept
+    (a 40-period wave tank ended this way with a bare RuntimeError, 2026-12-17)."""
+    from moorfsi.fluid.twophase import FluidDivergenceError
+    h = 0.01
+    mesh = tank_mesh(Tank(length=0.2, height=0.1, depth=0.05, h_far=h, h_surface=h))
+    solver = TwoPhaseSolver(mesh, h, FluidProperties())
+    solver.set_initial(ngsolve.y)
+    solver.step(0.01)
+    before = solver.snapshot()
+    solver.level_set_hooks.append(lambda s, t, dt: s.phi.vec.FV().NumPy().__iadd__(1.0))
+    with pytest.raises(FluidDivergenceError, match="no free surface") as raised:
+        solver.step(0.01)
+    assert raised.value.time == pytest.approx(0.01)
+    after = solver.snapshot()
+    assert after["time"] == before["time"]
+    np.testing.assert_array_equal(after["phi"], before["phi"])
+
+
 def test_still_water_stays_at_rest():
     h = 0.01
     mesh = tank_mesh(Tank(length=0.2, height=0.1, depth=0.05, h_far=h, h_surface=h))

@@ -170,6 +170,12 @@ class LevelSetTransport:
 
 
 # --- mass correction ------------------------------------------------------------------
+class NoFreeSurfaceError(FloatingPointError):
+    """The level set has no element within its smoothing band: the free surface is lost
+    (a numerical breakdown, so a FloatingPointError: TwoPhaseSolver.step restores its last
+    good state and raises FluidDivergenceError)."""
+
+
 def water_volume(phi, eps: float, mesh: ngsolve.Mesh, order: int = 6) -> float:
     """Water volume integral of 1 - H_eps(phi) (m^3 in 3D, m^2 per unit width in 2D)."""
     return ngsolve.Integrate(1 - heaviside(phi, eps), mesh, order=order)
@@ -226,7 +232,8 @@ class MassCorrection:
             if abs(residual) <= tol * abs(target_volume):
                 return total, volume
             if slope == 0.0:
-                raise RuntimeError("correct_mass: no free surface in the mesh (dV/dc = 0)")
+                raise NoFreeSurfaceError("correct_mass: no free surface in the mesh (dV/dc = 0): no "
+                                         "element has a level-set value within the smoothing width")
             shift = residual / slope      # Newton: c = -residual / (dV/dc), dV/dc = -slope
             self.phi.vec.data += shift * _ones(self.phi)
             total += shift
