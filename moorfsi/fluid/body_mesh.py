@@ -1,0 +1,167 @@
+"""Fluid domains with bodies cut out (Netgen OCC), graded towards each body's wall.
+
+A body is a closed shape in the fluid's coordinates (2D: the vertical x-z plane, NGSolve's
+``y`` being z; 3D: x, y, z).  Its wall is the boundary named after the body (``body`` by
+default), meshed with ``h_wall``; Netgen lets the element size grow away from it at the
+rate set by ``grading`` (0.1 gives a growth of roughly 10 % per element, the thesis's
+V.3.2 mesh).  The outer boundaries keep the names of ``moorfsi.fluid.mesh.tank_mesh``
+(``left right bottom top``, 3D ``front back``), or ``wall`` for a box domain.
+
+Shapes (all lengths in m, centre = (x, z) in 2D, (x, y, z) in 3D):
+- ``Rectangle(centre, width, height)`` (2D), ``Box(centre, size)`` (3D);
+- ``Circle(centre, radius)`` (2D), ``HorizontalCylinder(centre, radius, length)`` (3D, axis
+  along y), ``VerticalCylinder(centre, radius, height)`` (3D);
+- ``Polygon(vertices)`` (2D, counter-clockwise or not).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import ngsolve
+from netgen import occ
+
+from moorfsi.fluid import parallel
+from moorfsi.fluid.mesh import Tank, _name_outer
+
+
+@dataclass(frozen=True)
+class Rectangle:
+    centre: tuple[float, float]
+    width: float
+    height: float
+    dim = 2
+
+    def shape(self):
+        x, z = self.centre
+        return occ.WorkPlane().MoveTo(x - self.width / 2, z - self.height / 2).Rectangle(
+            self.width, self.height).Face()
+
+    @property
+    def area(self) -> float:
+        return self.width * self.height
+
+
+@dataclass(frozen=True)
+class Circle:
+    centre: tuple[float, float]
+    radius: float
+    dim = 2
+
+    def shape(self):
+        return occ.WorkPlane().Circle(self.centre[0], self.centre[1], self.radius).Face()
+
+
+@dataclass(frozen=True)
+class Polygon:
+    vertices: tuple[tuple[float, float], ...]
+    dim = 2
+
+    def shape(self):
+        plane = occ.WorkPlane().MoveTo(*self.vertices[0])
+        for vertex in self.vertices[1:]:
+            plane = plane.LineTo(*vertex)
+        return plane.Close().Face()
+
+
+@dataclass(frozen=True)
+class Box:
+    centre: tuple[float, float, float]
+    size: tuple[float, float, float]
+    dim = 3
+
+    def shape(self):
+        low = [c - s / 2 for c, s in zip(self.centre, self.size)]
+        high = [c + s / 2 for c, s in zip(self.centre, self.size)]
+        return occ.Box(occ.Pnt(*low), occ.Pnt(*high))
+
+
+@dataclass(frozen=True)
+class HorizontalCylinder:
+    centre: tuple[float, float, float]
+    radius: float
+    length: float
+    dim = 3
+
+    def shape(self):
+        x, y, z = self.centre
+        return occ.Cylinder(occ.Pnt(x, y - self.length / 2, z), occ.Y, self.radius, self.length)
+
+
+@dataclass(frozen=True)
+class VerticalCylinder:
+    centre: tuple[float, float, float]
+    radius: float
+    height: float
+    dim = 3
+
+    def shape(self):
+        x, y, z = self.centre
+        return occ.Cylinder(occ.Pnt(x, y, z - self.height / 2), occ.Z, self.radius, self.height)
+
+
+@dataclass(frozen=True)
+class BodyWall:
+    """A body in the fluid mesh: its shape, the name of its wall and the wall's element
+    size ``h_wall`` (m)."""
+
+    shape: object
+    name: str = "body"
+    h_wall: float = 0.05
+
+
+def _cut_bodies(domain, bodies: list[BodyWall], dim: int):
+    for body in bodies:
+        if body.shape.dim != dim:
+            raise ValueError(f"body {body.name!r}: a {body.shape.dim}D shape in a {dim}D domain")
+        solid = body.shape.shape()
+        pieces = solid.edges if dim == 2 else solid.faces
+        for piece in pieces:
+            piece.name = body.name
+            piece.maxh = body.h_wall
+        domain = domain - solid
+    return domain
+
+
+def box_domain_with_bodies(lower: tuple[float, ...], upper: tuple[float, ...],
+                           bodies: list[BodyWall], h_far: float,
+                           grading: float = 0.1) -> ngsolve.Mesh:
+    """A single-fluid box [lower, upper] (outer boundary ``wall``, region ``fluid``) with the
+    bodies cut out; ``h_far`` (m) caps the element size, ``grading`` in (0, 1) sets how
+    fast it grows away from the walls (Netgen's mesh grading)."""
+    dim = len(lower)
+    if dim == 2:
+        domain = occ.WorkPlane().MoveTo(*lower).Rectangle(upper[0] - lower[0],
+                                                          upper[1] - lower[1]).Face()
+        pieces = domain.edges
+    else:
+        domain = occ.Box(occ.Pnt(*lower), occ.Pnt(*upper))
+        pieces = domain.faces
+    for piece in pieces:
+        piece.name = "wall"
+    domain = _cut_bodies(domain, bodies, dim)
+    if dim == 2:
+        domain.faces.name = "fluid"
+    else:
+        domain.solids.name = "fluid"
+    geometry = occ.OCCGeometry(domain, dim=dim)
+    return parallel.distributed_mesh(lambda: geometry.GenerateMesh(maxh=h_far, grading=grading))
+
+
+def tank_mesh_with_bodies(tank: Tank, bodies: list[BodyWall], grading: float = 0.3) -> ngsolve.Mesh:
+    """The two-phase tank of ``moorfsi.fluid.mesh.tank_mesh`` (regions after the x-zones,
+    refined band at z = 0) with the bodies cut out."""
+    slabs = []
+    for region, x0, x1 in tank.x_slabs():
+        for z0, z1, maxh in tank.z_slabs():
+            if tank.dim == 2:
+                shape = occ.WorkPlane().MoveTo(x0, z0).Rectangle(x1 - x0, z1 - z0).Face()
+            else:
+                shape = occ.Box(occ.Pnt(x0, 0, z0), occ.Pnt(x1, tank.width, z1))
+            shape.name = region
+            shape.maxh = maxh
+            _name_outer(shape, tank)
+            slabs.append(shape)
+    domain = _cut_bodies(occ.Glue(slabs), bodies, tank.dim)
+    geometry = occ.OCCGeometry(domain, dim=tank.dim)
+    return parallel.distributed_mesh(lambda: geometry.GenerateMesh(maxh=tank.h_far, grading=grading))

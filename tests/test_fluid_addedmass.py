@@ -1,0 +1,156 @@
+"""The added-mass PDE and the wall loads against analytic solutions (moorfsi.fluid.addedmass,
+moorfsi.fluid.forces).  References:
+- a circle of radius a in a concentric circular tank of radius b (exact potential flow):
+  A = rho pi a^2 (b^2 + a^2) / (b^2 - a^2), per unit span;
+- a square of side D in unbounded fluid: Newman (1977), A = 4.754 rho (D/2)^2 (sway,
+  heave), 0.725 rho (D/2)^4 (roll), the thesis's V.3.2 reference;
+- a half-immersed circle at infinite frequency (p = 0 on the free surface): heave
+  A33 = rho pi a^2 / 2 (the full circle's heave potential is odd in z);
+- hydrostatics: the buoyancy of a submerged square, rho g V, exact for a linear pressure.
+"""
+
+import math
+
+import numpy as np
+import ngsolve
+import pytest
+from netgen import occ
+
+from moorfsi.fluid import interface
+from moorfsi.fluid.addedmass import AddedMassBody, AddedMassSolver, symmetry_defect, to_body_frame
+from moorfsi.fluid.body_mesh import BodyWall, Circle, Rectangle, box_domain_with_bodies
+from moorfsi.fluid.forces import wall_load
+
+RHO = 1000.0
+
+
+def _annulus(a: float, b: float, h_wall: float) -> ngsolve.Mesh:
+    outer = occ.WorkPlane().Circle(0, 0, b).Face()
+    outer.edges.name = "wall"
+    inner = occ.WorkPlane().Circle(0, 0, a).Face()
+    inner.edges.name = "body"
+    inner.edges.maxh = h_wall
+    geometry = occ.OCCGeometry(outer - inner, dim=2)
+    mesh = ngsolve.Mesh(geometry.GenerateMesh(maxh=b / 4, grading=0.2))
+    mesh.Curve(3)
+    return mesh
+
+
+def test_circle_in_circular_tank_matches_the_exact_added_mass():
+    a, b = 0.5, 2.0
+    added = AddedMassSolver(_annulus(a, b, a / 16), [AddedMassBody("body", (0.0, 0.0))]).matrix(RHO)
+    exact = RHO * math.pi * a ** 2 * (b ** 2 + a ** 2) / (b ** 2 - a ** 2)
+    assert added[0, 0] == pytest.approx(exact, rel=2e-4)
+    assert added[2, 2] == pytest.approx(exact, rel=2e-4)
+    # a circle about its centre: no rotational added mass, no coupling
+    assert abs(added[4, 4]) < 1e-3 * exact * a ** 2
+    assert abs(added[0, 2]) < 1e-4 * exact
+    assert symmetry_defect(added) < 1e-4      # identity check: the operator is symmetric
+
+
+def test_reference_point_offset_transforms_like_a_rigid_body():
+    """About a point r offset by (c, 0) from the centre, a circle's pitch column is
+    A33 x (-(x_c - r_x)) (heave-pitch) and A55 = A33 c^2 (exact shift of a rigid field)."""
+    a, b, c = 0.5, 2.0, 0.3
+    mesh = _annulus(a, b, a / 8)
+    centred = AddedMassSolver(mesh, [AddedMassBody("body", (0.0, 0.0))]).matrix(RHO)
+    shifted = AddedMassSolver(mesh, [AddedMassBody("body", (c, 0.0))]).matrix(RHO)
+    heave = centred[2, 2]
+    assert shifted[2, 4] == pytest.approx(heave * c, rel=1e-6)
+    assert shifted[4, 4] == pytest.approx(heave * c ** 2, rel=1e-3)
+
+
+def test_square_in_a_large_box_approaches_newman():
+    """Quick mesh (h_wall = D/40); the corner singularity limits the convergence to order
+    ~1.4, so the tolerance is 0.5 % here (the validation runs the ladder)."""
+    mesh = box_domain_with_bodies((-40.0, -40.0), (40.0, 40.0),
+                                  [BodyWall(Rectangle((0.0, 0.0), 1.0, 1.0), h_wall=0.025)], h_far=8.0)
+    added = AddedMassSolver(mesh, [AddedMassBody("body", (0.0, 0.0))]).matrix(RHO)
+    assert added[0, 0] == pytest.approx(4.754 * RHO * 0.25, rel=5e-3)
+    assert added[2, 2] == pytest.approx(4.754 * RHO * 0.25, rel=5e-3)
+    assert added[4, 4] == pytest.approx(0.725 * RHO * 0.0625, rel=1.5e-2)
+    # rows and columns of the out-of-plane DOFs are zero in 2D
+    assert np.all(added[[1, 3, 5], :] == 0) and np.all(added[:, [1, 3, 5]] == 0)
+
+
+def test_two_phase_density_gives_the_free_surface_limit():
+    """A half-immersed circle with a smoothed air/water density (the two-phase solver's rho)
+    in a closed box: the light air makes the free surface a p~ = const boundary, so heave
+    tends to the infinite-frequency value rho pi a^2 / 2; single-phase with p~ = 0 on the
+    still-water line is the same problem by another route."""
+    a = 0.5
+    mesh = box_domain_with_bodies((-10.0, -10.0), (10.0, 10.0),
+                                  [BodyWall(Circle((0.0, 0.0), a), h_wall=a / 16)], h_far=2.0)
+    mesh.Curve(3)
+    eps = 0.02
+    density = RHO + (1.2 - RHO) * interface.heaviside(ngsolve.y, eps)
+    added = AddedMassSolver(mesh, [AddedMassBody("body", (0.0, 0.0))]).matrix(density)
+    exact = RHO * math.pi * a ** 2 / 2
+    # confinement of the 20 m box (~0.1 %) and the smoothing band eps = a/25 (~1 %)
+    assert added[2, 2] == pytest.approx(exact, rel=1.5e-2)
+
+
+def test_coupled_pair_is_symmetric_and_decouples_with_distance():
+    """Two circles: the coupled 12 x 12 matrix is symmetric (identity check), the mutual
+    in-line term is negative and the transverse one positive (potential-flow interaction of
+    two cylinders), and both fall off as the gap grows."""
+    def pair(gap):
+        x0 = 0.5 + gap / 2
+        mesh = box_domain_with_bodies(
+            (-15.0, -15.0), (15.0, 15.0),
+            [BodyWall(Circle((-x0, 0.0), 0.5), "left_body", 0.04),
+             BodyWall(Circle((x0, 0.0), 0.5), "right_body", 0.04)], h_far=3.0)
+        mesh.Curve(3)
+        return AddedMassSolver(mesh, [AddedMassBody("left_body", (-x0, 0.0)),
+                                      AddedMassBody("right_body", (x0, 0.0))]).matrix(RHO)
+    near, far = pair(0.25), pair(4.0)
+    assert symmetry_defect(near) < 1e-3
+    assert near[0, 6] < 0 < near[2, 8]
+    assert abs(far[0, 6]) < 0.2 * abs(near[0, 6])
+    single = RHO * math.pi * 0.25
+    assert far[0, 0] == pytest.approx(single, rel=1e-2)
+    assert near[0, 0] > far[0, 0]             # each body's own added mass grows when close
+
+
+def test_body_frame_rotation_of_a_diagonal_matrix():
+    added = np.diag([1.0, 2.0, 3.0, 4.0, 5.0, 6.0])
+    rotation = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])   # 90 deg yaw
+    local = to_body_frame(added, rotation)
+    assert np.allclose(np.diag(local), [2.0, 1.0, 3.0, 5.0, 4.0, 6.0])
+
+
+def test_buoyancy_and_moment_of_a_submerged_square():
+    gravity = 9.81
+    mesh = box_domain_with_bodies((-3.0, -3.0), (3.0, 3.0),
+                                  [BodyWall(Rectangle((0.0, -1.0), 1.0, 0.5), h_wall=0.1)], h_far=1.0)
+    pressure = -RHO * gravity * ngsolve.y
+    load = wall_load(mesh, "body", (0.0, -1.0), pressure)
+    assert load[2] == pytest.approx(RHO * gravity * 0.5, rel=1e-10)
+    assert abs(load[0]) < 1e-8 and abs(load[4]) < 1e-8
+    offset = wall_load(mesh, "body", (0.3, -1.0), pressure)
+    # M_y = d_z F_x - d_x F_z with d the centre's offset from the reference point (-0.3, 0)
+    assert offset[4] == pytest.approx(0.3 * RHO * gravity * 0.5, rel=1e-10)
+
+
+def test_viscous_traction_of_a_quadratic_shear_flow():
+    """u = (z^2, 0): the shear stress mu du/dz = 2 mu z pulls the top face (z = 0.5) and the
+    bottom face (z = -0.5) both along +x: F_x = 2 mu per unit width of face, exact."""
+    mesh = box_domain_with_bodies((-2.0, -2.0), (2.0, 2.0),
+                                  [BodyWall(Rectangle((0.0, 0.0), 1.0, 1.0), h_wall=0.1)], h_far=0.5)
+    velocity = ngsolve.GridFunction(ngsolve.VectorH1(mesh, order=2))
+    velocity.Set(ngsolve.CF((ngsolve.y ** 2, 0)))
+    viscosity = 1.0e-3
+    load = wall_load(mesh, "body", (0.0, 0.0), 0.0 * ngsolve.x, velocity, viscosity)
+    assert load[0] == pytest.approx(2 * viscosity * 1.0, rel=1e-8)
+    assert abs(load[2]) < 1e-10
+
+
+def test_unknown_wall_and_wrong_reference_point_are_named():
+    mesh = box_domain_with_bodies((-2.0, -2.0), (2.0, 2.0),
+                                  [BodyWall(Rectangle((0.0, 0.0), 1.0, 1.0), h_wall=0.2)], h_far=1.0)
+    with pytest.raises(ValueError, match="'hull' is not a boundary"):
+        AddedMassSolver(mesh, [AddedMassBody("hull", (0.0, 0.0))])
+    with pytest.raises(ValueError, match="reference_point needs 2"):
+        AddedMassSolver(mesh, [AddedMassBody("body", (0.0, 0.0, 0.0))])
+    with pytest.raises(ValueError, match="'hull' is not a boundary"):
+        wall_load(mesh, "hull", (0.0, 0.0), 0.0 * ngsolve.x)
