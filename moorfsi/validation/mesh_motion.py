@@ -141,7 +141,10 @@ def monitor_mesh_a4(ctx: ValidationContext) -> dict[str, Metric]:
         "merge); it depends on the pseudo-time step (max/min "
         f"{m['area_ratio']:.0f} at dt_s = 0.1, {fine['area_ratio']:.0f} at dt_s = 0.02), "
         "while the 1st-99th percentile ratio, the bulk of the mesh, is "
-        f"{m['area_ratio_p1_p99']:.1f} against 40.  Target areas: f at the element centroid "
+        f"{m['area_ratio_p1_p99']:.1f} against 40 (46.9 at dt_s = 0.005, so part of the "
+        "match at dt_s = 0.1 is the pseudo-time error).  At dt_s = 0.1 the case is near "
+        "tangling: a bonus quadrature order of 2 for f~ instead of 6 inverts four of those "
+        "slivers.  Target areas: f at the element centroid "
         "scaled so that they add up to the square's area; the correlation is Pearson's of "
         "area and target (log-log: "
         f"{m['log_correlation']:.3f}).  The f = eps band (|r - 0.25| < 0.00625) is "
@@ -173,7 +176,7 @@ def monitor_mesh_a4(ctx: ValidationContext) -> dict[str, Metric]:
         "total_area": Metric(m["total_area"], reference=1.0, unit="m^2",
                              source="identity check: the vertices stay in the square and the "
                                     "mesh untangled, so the areas add up to 1",
-                             goal="|x - 1| < 1e-12", met=abs(m["total_area"] - 1.0) < 1e-12),
+                             goal="abs(x - 1) < 1e-12", met=abs(m["total_area"] - 1.0) < 1e-12),
         "min_mean_ratio": Metric(m["min_mean_ratio"], reference=m["min_mean_ratio_initial"],
                                  source="the initial mesh (right isosceles triangles, sqrt(3)/2); "
                                         "1 / beta_E of IV.62, 1 = equilateral",
@@ -214,10 +217,10 @@ def mesh_quality_a5(ctx: ValidationContext) -> dict[str, Metric]:
         "identity_doubled_area_mu_p": Metric(doubled, reference=1.0,
                                              source="identity check: vertex at (2, 0) doubles the "
                                                     "area, mu_p saturates (IV.65)",
-                                             goal="|x - 1| < 1e-12", met=abs(doubled - 1) < 1e-12),
+                                             goal="abs(x - 1) < 1e-12", met=abs(doubled - 1) < 1e-12),
         "identity_rotation_imr": Metric(rotated_imr, reference=1.0,
                                         source="identity check: q_IMR of a rigid rotation (IV.68)",
-                                        goal="|x - 1| < 1e-12", met=abs(rotated_imr - 1) < 1e-12),
+                                        goal="abs(x - 1) < 1e-12", met=abs(rotated_imr - 1) < 1e-12),
         "identity_inverted_detected": Metric(inverted, reference=True,
                                              source="identity check: vertex across the opposite "
                                                     "edge inverts the triangle", goal="true",
