@@ -154,3 +154,22 @@ def test_unknown_wall_and_wrong_reference_point_are_named():
         AddedMassSolver(mesh, [AddedMassBody("body", (0.0, 0.0, 0.0))])
     with pytest.raises(ValueError, match="'hull' is not a boundary"):
         wall_load(mesh, "hull", (0.0, 0.0), 0.0 * ngsolve.x)
+
+
+def test_added_mass_square_validation_quick(tmp_path):
+    """`moorfsi validate added-mass-square --quick` (h = D/20, D/40, D/80): the numbers the
+    closing note and docs/fsi.md quote for the quick ladder, each within a stated band."""
+    from moorfsi.validation.registry import run_validation
+
+    metrics = run_validation("added-mass-square", tmp_path, quick=True)["metrics"]
+    # against Newman (unbounded fluid, 4 digits): measured 0.039 % / 0.039 % / 0.37 %
+    assert metrics["A22_rel_error"]["value"] < 1e-3
+    assert metrics["A33_rel_error"]["value"] < 1e-3
+    assert metrics["A44_rel_error"]["value"] < 5e-3
+    # observed order 1.19 (the corners' singularity; thesis 1.30 / 1.18)
+    for name in ("A22", "A33", "A44"):
+        assert 1.0 < metrics[f"{name}_order"]["value"] < 1.5
+    # the thesis's 10 m tank: 1214.43 against its 1213.641 (walls raise A22 by 2.2 %)
+    assert metrics["A22_thesis_tank"]["value"] == pytest.approx(1213.641, rel=2e-3)
+    assert 0.018 < metrics["A22_tank_wall_effect"]["value"] < 0.026
+    assert (tmp_path / "added-mass-square" / "added_mass_square.png").exists()
