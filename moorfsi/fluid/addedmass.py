@@ -90,12 +90,19 @@ class AddedMassSolver:
             self.space = pressure_space * ngsolve.NumberSpace(mesh)
         self.pressure_fields: dict[tuple[int, int], ngsolve.GridFunction] = {}
 
-    def matrix(self, density=1000.0) -> np.ndarray:
+    def matrix(self, density=1000.0, reference_points: Sequence[Sequence[float]] | None = None) -> np.ndarray:
         """The 6N x 6N added-mass matrix (global frame) for the density ``density``
-        (kg/m^3: a number, or a CoefficientFunction such as a two-phase solver's rho).
+        (kg/m^3: a number, or a CoefficientFunction such as a two-phase solver's rho),
+        about each body's reference point, or about ``reference_points`` (m, one per body:
+        the present centres of gravity of moving bodies).
 
         Block (k, l) is the load on body k of body l's unit accelerations.
         """
+        points = [body.reference_point for body in self.bodies] if reference_points is None \
+            else [tuple(float(c) for c in point) for point in reference_points]
+        if len(points) != len(self.bodies) or any(len(point) != self.mesh.dim for point in points):
+            raise ValueError(f"reference_points: need {len(self.bodies)} points of {self.mesh.dim} "
+                             f"coordinates, got {reference_points!r}")
         space, normals = self.space, self.body_normals
         neumann_only = isinstance(space, ngsolve.comp.ProductSpace)
         if neumann_only:
@@ -110,7 +117,7 @@ class AddedMassSolver:
         inverse = (form.mat.Inverse(space.FreeDofs(), inverse="umfpack") if neumann_only
                    else parallel.inverse(form, space, serial="sparsecholesky"))
 
-        fields = [unit_fields(self.mesh.dim, body.reference_point) for body in self.bodies]
+        fields = [unit_fields(self.mesh.dim, point) for point in points]
         size = 6 * len(self.bodies)
         added_mass = np.zeros((size, size))
         for l, body in enumerate(self.bodies):

@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Callable
+from typing import Callable, Sequence
 
 import numpy as np
 import ngsolve
@@ -38,6 +38,7 @@ from moorfsi.constants import (AIR_DENSITY, AIR_KINEMATIC_VISCOSITY, FRESH_WATER
                                WATER_KINEMATIC_VISCOSITY)
 from moorfsi.fluid import interface, parallel
 from moorfsi.fluid.mesh import Tank
+from moorfsi.fluid.rigid_fields import wall_normal_sign
 
 
 @dataclass
@@ -147,7 +148,8 @@ class TwoPhaseSolver:
                  properties: FluidProperties | None = None, epsilon_factor: float = 1.5,
                  redistance_every: int = 10, relaxation_zones: list[FluidRelaxationZone] | None = None,
                  quadrature_order: int | None = None, air_artificial_viscosity: float = 1e-2,
-                 compile_forms: bool | None = None, viscous_form: str = "split"):
+                 compile_forms: bool | None = None, viscous_form: str = "split",
+                 moving_walls: Sequence[str] = (), mesh_velocity: GridFunction | None = None):
         if not h_surface > 0:
             raise ValueError(f"h_surface must be > 0, got {h_surface!r}")
         if viscous_form not in self.VISCOUS_FORMS:
@@ -168,17 +170,30 @@ class TwoPhaseSolver:
         #: wave inlet (Table III.2): callable t -> vector CF, the Dirichlet u_x on `left`
         #: (None: a free-slip wall, u_x = 0); set by moorfsi.fluid.wavemaker
         self.inlet_velocity: Callable[[float], ngsolve.CoefficientFunction] | None = None
+        #: body walls (boundary names): no-slip walls moving with a body; their velocity
+        #: (a vector CF, m/s) is wall_velocities[name], set before each step (default 0)
+        unknown = set(moving_walls) - set(mesh.GetBoundaries())
+        if unknown:
+            raise ValueError(f"moving_walls {sorted(unknown)} are not boundaries of the mesh "
+                             f"(boundaries: {sorted(set(mesh.GetBoundaries()))})")
+        self.moving_walls = tuple(moving_walls)
+        self.wall_velocities: dict[str, ngsolve.CoefficientFunction] = {}
+        #: the mesh velocity w (m/s) of an ALE mesh (moorfsi.fluid.ale.MeshMotion's): the
+        #: convection and the level-set transport use u - w (IV.39)
+        self.mesh_velocity = mesh_velocity
         element = ngsolve.TRIG if self.dim == 2 else ngsolve.TET
         rule = ngsolve.IntegrationRule(element, quadrature_order or 4)
         self.dx = ngsolve.dx(intrules={element: rule})
         vertical = self.dim - 1
         self.e_z = CF((0, 1)) if self.dim == 2 else CF((0, 0, 1))
         self.z = ngsolve.y if self.dim == 2 else ngsolve.z
+        walls = "".join("|" + name for name in self.moving_walls)
         if self.dim == 2:
-            self.V = ngsolve.VectorH1(mesh, order=2, dirichletx="left|right|top", dirichlety="bottom")
+            self.V = ngsolve.VectorH1(mesh, order=2, dirichletx="left|right|top" + walls,
+                                      dirichlety="bottom" + walls)
         else:
-            self.V = ngsolve.VectorH1(mesh, order=2, dirichletx="left|right|top",
-                                      dirichlety="front|back|top", dirichletz="bottom")
+            self.V = ngsolve.VectorH1(mesh, order=2, dirichletx="left|right|top" + walls,
+                                      dirichlety="front|back|top" + walls, dirichletz="bottom" + walls)
         del vertical
         self.Q = ngsolve.H1(mesh, order=1, dirichlet="top")
         self.L = ngsolve.H1(mesh, order=1)
@@ -219,6 +234,11 @@ class TwoPhaseSolver:
     def pressure(self):
         """Physical pressure p = p_d + P(phi) (Pa), a CoefficientFunction."""
         return self.pressure_d + self.P
+
+    def mesh_moved(self, vertex_coordinates) -> None:
+        """Tell the solver its mesh was deformed (ALE): the redistancing geometry follows
+        the new vertex positions (n_vertices, dim), m."""
+        self.redistancer.points = np.asarray(vertex_coordinates, dtype=float).reshape(-1, self.dim)
 
     def water_volume(self) -> float:
         return interface.water_volume(self.phi, self.eps, self.mesh)
@@ -317,8 +337,17 @@ class TwoPhaseSolver:
         self._g = ngsolve.LinearForm(self.Q)
         self._g += compiled(self.velocity / dt * grad(q)) * self.dx
         # u~n for the Set of the advecting velocity, compiled (~25 % cheaper Set, same values)
-        self._corrected_velocity_compiled = compiled(self.corrected_velocity)
+        advecting = self.corrected_velocity
+        if self.mesh_velocity is not None:
+            advecting = advecting - self.mesh_velocity
+        self._corrected_velocity_compiled = compiled(advecting)
+        # the Dirichlet values of the velocity (wave inlet, moving walls), lifted out of the solve
         self._inlet_lift = GridFunction(self.V)
+        self._has_lift = self.inlet_velocity is not None or bool(self.moving_walls)
+        for wall in self.moving_walls:
+            # the projection keeps the wall's normal flux: int_wall q u~.n_out, n_out = -n_body
+            n_body = wall_normal_sign(self.mesh, wall) * ngsolve.specialcf.normal(self.dim)
+            self._g += 1 / dt * (self._inlet_lift * n_body) * q * ngsolve.ds(definedon=self.mesh.Boundaries(wall))
         if self.inlet_velocity is not None:
             # the projection keeps the inlet's normal flux: (u~, grad q) = int_left q u~.n ds
             # with u~.n = -u_inlet_x; without this term (u~, grad q) = 0 makes the left wall
@@ -399,10 +428,15 @@ class TwoPhaseSolver:
             self._inlet_lift.Set(self.inlet_velocity(t_new), BND, definedon=self.mesh.Boundaries("left"))
             self.inlet_water_flux = ngsolve.Integrate(self._inlet_flux_integrand, self.mesh, BND,
                                                       definedon=self.mesh.Boundaries("left"))
-            if self.viscous_form == "full":   # split: per component in _solve_components
-                self._f.vec.data -= self._m.mat * self._inlet_lift.vec
+        if self.moving_walls:
+            zero = CF((0.0,) * self.dim)
+            for wall in self.moving_walls:
+                self._inlet_lift.Set(self.wall_velocities.get(wall, zero), BND,
+                                     definedon=self.mesh.Boundaries(wall))
+        if self._has_lift and self.viscous_form == "full":   # split: per component in _solve_components
+            self._f.vec.data -= self._m.mat * self._inlet_lift.vec
         self._solve_predictor()
-        if self.inlet_velocity is not None:
+        if self._has_lift:
             self.velocity.vec.data += self._inlet_lift.vec
         # 3. pressure increment (same quadrature rule), psi = 0 at the atmosphere
         self._a.Assemble()
@@ -514,7 +548,7 @@ class TwoPhaseSolver:
         for part, preconditioner, rhs in zip(self._component_slices, jacobi, self._component_rhs):
             rhs.FV().NumPy()[:] = rhs_all[part]
             rhs.SetParallelStatus(rhs_status)
-            if self.inlet_velocity is not None:
+            if self._has_lift:
                 lift.FV().NumPy()[:] = lift_all[part]
                 lift.SetParallelStatus(velocity_status)
                 rhs.data -= matrix * lift

@@ -1,0 +1,87 @@
+"""The coupled CSS step (moorfsi.coupling): a light box (density 0.5) half immersed in a 2D
+two-phase tank, released 2 cm below its (mesh) equilibrium, heave free.
+
+What can disagree here:
+- with the stabilisation (C_am = 1, A from the PDE), the box's steady acceleration after the
+  first steps follows from Newton's law with the fluid's own added-mass reaction; it equals
+  (F_0 - W) / (m + A_PDE) only if the pressure the Navier-Stokes step builds around the
+  accelerating wall carries the same added mass as the separate PDE solve (F_0: the fluid
+  force at rest, W the weight);
+- without it (C_am = 0) a body lighter than its added mass must diverge with alternating
+  sign (thesis IV.14, V.3.1), the growth per step near -A/m.
+"""
+
+import numpy as np
+import ngsolve
+import pytest
+
+from moorfsi.bodies.multibody import MultibodySystem
+from moorfsi.bodies.rigid_body import RigidBody
+from moorfsi.coupling import FluidStructureCoupling
+from moorfsi.fluid.addedmass import AddedMassBody, AddedMassSolver
+from moorfsi.fluid.ale import MeshMotion
+from moorfsi.fluid.body_mesh import BodyWall, Rectangle, tank_mesh_with_bodies
+from moorfsi.fluid.mesh import Tank
+from moorfsi.fluid.twophase import TwoPhaseSolver
+
+WIDTH, HEIGHT, GRAVITY = 0.3, 0.2, 9.81
+MASS = 0.5 * 1000.0 * WIDTH * HEIGHT        # kg per metre of span
+DT = 0.002
+
+
+def _coupled(scale: float) -> FluidStructureCoupling:
+    tank = Tank(length=2.0, height=1.0, depth=0.5, h_far=0.06, h_surface=0.02)
+    mesh = tank_mesh_with_bodies(tank, [BodyWall(Rectangle((1.0, 0.0), WIDTH, HEIGHT), h_wall=0.02)])
+    motion = MeshMotion(mesh, {"body": (1.0, 0.0)}, sliding={0: "left|right", 1: "bottom|top"})
+    fluid = TwoPhaseSolver(mesh, h_surface=0.02, moving_walls=["body"], mesh_velocity=motion.mesh_velocity)
+    fluid.set_initial(ngsolve.y)
+    body = RigidBody("box", mass=MASS, inertia=(1.0, MASS * (WIDTH ** 2 + HEIGHT ** 2) / 12, 1.0),
+                     position=(1.0, 0.0, -0.02), free_dofs=("heave",))
+    added_mass = AddedMassSolver(mesh, [AddedMassBody("body", (1.0, -0.02))])
+    return FluidStructureCoupling(fluid, MultibodySystem([body]), {"box": "body"}, motion,
+                                  added_mass, added_mass_scale=scale)
+
+
+def test_stabilised_release_follows_the_pde_added_mass():
+    coupling = _coupled(1.0)
+    states = [coupling.step(DT) for _ in range(10)]
+    force_at_rest = states[0].loads["box"][2]
+    added_mass = states[0].added_mass_diagonal["box"][2]
+    expected = (force_at_rest - MASS * GRAVITY) / (MASS + added_mass)
+    accelerations = [s.bodies["box"]["acceleration"][2] for s in states[2:]]
+    # measured: mean 0.590 m/s^2 against 0.586 (0.6 %), steps 3-10 within 2 %
+    assert np.mean(accelerations) == pytest.approx(expected, rel=0.02)
+    assert np.max(np.abs(np.array(accelerations) / expected - 1)) < 0.1
+    assert added_mass > MASS                  # a case where the stabilisation is needed
+    assert states[-1].mesh_quality["inverted_elements"] == 0
+
+
+def test_unstabilised_light_body_diverges_with_alternating_sign():
+    coupling = _coupled(0.0)
+    accelerations = []
+    for _ in range(14):
+        state = coupling.step(DT)
+        accelerations.append(state.bodies["box"]["acceleration"][2])
+    late = np.array(accelerations[-6:])
+    ratios = late[1:] / late[:-1]
+    assert np.all(ratios < 0)                 # the sign alternates every step
+    # measured -1.63 per step; the lagged scheme with the PDE's A predicts -A/m = -1.84
+    assert 1.3 < np.mean(np.abs(ratios)) < 2.0
+    assert abs(accelerations[-1]) > 100 * abs(accelerations[0])
+
+
+def test_resume_from_a_snapshot_is_bit_identical():
+    coupling = _coupled(1.0)
+    for _ in range(3):
+        coupling.step(DT)
+    state = coupling.snapshot()
+    first = [coupling.step(DT).bodies["box"]["position"][2] for _ in range(2)]
+    coupling.restore(state)
+    second = [coupling.step(DT).bodies["box"]["position"][2] for _ in range(2)]
+    assert first == second
+
+
+def test_walls_must_be_moving_walls_of_the_fluid():
+    coupling = _coupled(1.0)
+    with pytest.raises(ValueError, match="is not one of the fluid's moving_walls"):
+        FluidStructureCoupling(coupling.fluid, coupling.multibody, {"box": "left"})
