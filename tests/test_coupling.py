@@ -85,3 +85,15 @@ def test_walls_must_be_moving_walls_of_the_fluid():
     coupling = _coupled(1.0)
     with pytest.raises(ValueError, match="is not one of the fluid's moving_walls"):
         FluidStructureCoupling(coupling.fluid, coupling.multibody, {"box": "left"})
+
+
+def test_added_mass_effect_validation_quick(tmp_path):
+    """`moorfsi validate added-mass-effect --quick` (thesis V.3.1): measured 22 steps to
+    failure (thesis 43), growth -1.65 per step against -A/m = -2.14, stable with C_am = 1."""
+    from moorfsi.validation.registry import run_validation
+
+    metrics = run_validation("added-mass-effect", tmp_path, quick=True)["metrics"]
+    assert metrics["stable_with_stabilisation"]["value"] is True
+    assert 10 <= metrics["steps_to_failure_unstabilised"]["value"] <= 60
+    assert -2.5 < metrics["growth_per_step_unstabilised"]["value"] < -1.3
+    assert metrics["added_mass_over_mass"]["value"] > 1.5
