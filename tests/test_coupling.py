@@ -97,3 +97,7 @@ def test_added_mass_effect_validation_quick(tmp_path):
     assert 10 <= metrics["steps_to_failure_unstabilised"]["value"] <= 60
     assert -2.5 < metrics["growth_per_step_unstabilised"]["value"] < -1.3
     assert metrics["added_mass_over_mass"]["value"] > 1.5
+    # the digits README.md quotes
+    assert metrics["steps_to_failure_unstabilised"]["value"] == 22
+    assert round(metrics["growth_per_step_unstabilised"]["value"], 2) == -1.65
+    assert round(metrics["added_mass_over_mass"]["value"], 2) == 2.14

@@ -173,3 +173,7 @@ def test_added_mass_square_validation_quick(tmp_path):
     assert metrics["A22_thesis_tank"]["value"] == pytest.approx(1213.641, rel=2e-3)
     assert 0.018 < metrics["A22_tank_wall_effect"]["value"] < 0.026
     assert (tmp_path / "added-mass-square" / "added_mass_square.png").exists()
+    # the digits README.md quotes
+    assert round(100 * metrics["A22_rel_error"]["value"], 3) == 0.039
+    assert round(100 * metrics["A44_rel_error"]["value"], 2) == 0.37
+    assert round(100 * metrics["A22_tank_wall_effect"]["value"], 1) == 2.2

@@ -59,7 +59,7 @@ def test_total_ale_is_reversible_and_updated_ale_is_not(mesh):
             motion.move({"body": _cycle(k)}, time_step=0.01)
         drift[mode] = np.abs(motion.deformation.vec.FV().NumPy()).max()
     assert drift["total"] < 1e-12
-    assert drift["updated"] > 1e-4      # measured 3.6e-3 m on this mesh
+    assert drift["updated"] > 1e-2      # measured 0.094 m on this mesh (2.5e-16 m for total)
 
 
 def test_sliding_walls_keep_vertices_on_their_lines(mesh):
