@@ -177,3 +177,29 @@ def test_added_mass_square_validation_quick(tmp_path):
     assert round(100 * metrics["A22_rel_error"]["value"], 3) == 0.039
     assert round(100 * metrics["A44_rel_error"]["value"], 2) == 0.37
     assert round(100 * metrics["A22_tank_wall_effect"]["value"], 1) == 2.2
+
+
+def test_multipole_reference_is_exact_for_one_circle_and_in_the_far_field():
+    """The pair validation's reference: one circle gives rho pi a^2; two circles far apart
+    give the leading mutual term -2 pi rho a^4 / d^2 (in-line, x) and +2 pi rho a^4 / d^2
+    (transverse), d the centre distance."""
+    from moorfsi.validation.added_mass import multipole_added_mass
+
+    single = multipole_added_mass(0.5, [(0.0, 0.0)])
+    assert np.allclose(np.diag(single), RHO * math.pi * 0.25, rtol=1e-12)
+    d = 20.0
+    far = multipole_added_mass(0.5, [(-d / 2, 0.0), (d / 2, 0.0)])
+    leading = 2 * math.pi * RHO * 0.5 ** 4 / d ** 2
+    assert far[0, 2] == pytest.approx(-leading, rel=1e-2)
+    assert far[1, 3] == pytest.approx(leading, rel=1e-2)
+
+
+def test_added_mass_pair_validation_quick(tmp_path):
+    """`moorfsi validate added-mass-pair --quick`: the PDE's coupled matrix of two circles
+    (gaps 0.25 D and D) against the multipole series: measured 0.025 % of rho pi a^2."""
+    from moorfsi.validation.registry import run_validation
+
+    metrics = run_validation("added-mass-pair", tmp_path, quick=True)["metrics"]
+    assert metrics["coupled_rel_error_max"]["value"] < 1e-3
+    closest = metrics["own_surge_excess_closest"]
+    assert closest["value"] == pytest.approx(closest["reference"], abs=1e-3)   # 0.0774 vs 0.0773

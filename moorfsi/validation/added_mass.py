@@ -13,7 +13,15 @@ Two domains, because they answer two questions:
   45.3125 kg m^2 (Newman 1977, as the thesis quotes them, four digits).  The walls of the
   10 m tank raise sway/heave by about 2 %, which is the thesis's "2.1 % error".
 
-Each domain is solved on a ladder of wall element sizes h = D/20 ... (graded ~10 % per
+``added-mass-pair`` (beyond the thesis, its VI.3 limitation): two circles of radius 0.5 m
+side by side, gaps 0.25-4 D, the coupled 12 x 12 matrix of the PDE (in a 100 m box)
+against an independent multipole solution of 2D potential flow in unbounded fluid
+(``multipole_added_mass``: 40 circular harmonics per body, least squares at 256 points
+per circle; exact for one circle, rho pi a^2, and matching the far-field mutual term
+-2 pi rho a^4 / d^2).  The error is normalised by the single-circle value rho pi a^2 (the
+mutual terms vanish as the gap grows).
+
+Each domain of the square is solved on a ladder of wall element sizes h = D/20 ... (graded ~10 % per
 element, Netgen grading 0.1, P2 pressure); the observed order of convergence comes from
 three successive sizes (p = log2 of the ratio of successive differences), and a Richardson
 extrapolation with that order is reported beside the finest value.
@@ -53,6 +61,51 @@ def square_added_mass(tank_size: float, h_wall: float, order: int = 2) -> tuple[
                                   h_far=tank_size / 5, grading=0.1)
     solver = AddedMassSolver(mesh, [AddedMassBody("body", (0.0, 0.0))], order=order)
     return solver.matrix(DENSITY), mesh.ne
+
+
+def multipole_added_mass(radius: float, centres, density: float = DENSITY, terms: int = 40,
+                         points: int = 256) -> np.ndarray:
+    """Translational added mass of circles of one ``radius`` (m) at ``centres`` ((x, z), m)
+    in unbounded 2D potential flow: a (2N, 2N) matrix over (body, x or z) in kg per metre.
+
+    Each body's complex potential is sum_n alpha_n (a / (z - c))^n; the wall condition
+    d phi / dn = U . n on every circle is met by least squares at ``points`` points per
+    circle, and A_(k i),(l j) = -rho int_k phi_(l j) n_i ds (n out of the body).
+    """
+    centres = [complex(*centre) for centre in centres]
+    angles = 2 * np.pi * (np.arange(points) + 0.5) / points
+    normals = np.exp(1j * angles)
+    walls = [centre + radius * normals for centre in centres]
+    powers = np.arange(1, terms + 1)
+
+    def basis(z, centre):
+        distance = (z - centre)[:, None]
+        potential = (radius / distance) ** powers
+        return potential, -powers * potential / distance      # w and dw/dz
+
+    # unknowns per body: Re alpha_n, Im alpha_n;  Re((p + i q) g) = p Re g - q Im g
+    def normal_derivatives(k):
+        blocks = []
+        for centre in centres:
+            derivative = basis(walls[k], centre)[1] * normals[:, None]
+            blocks.append(np.hstack([derivative.real, -derivative.imag]))
+        return np.hstack(blocks)
+    system = np.vstack([normal_derivatives(k) for k in range(len(centres))])
+    size = 2 * len(centres)
+    added = np.zeros((size, size))
+    arc = radius * 2 * np.pi / points
+    for l in range(len(centres)):
+        for j, direction in enumerate((1.0, 1j)):
+            rhs = np.concatenate([np.real(np.conj(direction) * normals) if k == l else np.zeros(points)
+                                  for k in range(len(centres))])
+            coefficients = np.linalg.lstsq(system, rhs, rcond=None)[0].reshape(len(centres), 2, terms)
+            alphas = coefficients[:, 0] + 1j * coefficients[:, 1]
+            for k in range(len(centres)):
+                potential = sum(np.real(basis(walls[k], centres[m])[0] @ alphas[m])
+                                for m in range(len(centres)))
+                for i, component in enumerate((normals.real, normals.imag)):
+                    added[2 * k + i, 2 * l + j] = -density * np.sum(potential * component) * arc
+    return added
 
 
 def observed_order(values: list[float]) -> float:
@@ -151,3 +204,79 @@ def _plot(ctx: ValidationContext, sizes, series, newman) -> None:
     figure.tight_layout()
     figure.savefig(ctx.out_dir / "added_mass_square.png", dpi=120)
     plt.close(figure)
+
+
+PAIR_RADIUS = 0.5       # m
+PAIR_BOX = 100.0        # m
+
+
+def pair_added_mass_fe(gap: float, h_wall: float) -> np.ndarray:
+    """The PDE's coupled 12 x 12 matrix of two circles ``gap`` (m) apart in a 100 m box."""
+    from moorfsi.fluid.addedmass import AddedMassBody, AddedMassSolver
+    from moorfsi.fluid.body_mesh import BodyWall, Circle, box_domain_with_bodies
+
+    x0 = PAIR_RADIUS + gap / 2
+    half = PAIR_BOX / 2
+    mesh = box_domain_with_bodies((-half, -half), (half, half),
+                                  [BodyWall(Circle((-x0, 0.0), PAIR_RADIUS), "left_body", h_wall),
+                                   BodyWall(Circle((x0, 0.0), PAIR_RADIUS), "right_body", h_wall)],
+                                  h_far=PAIR_BOX / 5, grading=0.1)
+    mesh.Curve(3)
+    solver = AddedMassSolver(mesh, [AddedMassBody("left_body", (-x0, 0.0)),
+                                    AddedMassBody("right_body", (x0, 0.0))])
+    return solver.matrix(DENSITY)
+
+
+@validation_case("added-mass-pair", "Beyond the thesis (VI.3): the coupled added mass of two "
+                 "circles side by side from the PDE, against a multipole potential-flow solution")
+def added_mass_pair(ctx: ValidationContext) -> dict[str, Metric]:
+    diameter = 2 * PAIR_RADIUS
+    gaps = [0.25 * diameter, 1.0 * diameter] if ctx.quick else [0.1 * diameter, 0.25 * diameter,
+                                                               0.5 * diameter, 1.0 * diameter, 4.0 * diameter]
+    h_wall = PAIR_RADIUS / (16 if ctx.quick else 32)
+    single = DENSITY * math.pi * PAIR_RADIUS ** 2
+    planar = [0, 2, 6, 8]                 # surge, heave of the left body, then the right
+    rows, worst = [], 0.0
+    for gap in gaps:
+        x0 = PAIR_RADIUS + gap / 2
+        ours = pair_added_mass_fe(gap, h_wall)[np.ix_(planar, planar)]
+        reference = multipole_added_mass(PAIR_RADIUS, [(-x0, 0.0), (x0, 0.0)])
+        error = float(np.max(np.abs(ours - reference)) / single)
+        worst = max(worst, error)
+        rows.append({"gap_m": gap, "self_surge_kg": ours[0, 0], "self_surge_reference_kg": reference[0, 0],
+                     "mutual_surge_kg": ours[0, 2], "mutual_surge_reference_kg": reference[0, 2],
+                     "self_heave_kg": ours[1, 1], "self_heave_reference_kg": reference[1, 1],
+                     "mutual_heave_kg": ours[1, 3], "mutual_heave_reference_kg": reference[1, 3],
+                     "max_error_over_single": error})
+    with open(ctx.out_dir / "added_mass_pair.csv", "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+    figure, axis = plt.subplots(figsize=(6, 4))
+    g = [r["gap_m"] / diameter for r in rows]
+    for key, label in (("self_surge", "own, surge"), ("mutual_surge", "mutual, surge"),
+                       ("mutual_heave", "mutual, heave")):
+        axis.plot(g, [r[f"{key}_kg"] / single for r in rows], "o", label=f"{label}: PDE")
+        axis.plot(g, [r[f"{key}_reference_kg"] / single for r in rows], "-", label=f"{label}: multipole")
+    axis.set_xscale("log")
+    axis.set_xlabel("gap / D")
+    axis.set_ylabel("A / (rho pi a^2)")
+    axis.set_title("Two circles: coupled added mass")
+    axis.grid(True, alpha=0.3)
+    axis.legend(fontsize=7)
+    figure.tight_layout()
+    figure.savefig(ctx.out_dir / "added_mass_pair.png", dpi=120)
+    plt.close(figure)
+    return {
+        "coupled_rel_error_max": Metric(
+            worst, reference=0.0, source="multipole series of 2D potential flow (unbounded fluid); "
+            "error over rho pi a^2, all gaps, own and mutual surge and heave terms",
+            goal="<= 1 % (the issue's goal for the single-body added mass)", met=worst <= 0.01),
+        "own_surge_excess_closest": Metric(
+            rows[0]["self_surge_kg"] / single - 1, reference=rows[0]["self_surge_reference_kg"] / single - 1,
+            source="how much the neighbour raises a body's own added mass at the smallest gap (multipole)",
+            goal="reported"),
+        "own_surge_excess_widest": Metric(
+            rows[-1]["self_surge_kg"] / single - 1, reference=rows[-1]["self_surge_reference_kg"] / single - 1,
+            source="the same at the widest gap: tends to the single body (0)", goal="reported"),
+    }
