@@ -34,12 +34,13 @@ def _coupled(scale: float) -> FluidStructureCoupling:
     mesh = tank_mesh_with_bodies(tank, [BodyWall(Rectangle((1.0, 0.0), WIDTH, HEIGHT), h_wall=0.02)])
     motion = MeshMotion(mesh, {"body": (1.0, 0.0)}, sliding={0: "left|right", 1: "bottom|top"})
     fluid = TwoPhaseSolver(mesh, h_surface=0.02, moving_walls=["body"], mesh_velocity=motion.mesh_velocity)
-    fluid.set_initial(ngsolve.y)
     body = RigidBody("box", mass=MASS, inertia=(1.0, MASS * (WIDTH ** 2 + HEIGHT ** 2) / 12, 1.0),
                      position=(1.0, 0.0, -0.02), free_dofs=("heave",))
     added_mass = AddedMassSolver(mesh, [AddedMassBody("body", (1.0, -0.02))])
-    return FluidStructureCoupling(fluid, MultibodySystem([body]), {"box": "body"}, motion,
-                                  added_mass, added_mass_scale=scale)
+    coupling = FluidStructureCoupling(fluid, MultibodySystem([body]), {"box": "body"}, motion,
+                                      added_mass, added_mass_scale=scale)
+    fluid.set_initial(ngsolve.y)      # on the mesh moved to the body's initial pose
+    return coupling
 
 
 def test_stabilised_release_follows_the_pde_added_mass():
@@ -49,7 +50,8 @@ def test_stabilised_release_follows_the_pde_added_mass():
     added_mass = states[0].added_mass_diagonal["box"][2]
     expected = (force_at_rest - MASS * GRAVITY) / (MASS + added_mass)
     accelerations = [s.bodies["box"]["acceleration"][2] for s in states[2:]]
-    # measured: mean 0.590 m/s^2 against 0.586 (0.6 %), steps 3-10 within 2 %
+    # measured: mean 0.673 m/s^2 against 0.683 (1.4 %); the step after the first
+    # redistancing (step 10) is 4.6 % high
     assert np.mean(accelerations) == pytest.approx(expected, rel=0.02)
     assert np.max(np.abs(np.array(accelerations) / expected - 1)) < 0.1
     assert added_mass > MASS                  # a case where the stabilisation is needed
@@ -65,7 +67,7 @@ def test_unstabilised_light_body_diverges_with_alternating_sign():
     late = np.array(accelerations[-6:])
     ratios = late[1:] / late[:-1]
     assert np.all(ratios < 0)                 # the sign alternates every step
-    # measured -1.63 per step; the lagged scheme with the PDE's A predicts -A/m = -1.84
+    # measured -1.65 per step; the lagged scheme with the PDE's A predicts -A/m = -1.86
     assert 1.3 < np.mean(np.abs(ratios)) < 2.0
     assert abs(accelerations[-1]) > 100 * abs(accelerations[0])
 

@@ -147,6 +147,18 @@ def test_fluid_run_resumes_after_a_stop(tmp_path, how):
     check_kill_and_resume(tmp_path, case, how, checkpoint_every=5.0, timeout=1800)
 
 
+#: the V.4.1 heave decay on a coarse mesh (about 2,000 triangles): a coupled run's series
+#: (gauges.csv and motions.csv) after kill -9 and --resume (issue 15 item 9)
+COUPLED = {"duration": "0.12", "h_far": "0.3", "h_surface": "0.03", "band_half_width": "0.08",
+           "h_wall": "0.015", "added_mass_every": "4"}
+
+
+@pytest.mark.parametrize("how", [signal.SIGKILL])
+def test_coupled_fluid_body_run_resumes_after_a_stop(tmp_path, how):
+    case = shortened(tmp_path, "heave_decay_cylinder.toml", COUPLED, added={"[fluid]": "threads = 1"})
+    check_kill_and_resume(tmp_path, case, how, checkpoint_every=2.0, timeout=900)
+
+
 def test_resume_with_a_changed_case_is_refused(tmp_path):
     case = shortened(tmp_path, "mooring_dynamics_oc4.toml", {"duration": "0.2"})
     out = tmp_path / "run"

@@ -4,7 +4,8 @@
 case file is built here and only here:
 
 - :func:`build_wave` (``[waves]``), :func:`build_fluid_solver` (``[fluid]``: mesh, zones,
-  wave maker, TwoPhaseSolver with its initial state);
+  wave maker, TwoPhaseSolver with its initial state), :func:`build_coupling` (``[fluid]``
+  with ``[[fluid.bodies]]``: the ALE mesh, the bodies and the CSS coupling);
 - :func:`system_from_case` (quasi-static mooring system and linear hydrostatics),
   :func:`build_cable` (the ANCF cable of one line), :func:`body_pose_function` (prescribed
   body motion of ``[dynamics]``);
@@ -13,6 +14,7 @@ case file is built here and only here:
 """
 
 from moorfsi.build.bodies import MultibodyModel, build_moored_body, build_multibody  # noqa: F401
+from moorfsi.build.fluid import build_coupling  # noqa: F401
 from moorfsi.build.fluid import build_solver as build_fluid_solver  # noqa: F401
 from moorfsi.build.mooring import (body_pose_function, build_cable,  # noqa: F401
                                    seabed_contact_period, system_from_case)

@@ -17,7 +17,7 @@ def wave_period(waves) -> float:
 
 
 def build_solver(fluid: Fluid, waves=None, environment=None, base_dir=None, *,
-                 compile_forms: bool | None = None):
+                 compile_forms: bool | None = None, mesh=None, moving_walls=(), mesh_velocity=None):
     """Mesh and TwoPhaseSolver with its initial state from a ``Fluid`` section.
 
     ``waves`` (the case's ``WavesSection``) and ``environment`` are needed by generation
@@ -44,7 +44,9 @@ def build_solver(fluid: Fluid, waves=None, environment=None, base_dir=None, *,
     tank = Tank(length=t.length, height=t.height, depth=t.depth, width=t.width, h_far=t.h_far,
                 h_surface=t.h_surface, band_half_width=t.band_half_width,
                 zones=[(z.name, z.x_start, z.x_end) for z in fluid.zones])
-    if t.mesh == "layered":
+    if mesh is not None:
+        pass
+    elif t.mesh == "layered":
         mesh = layered_tank_mesh(t.length, t.height, t.depth, t.dx, tank.h_surface, tank.band_half_width,
                                  zones=tank.zones, growth=t.growth, dz_far=t.h_far)
     else:
@@ -75,10 +77,22 @@ def build_solver(fluid: Fluid, waves=None, environment=None, base_dir=None, *,
                                             environment.gravity),
                             epsilon_factor=fluid.epsilon_factor, redistance_every=fluid.redistance_every,
                             relaxation_zones=relaxation, air_artificial_viscosity=fluid.air_artificial_viscosity_value,
-                            viscous_form=fluid.viscous_form, compile_forms=compile_forms)
+                            viscous_form=fluid.viscous_form, compile_forms=compile_forms,
+                            moving_walls=moving_walls, mesh_velocity=mesh_velocity)
     if maker is not None:
         maker.attach(solver)
-    vertical = ngsolve.y if tank.dim == 2 else ngsolve.z
+    _set_initial_state(solver, fluid)
+    return solver
+
+
+def _set_initial_state(solver, fluid: Fluid) -> None:
+    """The level set and velocity of ``[fluid.initial]`` on the solver's (present) mesh."""
+    import math
+
+    import ngsolve
+
+    t = fluid.tank
+    vertical = ngsolve.y if solver.dim == 2 else ngsolve.z
     if fluid.initial.kind == "still":
         solver.set_initial(vertical)
     elif fluid.initial.kind == "sloshing_third_order":
@@ -87,7 +101,77 @@ def build_solver(fluid: Fluid, waves=None, environment=None, base_dir=None, *,
         mode = ThirdOrderSloshingMode(tank_length=t.length, depth=t.depth,
                                       amplitude=fluid.initial.amplitude,
                                       gravity=solver.props.gravity, rho_water=fluid.rho_water)
-        solver.set_initial(*third_order_initial_state(mode, dim=tank.dim))
+        solver.set_initial(*third_order_initial_state(mode, dim=solver.dim))
     else:
         solver.set_initial(vertical - fluid.initial.amplitude * ngsolve.cos(math.pi / t.length * ngsolve.x))
-    return solver
+
+
+def body_shape(body):
+    """The moorfsi.fluid.body_mesh shape of a ``[[fluid.bodies]]`` entry."""
+    from moorfsi.fluid.body_mesh import Circle, Polygon, Rectangle
+
+    centre = tuple(body.centre)
+    if body.shape == "rectangle":
+        return Rectangle(centre, body.width, body.height)
+    if body.shape == "circle":
+        return Circle(centre, body.radius)
+    return Polygon(tuple(tuple(vertex) for vertex in body.vertices))
+
+
+def build_coupling(fluid: Fluid, waves=None, environment=None, base_dir=None):
+    """The coupled run of a ``[fluid]`` table with ``[[fluid.bodies]]``: the tank meshed
+    with the bodies cut out, its ALE mesh motion, the solver with the bodies' walls, the
+    bodies (2D: per metre of span, at y = 0) in a multibody system, the added-mass PDE
+    and the CSS coupling (moorfsi.coupling)."""
+    import math
+
+    import numpy as np
+
+    from moorfsi import rotations
+    from moorfsi.bodies.multibody import MultibodySystem
+    from moorfsi.bodies.rigid_body import DofDamper, RigidBody
+    from moorfsi.coupling import FluidStructureCoupling
+    from moorfsi.fluid.addedmass import AddedMassBody, AddedMassSolver
+    from moorfsi.fluid.ale import MeshMotion
+    from moorfsi.fluid.body_mesh import BodyWall, tank_mesh_with_bodies
+    from moorfsi.fluid.mesh import Tank
+
+    t = fluid.tank
+    tank = Tank(length=t.length, height=t.height, depth=t.depth, h_far=t.h_far, h_surface=t.h_surface,
+                band_half_width=t.band_half_width, zones=[(z.name, z.x_start, z.x_end) for z in fluid.zones])
+    walls = [BodyWall(body_shape(body), name=body.name, h_wall=body.h_wall) for body in fluid.bodies]
+    mesh = tank_mesh_with_bodies(tank, walls, grading=fluid.coupling.grading)
+    centres = {body.name: tuple(body.centre_of_gravity or body.centre) for body in fluid.bodies}
+    motion = MeshMotion(mesh, centres, sliding={0: "left|right", 1: "bottom|top"},
+                        mode=fluid.coupling.mesh_motion)
+    solver = build_solver(fluid, waves, environment, base_dir, mesh=mesh,
+                          moving_walls=[body.name for body in fluid.bodies],
+                          mesh_velocity=motion.mesh_velocity)
+    bodies, dampers = [], []
+    for entry in fluid.bodies:
+        x, z = centres[entry.name]
+        pivot = None if entry.pivot is None else (entry.pivot[0], 0.0, entry.pivot[1])
+        pitch = math.radians(entry.initial_pitch_deg)
+        body = RigidBody(entry.name, mass=entry.mass, inertia=(entry.pitch_inertia,) * 3,
+                         position=(x, 0.0, z), free_dofs=entry.free_dofs, pivot=pivot)
+        if pitch:   # a rotation about the pivot (or the CoG): the CoG moves with it
+            about = np.array(pivot if pivot is not None else body.position)
+            rotation = rotations.to_matrix(rotations.from_rotation_vector((0.0, pitch, 0.0)))
+            body.position = about + rotation @ (body.position - about)
+            body.orientation = rotations.from_rotation_vector((0.0, pitch, 0.0))
+        body.position = body.position + np.array([entry.initial_surge, 0.0, entry.initial_heave])
+        bodies.append(body)
+        if entry.pitch_damping:
+            dampers.append(DofDamper(body, "pitch", entry.pitch_damping))
+    multibody = MultibodySystem(bodies, elements=dampers,
+                                gravity=(0.0, 0.0, -solver.props.gravity))
+    coupling = fluid.coupling
+    added_mass = None
+    if coupling.added_mass_scale > 0:
+        added_mass = AddedMassSolver(mesh, [AddedMassBody(name, centres[name]) for name in centres])
+    coupled = FluidStructureCoupling(solver, multibody, {name: name for name in centres}, motion,
+                                     added_mass, added_mass_scale=coupling.added_mass_scale,
+                                     added_mass_every=coupling.added_mass_every)
+    # the mesh has moved to the bodies' initial poses: the initial state again, on it
+    _set_initial_state(solver, fluid)
+    return coupled

@@ -81,6 +81,76 @@ class FluidInitial(Strict):
     amplitude: NonNegativeFloat = 0.0
 
 
+PLANAR_DOFS = ("surge", "heave", "pitch")
+
+
+class FluidBody(Strict):
+    """A rigid body in a 2D tank (the x-z plane; masses and inertias per metre of span).
+
+    The shape is cut out of the fluid mesh at rest (``centre`` = (x, z), m): ``shape =
+    "rectangle"`` with ``width`` and ``height``, ``"circle"`` with ``radius``, ``"polygon"``
+    with ``vertices`` [[x, z], ...]; its wall is meshed with ``h_wall`` (m).  ``mass`` (kg/m)
+    and ``pitch_inertia`` (kg m^2/m, about the centre of gravity) with the centre of
+    gravity ``centre_of_gravity`` (default the shape's centre).  ``free_dofs``: a subset of
+    surge, heave, pitch.  ``pivot`` (x, z): locked translations act there (a hinge with
+    only pitch free).  ``pitch_damping``: a linear damper on the pitch rate (N m s/rad per
+    metre).  The run starts displaced by ``initial_surge``, ``initial_heave`` (m) and
+    ``initial_pitch_deg`` (degrees, about +y) from where the body was meshed."""
+
+    name: Annotated[str, Field(min_length=1, pattern=r"^[A-Za-z][A-Za-z0-9_]*$")]
+    shape: Literal["rectangle", "circle", "polygon"]
+    centre: Annotated[list[FiniteFloat], Field(min_length=2, max_length=2)]
+    width: PositiveFloat | None = None
+    height: PositiveFloat | None = None
+    radius: PositiveFloat | None = None
+    vertices: list[Annotated[list[FiniteFloat], Field(min_length=2, max_length=2)]] | None = None
+    h_wall: PositiveFloat
+    mass: PositiveFloat
+    pitch_inertia: PositiveFloat
+    centre_of_gravity: Annotated[list[FiniteFloat], Field(min_length=2, max_length=2)] | None = None
+    free_dofs: Annotated[list[Literal["surge", "heave", "pitch"]], Field(min_length=1)] = ["heave"]
+    pivot: Annotated[list[FiniteFloat], Field(min_length=2, max_length=2)] | None = None
+    pitch_damping: NonNegativeFloat = 0.0
+    initial_surge: FiniteFloat = 0.0
+    initial_heave: FiniteFloat = 0.0
+    initial_pitch_deg: Number(-90.0, 90.0) = 0.0
+
+    @model_validator(mode="after")
+    def _shape_keys(self):
+        needs = {"rectangle": ("width", "height"), "circle": ("radius",), "polygon": ("vertices",)}
+        for key in needs[self.shape]:
+            if getattr(self, key) is None:
+                raise ValueError(f"fluid.bodies[{self.name!r}]: shape {self.shape!r} needs {key}")
+        for key in ("width", "height", "radius", "vertices"):
+            if key not in needs[self.shape] and getattr(self, key) is not None:
+                raise ValueError(f"fluid.bodies[{self.name!r}].{key} does not apply to shape "
+                                 f"{self.shape!r} (it takes {', '.join(needs[self.shape])})")
+        if self.shape == "polygon" and len(self.vertices) < 3:
+            raise ValueError(f"fluid.bodies[{self.name!r}].vertices: a polygon needs >= 3 vertices, "
+                             f"got {len(self.vertices)}")
+        if len(set(self.free_dofs)) != len(self.free_dofs):
+            raise ValueError(f"fluid.bodies[{self.name!r}].free_dofs repeats a DOF: {self.free_dofs}")
+        for key, dof in (("initial_surge", "surge"), ("initial_heave", "heave"), ("initial_pitch_deg", "pitch")):
+            if getattr(self, key) != 0 and dof not in self.free_dofs:
+                raise ValueError(f"fluid.bodies[{self.name!r}].{key} = {getattr(self, key)}: {dof} is "
+                                 f"not in free_dofs {self.free_dofs}")
+        return self
+
+
+class FluidCoupling(Strict):
+    """How the bodies and the fluid are coupled (thesis IV.2): ``scheme = "css"``;
+    ``added_mass_scale`` C_am of the stabilisation (0: none, 1: the PDE's A);
+    ``added_mass_every``: steps between added-mass PDE solves; ``mesh_motion``: "total"
+    (from the initial mesh every step) or "updated" (the thesis); ``grading``: Netgen's mesh
+    grading away from the walls (0-1, smaller grows slower)."""
+
+    scheme: Literal["css"] = "css"
+    added_mass_scale: NonNegativeFloat = 1.0
+    added_mass_every: Count(1) = 1
+    mesh_motion: Literal["total", "updated"] = "total"
+    grading: Number(0, 1, low_open=True) = 0.3
+
+
 class Fluid(Strict):
     """Two-phase flow settings (thesis Table V.2 defaults)."""
 
@@ -116,6 +186,29 @@ class Fluid(Strict):
     initial: FluidInitial = FluidInitial()
     pressure_gauges: list[list[FiniteFloat]] = []
     elevation_gauges: list[FiniteFloat] = []
+    #: rigid bodies in the fluid (2D, netgen mesh); with them the run is coupled
+    bodies: list[FluidBody] = []
+    coupling: FluidCoupling = FluidCoupling()
+
+    @model_validator(mode="after")
+    def _bodies_fit(self):
+        if not self.bodies:
+            return self
+        if self.tank.width is not None:
+            raise ValueError("fluid.bodies: 2D tanks only for now (remove fluid.tank.width)")
+        if self.tank.mesh != "netgen":
+            raise ValueError("fluid.bodies need fluid.tank.mesh = 'netgen' (the body is cut out of "
+                             f"the Netgen mesh), got {self.tank.mesh!r}")
+        names = [body.name for body in self.bodies]
+        if len(set(names)) != len(names):
+            raise ValueError(f"fluid.bodies: names must be unique, got {names}")
+        z_low, z_high = -self.tank.depth, self.tank.height - self.tank.depth
+        for body in self.bodies:
+            x, z = body.centre
+            if not (0 < x < self.tank.length and z_low < z < z_high):
+                raise ValueError(f"fluid.bodies[{body.name!r}].centre = {body.centre}: outside the "
+                                 f"tank (x in (0, {self.tank.length}), z in ({z_low}, {z_high}) m)")
+        return self
 
     @property
     def air_artificial_viscosity_value(self) -> float:

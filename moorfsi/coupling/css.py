@@ -95,6 +95,11 @@ class FluidStructureCoupling:
     motion (None: the mesh stays, e.g. a prescribed body at rest); added_mass: the PDE
     solver for the stabilisation (None: no stabilisation, C_am = 0); added_mass_scale: C_am;
     added_mass_every: steps between PDE solves (1: every step).
+
+    A body that starts away from where it was meshed (an initial offset) moves the mesh at
+    construction, with no mesh velocity; set the fluid's initial state (``set_initial``)
+    after constructing the coupling, so the free surface is where it should be on the
+    moved mesh and not dragged along with the nodes near the body.
     """
 
     def __init__(self, fluid: TwoPhaseSolver, multibody: MultibodySystem, walls: Mapping[str, str],
@@ -180,10 +185,13 @@ class FluidStructureCoupling:
         return state
 
     def restore(self, state: dict) -> None:
+        # the fluid first: a fresh solver builds its forms in restore(), and they must be
+        # built on the mesh at the bodies' initial poses, as in the run that was saved
+        # (forms that keep element sizes from when they were built would differ otherwise)
+        self.fluid.restore(state["fluid"])
         if self.mesh_motion is not None:
             self.mesh_motion.restore(state["mesh_motion"])
             self.fluid.mesh_moved(self.mesh_motion.vertex_coordinates())
-        self.fluid.restore(state["fluid"])
         self.multibody.restore(state["multibody"])
         self.step_count = int(state["step_count"])
         self.last_added_mass = None if state.get("added_mass") is None else np.array(state["added_mass"])

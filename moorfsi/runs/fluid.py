@@ -1,6 +1,8 @@
 """``moorfsi run`` for a case with ``[fluid]``: the two-phase tank, stepped with the CFL and
 gravity-wave limits, a row of ``gauges.csv`` per step, VTK fields every
-``fluid.output_every`` steps.
+``fluid.output_every`` steps.  With ``[[fluid.bodies]]`` the step is the coupled CSS step
+(moorfsi.coupling) and each step also writes a row of ``motions.csv``: each body's pose,
+velocity, fluid load, added mass in use and the worst element of the moved mesh.
 
 Under ``mpirun -n N`` every process runs this on its piece of the mesh (gauge and volume
 evaluations are collective); only rank 0 writes the series, run.json and plots, and every
@@ -16,13 +18,18 @@ from pathlib import Path
 
 import numpy as np
 
-from moorfsi.build import build_fluid_solver
+from moorfsi.build import build_coupling, build_fluid_solver
 from moorfsi.fluid.twophase import FluidDivergenceError
 from moorfsi.io.series import read_series
 from moorfsi.io.results import pyplot, write_json
 
 #: the smallest time step (s) before a run is declared diverged
 DT_MIN = 1e-7
+#: per body in motions.csv: CoG surge and heave from where it was meshed (m), pitch (deg),
+#: their rates, the fluid's load (N/m, N m/m, about the CoG) and the added mass in use
+MOTION_COLUMNS = ("surge_m", "heave_m", "pitch_deg", "surge_velocity_m_s", "heave_velocity_m_s",
+                  "pitch_rate_deg_s", "force_x_N", "force_z_N", "moment_y_Nm",
+                  "added_mass_surge_kg", "added_mass_heave_kg", "added_mass_pitch_kgm2")
 
 
 class FluidRun:
@@ -36,8 +43,13 @@ class FluidRun:
         fluid = case.fluid
         self.case, self.fluid, self.threads = case, fluid, threads
         self.duration = fluid.duration
-        self.solver = solver = build_fluid_solver(fluid, case.waves, case.environment,
-                                                  base_dir=base_dir)
+        if fluid.bodies:
+            self.coupling = build_coupling(fluid, case.waves, case.environment, base_dir=base_dir)
+            self.solver = solver = self.coupling.fluid
+        else:
+            self.coupling = None
+            self.solver = solver = build_fluid_solver(fluid, case.waves, case.environment,
+                                                      base_dir=base_dir)
         self.distributed = parallel.is_distributed(solver.mesh)
         tank = fluid.tank
         self.gauges = {}
@@ -53,6 +65,11 @@ class FluidRun:
             for k, _ in enumerate(fluid.elevation_gauges):
                 self.gauges[f"elevation_{k}_m"] = lambda s, k=k: elevation(s.phi)[k]
         self.series = {"gauges.csv": ["t_s", "dt_s", "cfl", "water_volume_m3"] + list(self.gauges)}
+        if self.coupling is not None:
+            columns = ["t_s"]
+            for body in fluid.bodies:
+                columns += [f"{body.name}_{key}" for key in MOTION_COLUMNS]
+            self.series["motions.csv"] = columns + ["min_volume_ratio", "inverted_elements"]
         self.vtk = None
         self.resumed = 0
         self.vtk_path = None
@@ -102,7 +119,13 @@ class FluidRun:
                           "first time; later runs load them from the cache "
                           f"({compile_cache.cache_root() / 'forms'}) in seconds ...")
         start = time.perf_counter()
-        for info in solver.steps(limit, fluid.duration):
+        stepper = (solver.steps(limit, fluid.duration) if self.coupling is None else
+                   self.coupling.steps(lambda c: limit(c.fluid), fluid.duration))
+        for info in stepper:
+            rows = {}
+            if self.coupling is not None:
+                rows["motions.csv"] = [self._motion_row(info)]
+                info = info.fluid
             if compiling and console is not None:
                 stats = compile_cache.statistics()
                 console.print(f"forms ready and first step done in {time.perf_counter() - start:.1f} s "
@@ -116,16 +139,58 @@ class FluidRun:
             row += [f"{gauge(solver):.10g}" for gauge in self.gauges.values()]
             if self.vtk is not None and fluid.output_every and solver.step_count % fluid.output_every == 0:
                 self.vtk.Do(time=solver.time)
-            yield {"gauges.csv": [row]}
+            rows["gauges.csv"] = [row]
+            yield rows
         if self.vtk is not None:
             self.vtk.Do(time=solver.time)
 
+    def _motion_row(self, state) -> list[str]:
+        import math
+
+        from moorfsi import rotations
+
+        row = [f"{state.time:.10g}"]
+        for body in self.fluid.bodies:
+            rigid = self.coupling.multibody.body(body.name)
+            x, z = body.centre_of_gravity or body.centre
+            pitch = rotations.to_rotation_vector(rigid.orientation)[1]
+            omega = rigid.rotation() @ rigid.angular_velocity_body
+            load = state.loads[body.name]
+            added = state.added_mass_diagonal.get(body.name, np.zeros(6))
+            values = [rigid.position[0] - x, rigid.position[2] - z, math.degrees(pitch),
+                      rigid.velocity[0], rigid.velocity[2], math.degrees(omega[1]),
+                      load[0], load[2], load[4], added[0], added[2], added[4]]
+            row += [f"{value:.10g}" for value in values]
+        quality = state.mesh_quality or {"min_volume_ratio": 1.0, "inverted_elements": 0}
+        return row + [f"{quality['min_volume_ratio']:.6g}", str(quality["inverted_elements"])]
+
+    def _plot_motions(self, out: Path, plt) -> None:
+        motions = read_series(out / "motions.csv")
+        if not len(motions):
+            return
+        columns = self.series["motions.csv"]
+        fig, axes = plt.subplots(3, 1, figsize=(8, 6.6), sharex=True)
+        for body in self.fluid.bodies:
+            for ax, key, label in zip(axes, ("heave_m", "pitch_deg", "force_z_N"),
+                                      ("heave (m)", "pitch (deg)", "fluid force z (N/m)")):
+                ax.plot(motions[:, 0], motions[:, columns.index(f"{body.name}_{key}")], label=body.name)
+                ax.set_ylabel(label)
+        axes[0].legend(fontsize=8)
+        axes[-1].set_xlabel("t (s)")
+        fig.tight_layout()
+        fig.savefig(out / "motions.png", dpi=110)
+        plt.close(fig)
+
     def snapshot(self) -> dict:
-        return {"solver": self.solver.snapshot(), "resumed": self.resumed,
+        state = self.solver.snapshot() if self.coupling is None else self.coupling.snapshot()
+        return {"solver": state, "resumed": self.resumed,
                 "last_volume": np.nan if self.last_volume is None else self.last_volume}
 
     def restore(self, state: dict) -> None:
-        self.solver.restore(state["solver"])
+        if self.coupling is None:
+            self.solver.restore(state["solver"])
+        else:
+            self.coupling.restore(state["solver"])
         self.resumed = int(state["resumed"]) + 1
         self.last_volume = None if np.isnan(state["last_volume"]) else float(state["last_volume"])
 
@@ -151,6 +216,8 @@ class FluidRun:
             fig.tight_layout()
             fig.savefig(out / "gauges.png", dpi=110)
             plt.close(fig)
+        if self.coupling is not None:
+            self._plot_motions(out, plt if (self.gauges and len(data)) else pyplot())
         if console is not None:
             console.print(f"{summary['steps']} steps to t = {summary['end_time_s']:.6g} s; water "
                           f"volume change {summary['water_volume_change_rel']:.2e}; wrote "

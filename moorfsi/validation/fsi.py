@@ -56,7 +56,6 @@ def _coupled_box(stabilised: bool, quick: bool):
     properties = FluidProperties(rho_water=DENSITY)
     fluid = TwoPhaseSolver(mesh, h_surface=0.15, properties=properties, moving_walls=["body"],
                            mesh_velocity=motion.mesh_velocity)
-    fluid.set_initial(ngsolve.y)
     mass = DENSITY * WIDTH * HEIGHT
     body = RigidBody("box", mass=mass, inertia=(1.0, mass * (WIDTH ** 2 + HEIGHT ** 2) / 12, 1.0),
                      position=(centre[0], 0.0, centre[1]), velocity=(0.0, 0.0, INITIAL_VELOCITY),
@@ -65,6 +64,7 @@ def _coupled_box(stabilised: bool, quick: bool):
     coupling = FluidStructureCoupling(fluid, MultibodySystem([body]), {"box": "body"}, motion,
                                       added_mass, added_mass_scale=1.0 if stabilised else 0.0,
                                       added_mass_every=10 ** 9)
+    fluid.set_initial(ngsolve.y)
     return coupling, mass, mesh.ne
 
 
