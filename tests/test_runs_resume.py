@@ -155,7 +155,7 @@ COUPLED = {"duration": "0.12", "h_far": "0.3", "h_surface": "0.03", "band_half_w
 
 @pytest.mark.parametrize("how", [signal.SIGKILL])
 def test_coupled_fluid_body_run_resumes_after_a_stop(tmp_path, how):
-    case = shortened(tmp_path, "heave_decay_cylinder.toml", COUPLED, added={"[fluid]": "threads = 1"})
+    case = shortened(tmp_path, "fluid_heave_decay.toml", COUPLED, added={"[fluid]": "threads = 1"})
     check_kill_and_resume(tmp_path, case, how, checkpoint_every=2.0, timeout=900)
 
 

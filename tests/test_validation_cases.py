@@ -140,3 +140,10 @@ def test_fixed_steps_takes_n_steps_and_reports_a_divergence():
     records.clear()
     assert "non-finite" in fixed_steps(Solver(), 2e-3, 6, records.append)
     assert len(records) == 3
+
+
+def test_the_heave_decay_validation_case_is_the_example_case():
+    """`moorfsi validate heave-decay` runs the same coupled model as cases/fluid_heave_decay.toml."""
+    validation = load_case(ValidationContext.case_path("fluid_heave_decay.toml")).model_dump()
+    example = load_case(CASES / "fluid_heave_decay.toml").model_dump()
+    assert_same(validation, example)

@@ -17,7 +17,8 @@ def wave_period(waves) -> float:
 
 
 def build_solver(fluid: Fluid, waves=None, environment=None, base_dir=None, *,
-                 compile_forms: bool | None = None, mesh=None, moving_walls=(), mesh_velocity=None):
+                 compile_forms: bool | None = None, mesh=None, moving_walls=(), mesh_velocity=None,
+                 wall_condition: str = "no-slip"):
     """Mesh and TwoPhaseSolver with its initial state from a ``Fluid`` section.
 
     ``waves`` (the case's ``WavesSection``) and ``environment`` are needed by generation
@@ -78,7 +79,8 @@ def build_solver(fluid: Fluid, waves=None, environment=None, base_dir=None, *,
                             epsilon_factor=fluid.epsilon_factor, redistance_every=fluid.redistance_every,
                             relaxation_zones=relaxation, air_artificial_viscosity=fluid.air_artificial_viscosity_value,
                             viscous_form=fluid.viscous_form, compile_forms=compile_forms,
-                            moving_walls=moving_walls, mesh_velocity=mesh_velocity)
+                            moving_walls=moving_walls, mesh_velocity=mesh_velocity,
+                            wall_condition=wall_condition)
     if maker is not None:
         maker.attach(solver)
     _set_initial_state(solver, fluid)
@@ -146,7 +148,8 @@ def build_coupling(fluid: Fluid, waves=None, environment=None, base_dir=None):
                         mode=fluid.coupling.mesh_motion)
     solver = build_solver(fluid, waves, environment, base_dir, mesh=mesh,
                           moving_walls=[body.name for body in fluid.bodies],
-                          mesh_velocity=motion.mesh_velocity)
+                          mesh_velocity=motion.mesh_velocity,
+                          wall_condition=fluid.coupling.wall_condition)
     bodies, dampers = [], []
     for entry in fluid.bodies:
         x, z = centres[entry.name]

@@ -149,6 +149,9 @@ class FluidCoupling(Strict):
     added_mass_every: Count(1) = 1
     mesh_motion: Literal["total", "updated"] = "total"
     grading: Number(0, 1, low_open=True) = 0.3
+    #: body walls: "no-slip" (u = the body's velocity) or "slip" (u.n only, by a penalty:
+    #: the contact line slides; needs fluid.viscous_form = "full")
+    wall_condition: Literal["no-slip", "slip"] = "no-slip"
 
 
 class Fluid(Strict):
@@ -202,6 +205,9 @@ class Fluid(Strict):
         names = [body.name for body in self.bodies]
         if len(set(names)) != len(names):
             raise ValueError(f"fluid.bodies: names must be unique, got {names}")
+        if self.coupling.wall_condition == "slip" and self.viscous_form != "full":
+            raise ValueError("fluid.coupling.wall_condition = 'slip' needs fluid.viscous_form = 'full' "
+                             f"(the slip condition couples the velocity components), got {self.viscous_form!r}")
         z_low, z_high = -self.tank.depth, self.tank.height - self.tank.depth
         for body in self.bodies:
             x, z = body.centre

@@ -136,6 +136,9 @@ class TwoPhaseSolver:
     """
 
     VISCOUS_FORMS = ("split", "full")
+    WALL_CONDITIONS = ("no-slip", "slip")
+    #: slip walls: the penalty on (u - w).n is SLIP_PENALTY rho h / dt per unit area
+    SLIP_PENALTY = 100.0
 
     REALCOMPILE_ELEMENTS = 20000
     #: CG stop: preconditioned residual / that of the rhs (its effect on the sloshing gauge
@@ -149,7 +152,8 @@ class TwoPhaseSolver:
                  redistance_every: int = 10, relaxation_zones: list[FluidRelaxationZone] | None = None,
                  quadrature_order: int | None = None, air_artificial_viscosity: float = 1e-2,
                  compile_forms: bool | None = None, viscous_form: str = "split",
-                 moving_walls: Sequence[str] = (), mesh_velocity: GridFunction | None = None):
+                 moving_walls: Sequence[str] = (), mesh_velocity: GridFunction | None = None,
+                 wall_condition: str = "no-slip"):
         if not h_surface > 0:
             raise ValueError(f"h_surface must be > 0, got {h_surface!r}")
         if viscous_form not in self.VISCOUS_FORMS:
@@ -177,6 +181,14 @@ class TwoPhaseSolver:
             raise ValueError(f"moving_walls {sorted(unknown)} are not boundaries of the mesh "
                              f"(boundaries: {sorted(set(mesh.GetBoundaries()))})")
         self.moving_walls = tuple(moving_walls)
+        #: "no-slip": u = the wall's velocity (Dirichlet); "slip": only u.n = w.n, by a
+        #: penalty on the wall (the tangential velocity and the contact line are free)
+        if wall_condition not in self.WALL_CONDITIONS:
+            raise ValueError(f"wall_condition must be one of {self.WALL_CONDITIONS}, got {wall_condition!r}")
+        if wall_condition == "slip" and viscous_form == "split" and self.moving_walls:
+            raise ValueError("wall_condition = 'slip' couples the velocity components on the wall: "
+                             "it needs viscous_form = 'full'")
+        self.wall_condition = wall_condition
         self.wall_velocities: dict[str, ngsolve.CoefficientFunction] = {}
         #: the mesh velocity w (m/s) of an ALE mesh (moorfsi.fluid.ale.MeshMotion's): the
         #: convection and the level-set transport use u - w (IV.39)
@@ -187,7 +199,7 @@ class TwoPhaseSolver:
         vertical = self.dim - 1
         self.e_z = CF((0, 1)) if self.dim == 2 else CF((0, 0, 1))
         self.z = ngsolve.y if self.dim == 2 else ngsolve.z
-        walls = "".join("|" + name for name in self.moving_walls)
+        walls = "".join("|" + name for name in self.moving_walls) if wall_condition == "no-slip" else ""
         if self.dim == 2:
             self.V = ngsolve.VectorH1(mesh, order=2, dirichletx="left|right|top" + walls,
                                       dirichlety="bottom" + walls)
@@ -343,11 +355,18 @@ class TwoPhaseSolver:
         self._corrected_velocity_compiled = compiled(advecting)
         # the Dirichlet values of the velocity (wave inlet, moving walls), lifted out of the solve
         self._inlet_lift = GridFunction(self.V)
-        self._has_lift = self.inlet_velocity is not None or bool(self.moving_walls)
+        self._wall_velocity = GridFunction(self.V)     # the moving walls' velocity, on the walls
+        self._has_lift = self.inlet_velocity is not None or (bool(self.moving_walls)
+                                                             and self.wall_condition == "no-slip")
         for wall in self.moving_walls:
             # the projection keeps the wall's normal flux: int_wall q u~.n_out, n_out = -n_body
             n_body = wall_normal_sign(self.mesh, wall) * ngsolve.specialcf.normal(self.dim)
-            self._g += 1 / dt * (self._inlet_lift * n_body) * q * ngsolve.ds(definedon=self.mesh.Boundaries(wall))
+            on_wall = ngsolve.ds(definedon=self.mesh.Boundaries(wall))
+            self._g += 1 / dt * (self._wall_velocity * n_body) * q * on_wall
+            if self.wall_condition == "slip":
+                penalty = self.SLIP_PENALTY * rho * ngsolve.specialcf.mesh_size / dt
+                self._m += penalty * (u * n_body) * (v * n_body) * on_wall
+                self._f += penalty * (self._wall_velocity * n_body) * (v * n_body) * on_wall
         if self.inlet_velocity is not None:
             # the projection keeps the inlet's normal flux: (u~, grad q) = int_left q u~.n ds
             # with u~.n = -u_inlet_x; without this term (u~, grad q) = 0 makes the left wall
@@ -419,6 +438,11 @@ class TwoPhaseSolver:
                 elif target is not zone._target:
                     raise RuntimeError("FluidRelaxationZone.target_velocity returned a new GridFunction; "
                                        "update the first one in place")
+        if self.moving_walls:
+            zero = CF((0.0,) * self.dim)
+            for wall in self.moving_walls:
+                self._wall_velocity.Set(self.wall_velocities.get(wall, zero), BND,
+                                        definedon=self.mesh.Boundaries(wall))
         self._m.Assemble()
         self._f.Assemble()
         if self.inlet_velocity is not None:   # lift the inlet values, solve for the rest
@@ -428,8 +452,7 @@ class TwoPhaseSolver:
             self._inlet_lift.Set(self.inlet_velocity(t_new), BND, definedon=self.mesh.Boundaries("left"))
             self.inlet_water_flux = ngsolve.Integrate(self._inlet_flux_integrand, self.mesh, BND,
                                                       definedon=self.mesh.Boundaries("left"))
-        if self.moving_walls:
-            zero = CF((0.0,) * self.dim)
+        if self.moving_walls and self.wall_condition == "no-slip":
             for wall in self.moving_walls:
                 self._inlet_lift.Set(self.wall_velocities.get(wall, zero), BND,
                                      definedon=self.mesh.Boundaries(wall))

@@ -185,7 +185,6 @@ def monitor_mesh_a4(ctx: ValidationContext) -> dict[str, Metric]:
                                      source="q_IMR (IV.68) against the initial element; 1 = a "
                                             "similarity of it",
                                      goal="reported", met=None),
-        "move_mesh_s": Metric(seconds, goal="reported", met=None, unit="s"),
     }
 
 

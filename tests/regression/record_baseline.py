@@ -100,7 +100,8 @@ class Entry:
 # run-to-run spread measured on ba7ccf6 is stated in tests/test_regression_baseline.py.
 FLUID_RTOL = RTOL
 FLUID = {"run/fluid_sloshing-short", "run/fluid_wave_tank-short", "validate/still-water",
-         "validate/sloshing", "validate/wave-tank"}
+         "validate/sloshing", "validate/wave-tank", "run/fluid_heave_decay-short",
+         "validate/added-mass-effect", "validate/heave-decay"}
 
 
 def rtol_for(name: str) -> float:
@@ -124,6 +125,8 @@ MODIFY = {
     "fluid_wave_tank_short": {"fluid.duration": 0.08, "fluid.threads": 1},
     # 5 s of 20 ms steps -> 1 s
     "two_bodies_hinged": {"dynamics.duration": 1.0},
+    # the coupled heave decay (issue 15): 4 s -> 10 steps of 2 ms
+    "fluid_heave_decay": {"fluid.duration": 0.02, "fluid.threads": 1},
 }
 # cases/oc4_potential.toml (issue 17) is recorded by its waves/ entry only: its run starts
 # with a Capytaine solve, whose threaded LAPACK gives run-to-run differences of ~1e-9
@@ -139,6 +142,8 @@ SLOW = {
     "validate/still-water", "validate/sloshing", "validate/wave-tank",
     "validate/fenton-raschii", "validate/floating-box", "validate/oc4-moored-static-consistency",
     "validate/mooring-damping", "validate/stabilisation-1dof",
+    "run/fluid_heave_decay-short", "validate/added-mass-effect", "validate/added-mass-pair",
+    "validate/added-mass-square", "validate/heave-decay",
 }
 
 

@@ -1,0 +1,162 @@
+"""Thesis V.4.1: heave free decay of a half-immersed horizontal cylinder (issue 15 item 3).
+
+Ours: ``cases/fluid_heave_decay.toml`` (D = 0.1524 m, density 0.5, released 2.54 cm
+below rest, water 1.22 m) run by the coupled CSS loop, exactly as ``moorfsi run`` runs it.
+The reference is linear potential theory for the same section, solved on its own:
+A(w) and B(w) per metre from ``moorfsi.hydro.section2d`` (frequency-domain FE), then
+
+- the Cummins time-domain decay (m + A_inf) x'' + int K(t - s) x'(s) ds + C x = 0 from the
+  same release, A_inf = rho pi a^2 / 2 (exact for a half-immersed circle: the full circle's
+  heave potential is odd in z), K(t) the retardation function of B, C = 2 rho g a; the
+  period and the decrement are taken from both series by the same analysis
+  (``decay_measures``);
+- the complex root of the Cummins equation, beside it.
+
+Metrics: ``period_s`` (mean interval between successive crests... measured as twice the
+mean interval between zero crossings of the heave about the last-second mean),
+``mean_crest_log_decrement`` (mean ln of successive crest ratios, per cycle),
+``period_rel_error``, ``decrement_rel_error`` (against the Cummins series).  The goals are
+the issue's: period within 2 %, decrement within 10 %.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import time
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from moorfsi.validation.registry import Metric, ValidationContext, validation_case  # noqa: E402
+
+RADIUS = 0.0762
+DEPTH = 1.22
+DENSITY = 998.2
+GRAVITY = 9.81
+RELEASE = -0.0254
+
+
+def decay_measures(t, z) -> dict:
+    """Period (s) and crest log decrement (per cycle) of a decaying heave record.
+
+    Zero crossings of z about the mean of its last second give the half periods; crests
+    are the maxima between an up- and a down-crossing."""
+    t, z = np.asarray(t, float), np.asarray(z, float)
+    level = np.mean(z[t > t[-1] - 1.0]) if t[-1] > 2.0 else 0.0
+    x = z - level
+    sign = np.sign(x)
+    index = np.nonzero(sign[1:] * sign[:-1] < 0)[0]
+    crossings = t[index] - x[index] * (t[index + 1] - t[index]) / (x[index + 1] - x[index])
+    period = 2 * float(np.mean(np.diff(crossings))) if len(crossings) >= 2 else float("nan")
+    crests = []
+    for a, b in zip(index[:-1], index[1:]):
+        piece = x[a + 1:b + 1]
+        if len(piece) and piece.max() > 0 and abs(piece.max()) >= abs(piece.min()):
+            crests.append(piece.max())
+    crests = np.array(crests)
+    ratios = crests[:-1] / crests[1:] if len(crests) >= 2 else np.array([])
+    ratios = ratios[ratios > 0]
+    decrement = float(np.mean(np.log(ratios))) if len(ratios) else float("nan")
+    return {"period": period, "decrement": decrement, "crossings": crossings, "crests": crests,
+            "level": level}
+
+
+def linear_reference(quick: bool, duration: float, dt: float = 1e-3) -> dict:
+    """The linear potential-theory decay: coefficients, the Cummins series and its root."""
+    from moorfsi.hydro.cummins import retardation_function
+    from moorfsi.hydro.frequency import cummins_root
+    from moorfsi.hydro.section2d import SurfaceCircle, radiation_coefficients
+
+    omegas = np.arange(1.0, 21.0, 1.5 if quick else 0.75)
+    added, damping = radiation_coefficients(SurfaceCircle(RADIUS), omegas, DEPTH, DENSITY, GRAVITY,
+                                            h_wall=RADIUS / (12 if quick else 24))
+    mass = DENSITY * math.pi * RADIUS ** 2 / 2
+    added_infinite = mass                 # rho pi a^2 / 2: the displaced mass, also A(inf)
+    stiffness = 2 * DENSITY * GRAVITY * RADIUS
+    times = np.arange(0.0, duration + dt, dt)
+    kernel = retardation_function(omegas, damping, times)[:, 2, 2]
+    # the Cummins equation, semi-implicit Euler with the convolution by the trapezoid rule
+    x, v = np.zeros_like(times), np.zeros_like(times)
+    x[0] = RELEASE
+    total = mass + added_infinite
+    for n in range(len(times) - 1):
+        memory = dt * (np.dot(kernel[n::-1][1:n], v[1:n]) + 0.5 * (kernel[n] * v[0] + kernel[0] * v[n])) \
+            if n > 0 else 0.0
+        acceleration = -(memory + stiffness * x[n]) / total
+        v[n + 1] = v[n] + dt * acceleration
+        x[n + 1] = x[n] + dt * v[n + 1]
+    omega_guess = math.sqrt(stiffness / (mass + float(np.interp(10.0, omegas, added[:, 2, 2]))))
+    root = cummins_root(mass, added_infinite, stiffness, times, kernel, complex(-0.1 * omega_guess, omega_guess))
+    return {"omegas": omegas, "added": added[:, 2, 2], "damping": damping[:, 2, 2], "time": times,
+            "heave": x, "root": root, "mass": mass, "stiffness": stiffness}
+
+
+@validation_case("heave-decay", "Thesis V.4.1: heave free decay of a half-immersed cylinder by the "
+                 "coupled Navier-Stokes run, against linear potential theory (Cummins)")
+def heave_decay(ctx: ValidationContext) -> dict[str, Metric]:
+    from pathlib import Path
+
+    from moorfsi.case.loader import load_case_text
+    from moorfsi.runs import run_case
+
+    case_path = ctx.case_path("fluid_heave_decay.toml")
+    text = case_path.read_text()
+    duration = 2.0 if ctx.quick else 4.0
+    if ctx.quick:      # a coarser mesh and a shorter record; the physics and case are the same
+        for key, value in {"duration": "2.0", "h_surface": "0.02", "h_wall": "0.01", "h_far": "0.2",
+                           "added_mass_every": "5", "dt_max": "4e-3"}.items():
+            text = "\n".join(f"{key} = {value}" if line.split("=")[0].strip() == key else line
+                             for line in text.splitlines())
+    run_path = Path(ctx.out_dir) / "case.toml"
+    run_path.write_text(text)
+    case = load_case_text(text, source=str(run_path))
+    start = time.perf_counter()
+    status = run_case(case, run_path, Path(ctx.out_dir) / "run")
+    run_wall = time.perf_counter() - start
+    if status != 0:
+        raise RuntimeError(f"the coupled run stopped with status {status}; see {ctx.out_dir}/run")
+    data = np.genfromtxt(Path(ctx.out_dir) / "run" / "motions.csv", delimiter=",", names=True)
+    ours = decay_measures(data["t_s"], data["cylinder_heave_m"])
+    linear = linear_reference(ctx.quick, duration)
+    theirs = decay_measures(linear["time"], linear["heave"])
+
+    with open(ctx.out_dir / "linear_coefficients.csv", "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(["omega_rad_s", "A33_kg_per_m", "B33_Ns_per_m2"])
+        writer.writerows(zip(linear["omegas"], linear["added"], linear["damping"]))
+    figure, axis = plt.subplots(figsize=(7, 4))
+    scale = math.sqrt(GRAVITY / RADIUS)
+    axis.plot(data["t_s"] * scale, data["cylinder_heave_m"] / RELEASE, label="moorfsi (Navier-Stokes, CSS)")
+    axis.plot(linear["time"] * scale, linear["heave"] / RELEASE, "--", label="linear theory (Cummins)")
+    axis.set_xlabel("t sqrt(g / (D/2))")
+    axis.set_ylabel("heave / heave(0)")
+    axis.set_title("Heave decay of a half-immersed cylinder (thesis V.4.1)")
+    axis.grid(True, alpha=0.3)
+    axis.legend(fontsize=8)
+    figure.tight_layout()
+    figure.savefig(ctx.out_dir / "heave_decay.png", dpi=120)
+    plt.close(figure)
+
+    period_error = ours["period"] / theirs["period"] - 1
+    decrement_error = ours["decrement"] / theirs["decrement"] - 1
+    ctx.note(f"Coupled run: {run_wall:.0f} s wall for {duration} s simulated (thesis: 96 cores x "
+             "9.4 h for 4 s).  Cummins root: period "
+             f"{linear['root']['period']:.4f} s, decrement {linear['root']['decrement']:.4f} (the series: "
+             f"{theirs['period']:.4f} s, {theirs['decrement']:.4f}).  Our equilibrium level "
+             f"{ours['level'] * 1000:.2f} mm.")
+    return {
+        "period_s": Metric(ours["period"], reference=theirs["period"],
+                           source="linear potential theory: Cummins series from FE A(w), B(w)", unit="s"),
+        "mean_crest_log_decrement": Metric(ours["decrement"], reference=theirs["decrement"],
+                                           source="the same analysis of the Cummins series"),
+        "period_rel_error": Metric(period_error, reference=0.0, goal="|e| <= 2 % (issue 15)",
+                                   met=abs(period_error) <= 0.02),
+        "decrement_rel_error": Metric(decrement_error, reference=0.0, goal="|e| <= 10 % (issue 15)",
+                                      met=abs(decrement_error) <= 0.10),
+        "cummins_root_period_s": Metric(linear["root"]["period"], source="complex root of the Cummins "
+                                        "equation (beside the series)", unit="s"),
+    }
