@@ -103,3 +103,31 @@ def test_added_mass_effect_validation_quick(tmp_path):
     assert metrics["steps_to_failure_unstabilised"]["value"] == 22
     assert round(metrics["growth_per_step_unstabilised"]["value"], 2) == -1.65
     assert round(metrics["added_mass_over_mass"]["value"], 2) == 2.14
+
+
+def test_the_mass_correction_follows_the_moved_mesh():
+    """Moving the mesh changes the areas of the all-water elements; the mass correction
+    (which sums them instead of integrating) must take them again after the move
+    (TwoPhaseSolver.mesh_moved), or it "corrects" a volume error that is not there.
+    Measured: without it the V.4.1 heave decay raised the free surface by 20 mm over half
+    a period and the body gained energy (first crest 1.3 of the release instead of 0.6)."""
+    from moorfsi.coupling.css import wall_pose
+    from moorfsi.fluid import interface
+
+    tank = Tank(length=2.0, height=1.0, depth=0.5, h_far=0.06, h_surface=0.02)
+    mesh = tank_mesh_with_bodies(tank, [BodyWall(Rectangle((1.0, 0.0), WIDTH, HEIGHT), h_wall=0.02)])
+    motion = MeshMotion(mesh, {"body": (1.0, 0.0)}, sliding={0: "left|right", 1: "bottom|top"})
+    fluid = TwoPhaseSolver(mesh, h_surface=0.02, moving_walls=["body"], mesh_velocity=motion.mesh_velocity)
+    fluid.set_initial(ngsolve.y)
+    fluid.step(DT)                                       # builds the forms on the initial mesh
+    body = RigidBody("box", mass=MASS, inertia=(1.0, 1.0, 1.0), position=(1.0, 0.0, 0.03),
+                     free_dofs=("heave",))
+    motion.move({"body": wall_pose(body, 2)})            # the body 3 cm up
+    def summed_minus_integrated():
+        summed = fluid._mass_correction.volume_and_slope()[0]
+        return summed - interface.water_volume(fluid.phi, fluid.eps, mesh)
+    stale = summed_minus_integrated()
+    fluid.mesh_moved(motion.vertex_coordinates())
+    fresh = summed_minus_integrated()
+    assert abs(stale) > 1e-5                             # m^2: the stale areas' error
+    assert abs(fresh) < 1e-12

@@ -190,7 +190,9 @@ class MassCorrection:
     all below -eps are water (integrand 1: their areas are summed), all above +eps air
     (0); only the other ones, the smoothing band, are integrated (order ``order``), so
     the result equals the whole-mesh integral up to roundoff at a few % of its cost.
-    Element areas are taken at construction (build a new one after moving the mesh).
+    Element areas are taken at construction and again by :meth:`mesh_moved` (an ALE mesh:
+    stale areas of the all-water elements make a volume error that the shift then "corrects"
+    by moving the free surface).
     """
 
     def __init__(self, phi: ngsolve.GridFunction, eps: float, order: int = 6):
@@ -205,6 +207,10 @@ class MassCorrection:
         dx = ngsolve.dx(definedonelements=self.band, intrules={element: ngsolve.IntegrationRule(element, order)})
         self.volume_integrand = compile_cf(1 - heaviside(phi, eps)) * dx
         self.slope_integrand = compile_cf(heaviside_derivative(phi, eps)) * dx
+
+    def mesh_moved(self) -> None:
+        """Take the element areas of the deformed mesh (m^2 in 2D, m^3 in 3D)."""
+        self.areas = ngsolve.Integrate(ngsolve.CF(1.0), self.mesh, element_wise=True).NumPy().copy()
 
     def volume_and_slope(self) -> tuple[float, float]:
         """(water volume, integral of H'(phi)), both in m^3 (3D) or m^2 (2D)."""

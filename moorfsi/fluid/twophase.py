@@ -249,8 +249,11 @@ class TwoPhaseSolver:
 
     def mesh_moved(self, vertex_coordinates) -> None:
         """Tell the solver its mesh was deformed (ALE): the redistancing geometry follows
-        the new vertex positions (n_vertices, dim), m."""
+        the new vertex positions (n_vertices, dim), m, and the mass correction the new
+        element areas."""
         self.redistancer.points = np.asarray(vertex_coordinates, dtype=float).reshape(-1, self.dim)
+        if hasattr(self, "_mass_correction"):
+            self._mass_correction.mesh_moved()
 
     def water_volume(self) -> float:
         return interface.water_volume(self.phi, self.eps, self.mesh)
@@ -291,6 +294,9 @@ class TwoPhaseSolver:
         u, v = self.V.TnT()
         p, q = self.Q.TnT()
         self._advecting = GridFunction(self.V)
+        # the advected velocity u~n: the advecting one is u~n - w on a moving (ALE) mesh, so
+        # the convection is ((u - w) . grad) u (IV.39), not ((u - w) . grad)(u - w)
+        self._advected = GridFunction(self.V) if self.mesh_velocity is not None else self._advecting
         # Set into H1(order 2, dim) is ~3x cheaper than into the compound VectorH1 and gives
         # the same values: one scalar P2 numbering, interleaved (x0 y0 x1 y1 ...) there,
         # component blocks (x0 x1 ... y0 y1 ...) in VectorH1
@@ -318,7 +324,7 @@ class TwoPhaseSolver:
         # by 1 + (|u| k dt)^2 per step: sloshing grew x2 per 0.25 s without it) and the
         # matrix symmetric
         old_correction = self._previous_dt * grad(self.increment) / rho_old   # u~n = u*n - correction
-        force = (rho / dt * (self.velocity - old_correction) - rho * (grad(self._advecting) * self._advecting)
+        force = (rho / dt * (self.velocity - old_correction) - rho * (grad(self._advected) * self._advecting)
                  - grad(self.pressure_d) + self.gravity_force)
         if any(zone.target_velocity is not None for zone in self.relaxation_zones):
             force = force + rho * relaxation_target
@@ -330,7 +336,7 @@ class TwoPhaseSolver:
             u, v_component = self._component_space.TnT()
             viscous = 2 * self.mu * grad(u) * grad(v_component)
             # 2 mu eps(u):eps(v) - 2 mu grad u : grad v = -2 mu skew(grad u) : grad v, at u~n
-            gradient = grad(self._advecting)
+            gradient = grad(self._advected)
             rhs = rhs + self.mu * InnerProduct(gradient - gradient.trans, grad(v))
             self._m = ngsolve.BilinearForm(self._component_space, symmetric=True)
         else:
@@ -353,6 +359,8 @@ class TwoPhaseSolver:
         if self.mesh_velocity is not None:
             advecting = advecting - self.mesh_velocity
         self._corrected_velocity_compiled = compiled(advecting)
+        if self.mesh_velocity is not None:
+            self._plain_corrected_compiled = compiled(self.corrected_velocity)
         # the Dirichlet values of the velocity (wave inlet, moving walls), lifted out of the solve
         self._inlet_lift = GridFunction(self.V)
         self._wall_velocity = GridFunction(self.V)     # the moving walls' velocity, on the walls
@@ -415,6 +423,9 @@ class TwoPhaseSolver:
         self._advecting_interleaved.Set(self._corrected_velocity_compiled)
         interleaved = self._advecting_interleaved.vec.FV().NumPy()
         self._advecting.vec.FV().NumPy()[:] = interleaved.reshape(-1, self.dim).T.ravel()
+        if self.mesh_velocity is not None:
+            self._advecting_interleaved.Set(self._plain_corrected_compiled)
+            self._advected.vec.FV().NumPy()[:] = interleaved.reshape(-1, self.dim).T.ravel()
         self._phi_previous.vec.data = self.phi.vec
         self._transport(dt)
         for hook in self.level_set_hooks:
