@@ -105,9 +105,9 @@ def heave_decay(ctx: ValidationContext) -> dict[str, Metric]:
 
     case_path = ctx.case_path("fluid_heave_decay.toml")
     text = case_path.read_text()
-    duration = 2.0 if ctx.quick else 4.0
+    duration = 1.25 if ctx.quick else 4.0      # quick: two periods (two crests)
     if ctx.quick:      # a coarser mesh and a shorter record; the physics and case are the same
-        for key, value in {"duration": "2.0", "h_surface": "0.02", "h_wall": "0.01", "h_far": "0.2",
+        for key, value in {"duration": str(duration), "h_surface": "0.02", "h_wall": "0.01", "h_far": "0.2",
                            "added_mass_every": "5", "dt_max": "4e-3"}.items():
             text = "\n".join(f"{key} = {value}" if line.split("=")[0].strip() == key else line
                              for line in text.splitlines())
