@@ -203,3 +203,18 @@ def test_added_mass_pair_validation_quick(tmp_path):
     assert metrics["coupled_rel_error_max"]["value"] < 1e-3
     closest = metrics["own_surge_excess_closest"]
     assert closest["value"] == pytest.approx(closest["reference"], abs=1e-3)   # 0.0774 vs 0.0773
+
+
+def test_3d_bodies_are_cut_out_with_their_volume():
+    """The 3D shapes of moorfsi.fluid.body_mesh: a box domain minus a box and a horizontal
+    cylinder has the volume of the difference (to the curved wall's meshing)."""
+    from moorfsi.fluid.body_mesh import Box, Cylinder
+
+    mesh = box_domain_with_bodies((0.0, 0.0, 0.0), (2.0, 1.0, 1.0),
+                                  [BodyWall(Box((0.5, 0.5, 0.5), (0.2, 0.2, 0.2)), "cube", 0.1),
+                                   BodyWall(Cylinder((1.4, 0.5, 0.5), 0.1, 0.6, "y"), "drum", 0.04)],
+                                  h_far=0.3)
+    assert {"wall", "cube", "drum"} <= set(mesh.GetBoundaries())
+    volume = ngsolve.Integrate(ngsolve.CF(1.0), mesh)
+    exact = 2.0 - 0.008 - math.pi * 0.01 * 0.6
+    assert volume == pytest.approx(exact, rel=2e-3)     # flat-faceted cylinder wall

@@ -9,8 +9,8 @@ V.3.2 mesh).  The outer boundaries keep the names of ``moorfsi.fluid.mesh.tank_m
 
 Shapes (all lengths in m, centre = (x, z) in 2D, (x, y, z) in 3D):
 - ``Rectangle(centre, width, height)`` (2D), ``Box(centre, size)`` (3D);
-- ``Circle(centre, radius)`` (2D), ``HorizontalCylinder(centre, radius, length)`` (3D, axis
-  along y), ``VerticalCylinder(centre, radius, height)`` (3D);
+- ``Circle(centre, radius)`` (2D), ``Cylinder(centre, radius, length, axis)`` (3D, axis
+  "y" across the tank or "z" vertical);
 - ``Polygon(vertices)`` (2D, counter-clockwise or not).
 """
 
@@ -77,27 +77,23 @@ class Box:
 
 
 @dataclass(frozen=True)
-class HorizontalCylinder:
+class Cylinder:
+    """A 3D circular cylinder of ``radius`` and ``length`` (m) centred at ``centre``, its axis
+    along ``axis``: "y" (horizontal, across a tank) or "z" (vertical)."""
+
     centre: tuple[float, float, float]
     radius: float
     length: float
+    axis: str = "y"
     dim = 3
 
     def shape(self):
         x, y, z = self.centre
-        return occ.Cylinder(occ.Pnt(x, y - self.length / 2, z), occ.Y, self.radius, self.length)
-
-
-@dataclass(frozen=True)
-class VerticalCylinder:
-    centre: tuple[float, float, float]
-    radius: float
-    height: float
-    dim = 3
-
-    def shape(self):
-        x, y, z = self.centre
-        return occ.Cylinder(occ.Pnt(x, y, z - self.height / 2), occ.Z, self.radius, self.height)
+        if self.axis == "y":
+            return occ.Cylinder(occ.Pnt(x, y - self.length / 2, z), occ.Y, self.radius, self.length)
+        if self.axis == "z":
+            return occ.Cylinder(occ.Pnt(x, y, z - self.length / 2), occ.Z, self.radius, self.length)
+        raise ValueError(f"Cylinder.axis must be 'y' or 'z', got {self.axis!r}")
 
 
 @dataclass(frozen=True)
