@@ -90,7 +90,11 @@ def linear_reference(quick: bool, duration: float, dt: float = 1e-3) -> dict:
         v[n + 1] = v[n] + dt * acceleration
         x[n + 1] = x[n] + dt * v[n + 1]
     omega_guess = math.sqrt(stiffness / (mass + float(np.interp(10.0, omegas, added[:, 2, 2]))))
-    root = cummins_root(mass, added_infinite, stiffness, times, kernel, complex(-0.1 * omega_guess, omega_guess))
+    # the root's Laplace transform of K over 10 s (K has decayed there), whatever the record
+    root_times = np.arange(0.0, 10.0 + dt, dt)
+    root_kernel = retardation_function(omegas, damping, root_times)[:, 2, 2]
+    root = cummins_root(mass, added_infinite, stiffness, root_times, root_kernel,
+                        complex(-0.1 * omega_guess, omega_guess))
     return {"omegas": omegas, "added": added[:, 2, 2], "damping": damping[:, 2, 2], "time": times,
             "heave": x, "root": root, "mass": mass, "stiffness": stiffness}
 
