@@ -190,3 +190,52 @@ def test_refactorised_pressure_inverse_matches_a_fresh_one():
     increment = solver.increment.vec.FV().NumPy()
     assert np.abs(expected).max() > 1e-3
     assert np.abs(increment - expected).max() < 1e-12 * np.abs(expected).max()
+
+
+def _rotational_runs(velocity, steps=20, dt=0.01, **keywords):
+    """Water enstrophy and solver after ``steps`` steps from ``velocity`` in a 0.2 x 0.1 m
+    tank (h = 1 cm, still surface)."""
+    from ngsolve import IfPos, y
+    h = 0.01
+    mesh = tank_mesh(Tank(length=0.2, height=0.15, depth=0.1, h_far=h, h_surface=h))
+    solver = TwoPhaseSolver(mesh, h, FluidProperties(), **keywords)
+    solver.set_initial(y, velocity)
+    for _ in range(steps):
+        solver.step(dt)
+    gradient = ngsolve.grad(solver.velocity)
+    curl = gradient[2] - gradient[1]
+    return ngsolve.Integrate(IfPos(-y, 1.0, 0.0) * curl * curl, mesh, order=4), solver
+
+
+def test_rotational_viscosity_damps_vorticity_and_leaves_potential_flow():
+    """rho nu_r (curl u, curl v) (docs/wave_tank.md, "Why the 40-period tank broke down"):
+    a vortex cell in the water (stream function sin(pi x/L) sin(2 pi (z + D)/D), air at
+    rest) loses at least the Stokes-eigenmode factor exp(-2 nu_r k^2 t) of its enstrophy
+    to a fixed nu_r (measured 0.27 against 0.43: the surface shear layer decays faster);
+    the Smagorinsky-like part (C h)^2 |curl u| damps a stronger cell relatively more and
+    leaves a potential (sloshing) start alone (measured 6e-5 relative change in 20 steps;
+    a fixed nu_r = 1e-4 changes it by 3.7 %)."""
+    import math
+    from ngsolve import CF, IfPos, cos, cosh, sin, sinh, x, y
+    L, D, t = 0.2, 0.1, 0.2
+    kx, kz = math.pi / L, 2 * math.pi / D
+    water = IfPos(-y, 1.0, 0.0)
+
+    def cell(a):
+        return water * CF((a * sin(kx * x) * cos(kz * (y + D)), -a * kx / kz * cos(kx * x) * sin(kz * (y + D))))
+
+    nu = 5e-4
+    free, _ = _rotational_runs(cell(1e-3))
+    damped, _ = _rotational_runs(cell(1e-3), rotational_viscosity=nu)
+    assert 0.1 < damped / free < math.exp(-2 * nu * (kx**2 + kz**2) * t)
+    weak = _rotational_runs(cell(1e-3), rotational_smagorinsky=0.2)[0] / free
+    strong = _rotational_runs(cell(1e-2), rotational_smagorinsky=0.2)[0] / _rotational_runs(cell(1e-2))[0]
+    assert strong < 0.98 and strong < weak < 1.0       # measured 0.947 and 0.994
+    potential = CF((-sin(kx * x) * cosh(kx * (y + D)), cos(kx * x) * sinh(kx * (y + D)))) * (1e-3 / math.cosh(kx * D))
+    _, plain = _rotational_runs(potential)
+    _, smagorinsky = _rotational_runs(potential, rotational_smagorinsky=0.2)
+    change = ngsolve.Integrate(water * (smagorinsky.velocity - plain.velocity) ** 2, plain.mesh)
+    assert math.sqrt(change / ngsolve.Integrate(water * plain.velocity ** 2, plain.mesh)) < 1e-3
+    for key in ("rotational_viscosity", "rotational_smagorinsky"):
+        with pytest.raises(ValueError, match=key):
+            TwoPhaseSolver(plain.mesh, 0.01, **{key: -1.0})

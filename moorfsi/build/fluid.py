@@ -75,7 +75,9 @@ def build_solver(fluid: Fluid, waves=None, environment=None, base_dir=None, *,
                                             environment.gravity),
                             epsilon_factor=fluid.epsilon_factor, redistance_every=fluid.redistance_every,
                             relaxation_zones=relaxation, air_artificial_viscosity=fluid.air_artificial_viscosity_value,
-                            viscous_form=fluid.viscous_form, compile_forms=compile_forms)
+                            viscous_form=fluid.viscous_form, compile_forms=compile_forms,
+                            rotational_viscosity=fluid.rotational_viscosity,
+                            rotational_smagorinsky=fluid.rotational_smagorinsky)
     if maker is not None:
         maker.attach(solver)
     vertical = ngsolve.y if tank.dim == 2 else ngsolve.z

@@ -96,6 +96,13 @@ class Fluid(Strict):
     #: 1e-2 m^2/s at h = 5 mm, the sloshing amplitude and period converge; with the fixed
     #: 1e-2 they stall below h = 2.5 mm)
     air_artificial_viscosity_speed: PositiveFloat | None = None
+    #: m^2/s: viscosity acting on the vorticity only (TwoPhaseSolver.rotational_viscosity):
+    #: zero effect on irrotational flow; damps the grid-scale vorticity that grows in the
+    #: water of long wave-tank runs (docs/wave_tank.md)
+    rotational_viscosity: KinematicViscosity = 0.0
+    #: C of the Smagorinsky-like rotational viscosity (C h)^2 |curl u| added to it
+    #: (TwoPhaseSolver.rotational_smagorinsky; 0: none)
+    rotational_smagorinsky: Number(0, 1.0) = 0.0
     epsilon_factor: PositiveFloat = 1.5
     redistance_every: Count(0) = 10
     duration: PositiveFloat

@@ -115,6 +115,15 @@ class TwoPhaseSolver:
     which the water's pressure gradient accelerates (density ratio 830, P1 pressure) and
     which otherwise makes the flow unstable (docs/fluid.md, docs/sloshing.md: what it
     balances).
+    rotational_viscosity (m^2/s, default 0) and rotational_smagorinsky (C, default 0): a
+    viscosity rho nu_r (curl u, curl v), nu_r = rotational_viscosity + (C h)^2 |curl u~n|
+    (h the element size), that acts on the vorticity only, so it leaves irrotational flow
+    (a wave, a sloshing mode, still water) alone and damps the grid-scale vorticity that
+    the explicit convection piles up in the nearly inviscid water of a long wave-tank run
+    (docs/wave_tank.md, "Why the 40-period tank broke down").  The Smagorinsky-like part
+    is large only where the vorticity is, and vanishes as h -> 0.  Written like the split
+    stress form: rho nu_r grad u* : grad v implicit, rho nu_r (grad u~n)^T : grad v
+    lagged (the two cancel on irrotational flow); "full": the curl-curl form implicit.
     compile_forms: compile the form integrands to C++ (``Compile(realcompile=True)``:
     about 3x faster assembly, 5-10 s of compiler time per form, once); None (default)
     does so for meshes of REALCOMPILE_ELEMENTS elements and more, where it pays off.
@@ -147,7 +156,8 @@ class TwoPhaseSolver:
                  properties: FluidProperties | None = None, epsilon_factor: float = 1.5,
                  redistance_every: int = 10, relaxation_zones: list[FluidRelaxationZone] | None = None,
                  quadrature_order: int | None = None, air_artificial_viscosity: float = 1e-2,
-                 compile_forms: bool | None = None, viscous_form: str = "split"):
+                 compile_forms: bool | None = None, viscous_form: str = "split",
+                 rotational_viscosity: float = 0.0, rotational_smagorinsky: float = 0.0):
         if not h_surface > 0:
             raise ValueError(f"h_surface must be > 0, got {h_surface!r}")
         if viscous_form not in self.VISCOUS_FORMS:
@@ -205,6 +215,12 @@ class TwoPhaseSolver:
         if air_artificial_viscosity < 0:
             raise ValueError(f"air_artificial_viscosity must be >= 0, got {air_artificial_viscosity!r}")
         nu_air = p.nu_air + air_artificial_viscosity
+        if not (rotational_viscosity >= 0 and math.isfinite(rotational_viscosity)):
+            raise ValueError(f"rotational_viscosity must be >= 0 (m^2/s), got {rotational_viscosity!r}")
+        self.rotational_viscosity = float(rotational_viscosity)
+        if not (rotational_smagorinsky >= 0 and math.isfinite(rotational_smagorinsky)):
+            raise ValueError(f"rotational_smagorinsky must be >= 0, got {rotational_smagorinsky!r}")
+        self.rotational_smagorinsky = float(rotational_smagorinsky)
         self.mu = p.rho_water * p.nu_water + (p.rho_air * nu_air - p.rho_water * p.nu_water) * H
         self.P = interface.hydrostatic_potential(self.phi, self.eps, p.rho_water, p.rho_air, p.gravity)
         self.gravity_force = p.gravity * self.rho * (grad(self.phi) - self.e_z)
@@ -300,10 +316,19 @@ class TwoPhaseSolver:
             # 2 mu eps(u):eps(v) - 2 mu grad u : grad v = -2 mu skew(grad u) : grad v, at u~n
             gradient = grad(self._advecting)
             rhs = rhs + self.mu * InnerProduct(gradient - gradient.trans, grad(v))
+            nu_r = self._rotational_nu(gradient)
+            if nu_r is not None:
+                # rho nu_r curl u . curl v = rho nu_r (grad u - grad u^T) : grad v, the
+                # transposed part at u~n (zero in total for irrotational flow)
+                viscous = viscous + rho * nu_r * grad(u) * grad(v_component)
+                rhs = rhs + rho * nu_r * InnerProduct(gradient.trans, grad(v))
             self._m = ngsolve.BilinearForm(self._component_space, symmetric=True)
         else:
             v_component = v
             viscous = 2 * self.mu * InnerProduct(Sym(grad(u)), Sym(grad(v)))
+            nu_r = self._rotational_nu(grad(self._advecting))
+            if nu_r is not None:
+                viscous = viscous + rho * nu_r * InnerProduct(grad(u) - grad(u).trans, grad(v))
             self._m = ngsolve.BilinearForm(self.V, symmetric=True)
         matrix = (rho / dt * u * v_component + viscous
                   + rho * dt / 2 * (grad(u) * self._advecting) * (grad(v_component) * self._advecting))
@@ -343,6 +368,22 @@ class TwoPhaseSolver:
         self._mass_correction = interface.MassCorrection(self.phi, self.eps)
         self._transport = interface.LevelSetTransport(self.phi, self._advecting, self.dx,
                                                       realcompile=self.realcompile, element_tau=True)
+
+    def _rotational_nu(self, gradient):
+        """The rotational viscosity nu_r + (C h)^2 |curl u~n| (m^2/s; h NGSolve's element
+        size, ``gradient`` that of u~n) as a CF; None when both parts are zero."""
+        c = self.rotational_smagorinsky
+        if not self.rotational_viscosity and not c:
+            return None
+        nu = CF(self.rotational_viscosity)
+        if c:
+            if self.dim == 2:
+                curl_squared = (gradient[2] - gradient[1]) ** 2      # (d u_z/dx - d u_x/dz)^2
+            else:
+                skew = gradient - gradient.trans
+                curl_squared = 0.5 * InnerProduct(skew, skew)
+            nu = nu + (c * ngsolve.specialcf.mesh_size) ** 2 * ngsolve.sqrt(curl_squared + 1e-30)
+        return nu
 
     # --- one step -----------------------------------------------------------------------
     def step(self, dt: float) -> StepInfo:
