@@ -41,6 +41,8 @@ def test_wave_tank_case_builds_a_generating_solver():
                           case.waves, case.environment)
     assert not solver.relaxation_zones[0].water_only
     assert solver.viscous_form == "split"                     # the default
+    assert case.fluid.rotational_viscosity == 1e-4 and solver.rotational_viscosity == 1e-4
+    assert solver.rotational_smagorinsky == 0.0
     text = mutate(('generation_air = "free"', 'generation_air = "free"\nviscous_form = "full"'))
     assert build_solver(load_case_text(text).fluid, case.waves, case.environment).viscous_form == "full"
 
@@ -67,6 +69,8 @@ def test_cli_runs_the_wave_tank_case(tmp_path):
      ["relax_level_set"]),
     ((("[fluid.tank]", "[fluid.tank]\nwidth = 0.2"),), ["2D only"]),
     ((('generation_air = "free"', 'generation_air = "wind"'),), ["generation_air", "free"]),
+    ((("rotational_viscosity = 1e-4", "rotational_viscosity = -1e-4"),), ["rotational_viscosity"]),
+    ((("rotational_viscosity = 1e-4", "rotational_smagorinsky = 2.0"),), ["rotational_smagorinsky"]),
     ((('generation_air = "free"', 'generation_air = "free"\nviscous_form = "lagged"'),),
      ["viscous_form", "split", "full", "lagged"]),
 ])

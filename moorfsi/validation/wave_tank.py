@@ -63,6 +63,12 @@ class WaveTankSetup:
     n_fourier: int = 20
     redistance_every: int = 10
     air_artificial_viscosity: float = 0.1
+    #: the rotational viscosity (TwoPhaseSolver): fixed part (m^2/s) and the C of its
+    #: Smagorinsky-like part (C h)^2 |curl u|.  Without it the grid-scale vorticity in the
+    #: water below the band grows and the run dies at ~14.6 s; 1e-4 m^2/s holds it back
+    #: for 40 periods, C = 0.2 alone does not (docs/wave_tank.md)
+    rotational_viscosity: float = 1e-4
+    rotational_smagorinsky: float = 0.0
     air: str = "free"                    # generation zone's air: moorfsi.fluid.wavemaker.AIR_MODES
     compile_forms: bool | None = True    # C++ integrands: ~1 min of compiler, then ~2x faster steps
 
@@ -98,6 +104,8 @@ def wave_tank_case(setup: WaveTankSetup):
     fluid.update(duration=setup.periods * T, dt_max=T / setup.steps_per_period,
                  elevation_gauges=[x_gen + s * L for s in setup.gauge_offsets],
                  air_artificial_viscosity=setup.air_artificial_viscosity, generation_air=setup.air,
+                 rotational_viscosity=setup.rotational_viscosity,
+                 rotational_smagorinsky=setup.rotational_smagorinsky,
                  redistance_every=setup.redistance_every)
     fluid["tank"].update(length=length, height=setup.depth + setup.air_height, depth=setup.depth,
                          dx=L / setup.cells_per_wavelength, h_surface=dz, band_half_width=setup.band_heights * H,
