@@ -80,7 +80,9 @@ def build_solver(fluid: Fluid, waves=None, environment=None, base_dir=None, *,
                             relaxation_zones=relaxation, air_artificial_viscosity=fluid.air_artificial_viscosity_value,
                             viscous_form=fluid.viscous_form, compile_forms=compile_forms,
                             moving_walls=moving_walls, mesh_velocity=mesh_velocity,
-                            wall_condition=wall_condition)
+                            wall_condition=wall_condition,
+                            rotational_viscosity=fluid.rotational_viscosity,
+                            rotational_smagorinsky=fluid.rotational_smagorinsky)
     if maker is not None:
         maker.attach(solver)
     _set_initial_state(solver, fluid)
