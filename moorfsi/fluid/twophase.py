@@ -389,6 +389,11 @@ class TwoPhaseSolver:
         # the Dirichlet values of the velocity (wave inlet, moving walls), lifted out of the solve
         self._inlet_lift = GridFunction(self.V)
         self._wall_velocity = GridFunction(self.V)     # the moving walls' velocity, on the walls
+        # the velocity dofs on the moving walls (no-slip: their lift is _wall_velocity's values)
+        self._wall_dofs = np.zeros(self.V.ndof, dtype=bool)
+        for wall in self.moving_walls:
+            for element in self.mesh.Boundaries(wall).Elements():
+                self._wall_dofs[[d for d in self.V.GetDofNrs(element) if d >= 0]] = True
         self._has_lift = self.inlet_velocity is not None or (bool(self.moving_walls)
                                                              and self.wall_condition == "no-slip")
         for wall in self.moving_walls:
@@ -505,9 +510,8 @@ class TwoPhaseSolver:
             self.inlet_water_flux = ngsolve.Integrate(self._inlet_flux_integrand, self.mesh, BND,
                                                       definedon=self.mesh.Boundaries("left"))
         if self.moving_walls and self.wall_condition == "no-slip":
-            for wall in self.moving_walls:
-                self._inlet_lift.Set(self.wall_velocities.get(wall, zero), BND,
-                                     definedon=self.mesh.Boundaries(wall))
+            lift, values = self._inlet_lift.vec.FV().NumPy(), self._wall_velocity.vec.FV().NumPy()
+            lift[self._wall_dofs] = values[self._wall_dofs]
         if self._has_lift and self.viscous_form == "full":   # split: per component in _solve_components
             self._f.vec.data -= self._m.mat * self._inlet_lift.vec
         self._solve_predictor()
