@@ -102,6 +102,7 @@ class MeshMotion:
         self.mesh_velocity = ngsolve.GridFunction(self.space, "mesh_velocity")
         self._poses = {name: WallPose(np.eye(self.dim), point) for name, point in self.walls.items()}
         self.steps_taken = 0
+        self._total_solver = None     # total ALE: (form, factorisation) on the initial mesh
 
     # --- geometry -------------------------------------------------------------------
     def vertex_coordinates(self) -> np.ndarray:
@@ -160,10 +161,17 @@ class MeshMotion:
                 rigid = _rigid_map(pose.rotation @ old.rotation.T, old.reference_point,
                                    pose.reference_point, self.dim)
             solution.Set(rigid, BND, definedon=self.mesh.Boundaries(name))
-        form = self._stiffness_form()
+        # total ALE solves on the initial mesh every step: one assembly and factorisation
+        if self.mode == "updated" or self._total_solver is None:
+            form = self._stiffness_form()
+            inverse = form.mat.Inverse(self.space.FreeDofs(), inverse="sparsecholesky")
+            if self.mode == "total":
+                self._total_solver = (form, inverse)
+        else:
+            form, inverse = self._total_solver
         residual = solution.vec.CreateVector()
         residual.data = -form.mat * solution.vec
-        solution.vec.data += form.mat.Inverse(self.space.FreeDofs(), inverse="sparsecholesky") * residual
+        solution.vec.data += inverse * residual
         if self.mode == "total":
             self.deformation.vec.data = solution.vec
         else:
