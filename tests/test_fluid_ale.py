@@ -84,7 +84,17 @@ def test_sliding_walls_keep_vertices_on_their_lines(mesh):
     assert np.max(present[wall[on_top_or_bottom], 0] - initial[wall[on_top_or_bottom], 0]) > 1e-3
 
 
-def test_mesh_velocity_and_checkpoint(mesh):
+@pytest.fixture
+def one_thread():
+    """NGSolve's threaded assembly sums in a varying order (1e-17 m differences); a resumed
+    run is bit for bit only at a fixed thread count, as runs are (fluid.threads)."""
+    previous = ngsolve.GetNumThreads()
+    ngsolve.SetNumThreads(1)
+    yield
+    ngsolve.SetNumThreads(previous)
+
+
+def test_mesh_velocity_and_checkpoint(mesh, one_thread):
     motion = MeshMotion(mesh, {"body": (0.0, 0.0)}, fixed="wall", mode="updated")
     motion.move({"body": WallPose.planar(0.0, (0.01, 0.0))}, time_step=0.1)
     state = motion.snapshot()
