@@ -153,14 +153,23 @@ class MeshMotion:
             self.mesh.UnsetDeformation()
         else:
             self.mesh.SetDeformation(self.deformation)
-        for name, pose in poses.items():
+        # every wall's displacement in one Set (a Set on one boundary zeroes all other
+        # dofs): total, from the initial mesh to the wall's pose (walls not in ``poses``
+        # stay at their last pose); updated, the increment (zero for walls not in ``poses``)
+        displacements = {}
+        for name in self.walls:
             if self.mode == "total":
-                rigid = _rigid_map(pose.rotation, self.walls[name], pose.reference_point, self.dim)
-            else:
-                old = self._poses[name]
-                rigid = _rigid_map(pose.rotation @ old.rotation.T, old.reference_point,
-                                   pose.reference_point, self.dim)
-            solution.Set(rigid, BND, definedon=self.mesh.Boundaries(name))
+                pose = poses.get(name, self._poses[name])
+                displacements[name] = _rigid_map(pose.rotation, self.walls[name], pose.reference_point,
+                                                 self.dim)
+            elif name in poses:
+                old, pose = self._poses[name], poses[name]
+                displacements[name] = _rigid_map(pose.rotation @ old.rotation.T, old.reference_point,
+                                                 pose.reference_point, self.dim)
+        if displacements:
+            zero = ngsolve.CF((0.0,) * self.dim)
+            solution.Set(self.mesh.BoundaryCF(displacements, default=zero), BND,
+                         definedon=self.mesh.Boundaries("|".join(displacements)))
         # total ALE solves on the initial mesh every step: one assembly and factorisation
         if self.mode == "updated" or self._total_solver is None:
             form = self._stiffness_form()

@@ -496,10 +496,12 @@ class TwoPhaseSolver:
                     raise RuntimeError("FluidRelaxationZone.target_velocity returned a new GridFunction; "
                                        "update the first one in place")
         if self.moving_walls:
+            # one Set over all the walls: a Set on one boundary zeroes every other dof, so a
+            # Set per wall would keep only the last wall's velocity
             zero = CF((0.0,) * self.dim)
-            for wall in self.moving_walls:
-                self._wall_velocity.Set(self.wall_velocities.get(wall, zero), BND,
-                                        definedon=self.mesh.Boundaries(wall))
+            per_wall = self.mesh.BoundaryCF({wall: self.wall_velocities.get(wall, zero)
+                                             for wall in self.moving_walls}, default=zero)
+            self._wall_velocity.Set(per_wall, BND, definedon=self.mesh.Boundaries("|".join(self.moving_walls)))
         self._m.Assemble()
         self._f.Assemble()
         if self.inlet_velocity is not None:   # lift the inlet values, solve for the rest
