@@ -274,6 +274,9 @@ class MultibodySystem:
             offset += component.n_dof
         self.n_unknowns = offset
         self._free_bodies = [b for b in self.bodies if b.prescribed_motion is None]
+        #: the mutual blocks C_am A_kl (k != l, global axes) of a coupled stabilisation
+        #: added mass (set_coupled_added_mass_estimate): {(name_k, name_l): 6x6}
+        self._mutual_estimate: dict[tuple[str, str], np.ndarray] = {}
 
     # -------------------------------------------------------------- public API
     def body(self, name: str) -> RigidBody:
@@ -281,6 +284,43 @@ class MultibodySystem:
             if body.name == name:
                 return body
         raise KeyError(f"no body named {name!r}; bodies: {[b.name for b in self.bodies]}")
+
+    def set_coupled_added_mass_estimate(self, names: Sequence[str], added_mass_global,
+                                        scale: float = 1.0) -> None:
+        """Set the stabilisation added mass of several bodies together (beyond the thesis's
+        one body, its VI.3 limitation): the 6N x 6N matrix A (global axes; body k's rows and
+        columns 6k..6k+5 in the order of ``names``, each block about the bodies' CoGs; kg,
+        kg m, kg m^2) of bodies that move one another's fluid.
+
+        Each body's own block goes to ``RigidBody.set_added_mass_estimate``; the mutual
+        blocks A_kl enter the system's mass matrix and the stabilisation force, so the
+        step solves (M + C_am A) a(n+1) = f(n+1) + C_am A a(n) + f_e with the whole A.
+        Per-body blocks alone (``RigidBody.set_added_mass_estimate`` on each) leave
+        the lagged mutual reaction, which can grow (``stabilisation.lagged_radius``).
+        ``scale`` is C_am (0 disables).  Prescribed bodies' mutual blocks are ignored.
+        """
+        names = list(names)
+        matrix = np.asarray(added_mass_global, dtype=float)
+        if matrix.shape != (6 * len(names), 6 * len(names)) or not np.all(np.isfinite(matrix)):
+            raise ValueError(f"added_mass_global must be a finite {6 * len(names)}x{6 * len(names)} "
+                             f"matrix for bodies {names}, got shape {matrix.shape}")
+        if len(set(names)) != len(names):
+            raise ValueError(f"names repeat a body: {names}")
+        if not (np.isfinite(scale) and scale >= 0):
+            raise ValueError(f"added-mass scale C_am must be >= 0, got {scale!r}")
+        bodies = [self.body(name) for name in names]
+        self._mutual_estimate = {}
+        for k, body in enumerate(bodies):
+            body.set_added_mass_estimate(matrix[6 * k:6 * k + 6, 6 * k:6 * k + 6], scale)
+            for l, other in enumerate(bodies):
+                if l != k and scale > 0 and body.prescribed_motion is None and other.prescribed_motion is None:
+                    self._mutual_estimate[(body.name, other.name)] = \
+                        float(scale) * matrix[6 * k:6 * k + 6, 6 * l:6 * l + 6].copy()
+
+    def clear_coupled_added_mass_estimate(self) -> None:
+        """Drop the mutual blocks of :meth:`set_coupled_added_mass_estimate` (each body's own
+        block stays on the body)."""
+        self._mutual_estimate = {}
 
     def step(self, dt: float, external_forces: Mapping[str, Sequence[float]] | None = None) -> dict:
         """Advance by ``dt`` (s) in ``substeps`` sub-steps and return the new state.
@@ -302,6 +342,8 @@ class MultibodySystem:
         start_velocity = {b.name: np.concatenate([b.velocity, b.angular_velocity]) for b in self.bodies}
         correction = {b.name: b.stabilisation_added_mass_global() @ b.acceleration
                       for b in self._free_bodies}
+        for (name, other), block in self._mutual_estimate.items():
+            correction[name] = correction[name] + block @ self.body(other).acceleration
         h = dt / self.substeps
         good = self.snapshot()
         try:
@@ -442,6 +484,11 @@ class MultibodySystem:
         for body in self._free_bodies:
             cols = self._columns[id(body)]
             triplets.add(cols, cols, body.mass_matrix())
+        for (name, other), block in self._mutual_estimate.items():
+            body_k, body_l = self.body(name), self.body(other)
+            T_k, T_l = np.eye(6), np.eye(6)
+            T_k[3:, 3:], T_l[3:, 3:] = body_k.rotation(), body_l.rotation()
+            triplets.add(self._columns[id(body_k)], self._columns[id(body_l)], T_k.T @ block @ T_l)
         for component in self.components:
             cols = self._columns[id(component)]
             triplets.add(cols, cols, component.mass_matrix())

@@ -45,3 +45,37 @@ def spectral_radius(mass: float, added_mass: float, estimate: float, dt: float,
     """Largest |eigenvalue| (dimensionless) of :func:`amplification_matrix`: the growth
     factor per step of the worst mode (> 1: unstable)."""
     return float(np.max(np.abs(np.linalg.eigvals(amplification_matrix(mass, added_mass, estimate, dt, period)))))
+
+
+def lagged_radius(mass_matrix, added_mass, estimate) -> float:
+    """Growth factor per step (dimensionless, > 1: unstable) of the lagged added-mass
+    reaction of several DOFs or bodies, the acceleration part of IV.14-17 in matrix form:
+    (M + E) a(n+1) = f - A a(n) + E a(n), so the error in a is multiplied by
+    (M + E)^-1 (E - A) every step.
+
+    mass_matrix M, added_mass A (the fluid's, lagged) and estimate E (the stabilisation's
+    C_am A, 0 for none) are square matrices over the same DOFs (kg, kg m, kg m^2).  E = A
+    gives 0.  With E the bodies' own blocks of A only (per-body stabilisation), two bodies
+    are always stable: flipping the sign of the second body's DOFs turns M + 2E - A into
+    M + A, positive definite, which is the condition (the eigenvalues of (M + E)^-1 (E - A)
+    lie in (-1, 1) when M + 2E - A and M + A are positive definite).  Three or more
+    mutually coupled bodies (a triangle) can be unstable with per-body blocks
+    (docs/fsi.md, validation ``added-mass-cluster``).
+    """
+    mass_matrix, added_mass, estimate = (np.atleast_2d(np.asarray(m, dtype=float))
+                                         for m in (mass_matrix, added_mass, estimate))
+    if estimate.shape != added_mass.shape:
+        estimate = np.zeros_like(added_mass) + estimate
+    iteration = np.linalg.solve(mass_matrix + estimate, estimate - added_mass)
+    return float(np.max(np.abs(np.linalg.eigvals(iteration))))
+
+
+def per_body_blocks(matrix, block_size: int) -> np.ndarray:
+    """The block diagonal of ``matrix`` (square blocks of ``block_size``): what per-body
+    stabilisation keeps of a coupled added-mass matrix."""
+    matrix = np.asarray(matrix, dtype=float)
+    out = np.zeros_like(matrix)
+    for start in range(0, matrix.shape[0], block_size):
+        block = slice(start, start + block_size)
+        out[block, block] = matrix[block, block]
+    return out

@@ -122,6 +122,11 @@ def body_shape(body):
     return Polygon(tuple(tuple(vertex) for vertex in body.vertices))
 
 
+#: m, the length of the line of a body's surge_stiffness spring (its anchor is this far
+#: up-tank, so the spring's force is horizontal to within displacement / length)
+SURGE_SPRING_LENGTH = 1000.0
+
+
 def build_coupling(fluid: Fluid, waves=None, environment=None, base_dir=None):
     """The coupled run of a ``[fluid]`` table with ``[[fluid.bodies]]``: the tank meshed
     with the bodies cut out, its ALE mesh motion, the solver with the bodies' walls, the
@@ -133,7 +138,7 @@ def build_coupling(fluid: Fluid, waves=None, environment=None, base_dir=None):
 
     from moorfsi import rotations
     from moorfsi.bodies.multibody import MultibodySystem
-    from moorfsi.bodies.rigid_body import DofDamper, RigidBody
+    from moorfsi.bodies.rigid_body import BodyPoint, DofDamper, GroundPoint, LinearSpring, RigidBody
     from moorfsi.coupling import FluidStructureCoupling
     from moorfsi.fluid.addedmass import AddedMassBody, AddedMassSolver
     from moorfsi.fluid.ale import MeshMotion
@@ -168,6 +173,10 @@ def build_coupling(fluid: Fluid, waves=None, environment=None, base_dir=None):
         bodies.append(body)
         if entry.pitch_damping:
             dampers.append(DofDamper(body, "pitch", entry.pitch_damping))
+        if entry.surge_stiffness:
+            # a horizontal line to an anchor far up-tank: along x to within (motion / 1 km)
+            anchor = GroundPoint(body.position - np.array([SURGE_SPRING_LENGTH, 0.0, 0.0]))
+            dampers.append(LinearSpring(anchor, BodyPoint(body, (0.0, 0.0, 0.0)), entry.surge_stiffness))
     multibody = MultibodySystem(bodies, elements=dampers,
                                 gravity=(0.0, 0.0, -solver.props.gravity))
     coupling = fluid.coupling
@@ -176,7 +185,8 @@ def build_coupling(fluid: Fluid, waves=None, environment=None, base_dir=None):
         added_mass = AddedMassSolver(mesh, [AddedMassBody(name, centres[name]) for name in centres])
     coupled = FluidStructureCoupling(solver, multibody, {name: name for name in centres}, motion,
                                      added_mass, added_mass_scale=coupling.added_mass_scale,
-                                     added_mass_every=coupling.added_mass_every)
+                                     added_mass_every=coupling.added_mass_every,
+                                     added_mass_coupling=coupling.added_mass_coupling)
     # the mesh has moved to the bodies' initial poses: the initial state again, on it
     _set_initial_state(solver, fluid)
     return coupled

@@ -94,7 +94,8 @@ class FluidBody(Strict):
     gravity ``centre_of_gravity`` (default the shape's centre).  ``free_dofs``: a subset of
     surge, heave, pitch.  ``pivot`` (x, z): locked translations act there (a hinge with
     only pitch free).  ``pitch_damping``: a linear damper on the pitch rate (N m s/rad per
-    metre).  The run starts displaced by ``initial_surge``, ``initial_heave`` (m) and
+    metre).  ``surge_stiffness``: a horizontal spring on the centre of gravity (N/m per
+    metre; a soft mooring that keeps a free body from drifting off).  The run starts displaced by ``initial_surge``, ``initial_heave`` (m) and
     ``initial_pitch_deg`` (degrees, about +y) from where the body was meshed."""
 
     name: Annotated[str, Field(min_length=1, pattern=r"^[A-Za-z][A-Za-z0-9_]*$")]
@@ -111,6 +112,7 @@ class FluidBody(Strict):
     free_dofs: Annotated[list[Literal["surge", "heave", "pitch"]], Field(min_length=1)] = ["heave"]
     pivot: Annotated[list[FiniteFloat], Field(min_length=2, max_length=2)] | None = None
     pitch_damping: NonNegativeFloat = 0.0
+    surge_stiffness: NonNegativeFloat = 0.0
     initial_surge: FiniteFloat = 0.0
     initial_heave: FiniteFloat = 0.0
     initial_pitch_deg: Number(-90.0, 90.0) = 0.0
@@ -130,7 +132,8 @@ class FluidBody(Strict):
                              f"got {len(self.vertices)}")
         if len(set(self.free_dofs)) != len(self.free_dofs):
             raise ValueError(f"fluid.bodies[{self.name!r}].free_dofs repeats a DOF: {self.free_dofs}")
-        for key, dof in (("initial_surge", "surge"), ("initial_heave", "heave"), ("initial_pitch_deg", "pitch")):
+        for key, dof in (("initial_surge", "surge"), ("initial_heave", "heave"), ("initial_pitch_deg", "pitch"),
+                         ("surge_stiffness", "surge"), ("pitch_damping", "pitch")):
             if getattr(self, key) != 0 and dof not in self.free_dofs:
                 raise ValueError(f"fluid.bodies[{self.name!r}].{key} = {getattr(self, key)}: {dof} is "
                                  f"not in free_dofs {self.free_dofs}")
@@ -148,6 +151,9 @@ class FluidCoupling(Strict):
     added_mass_scale: NonNegativeFloat = 1.0
     added_mass_every: Count(1) = 1
     mesh_motion: Literal["total", "updated"] = "total"
+    #: several bodies: the stabilisation takes the PDE's coupled 6N x 6N added mass
+    #: ("coupled", beyond the thesis) or each body's own 6x6 block ("per-body")
+    added_mass_coupling: Literal["coupled", "per-body"] = "coupled"
     grading: Number(0, 1, low_open=True) = 0.3
     #: body walls: "no-slip" (u = the body's velocity) or "slip" (u.n only, by a penalty:
     #: the contact line slides; needs fluid.viscous_form = "full")

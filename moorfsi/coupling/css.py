@@ -17,9 +17,11 @@ One step t(n) -> t(n+1), the physics in order:
 (F_x, F_z, M_y) map to the 3D body at y = 0, all per metre of span.  The fluid package
 gets plain arrays and CoefficientFunctions; only this module knows both sides.
 
-Beyond the thesis, not yet here: the coupled 6N x 6N added mass of several bodies enters
-only through each body's own 6x6 block (``RigidBody.set_added_mass_estimate`` takes one
-body's matrix); the ISS scheme.
+Beyond the thesis: several bodies take the PDE's coupled 6N x 6N added mass whole
+(``added_mass_coupling = "coupled"``, the default; ``MultibodySystem.
+set_coupled_added_mass_estimate``), so the mutual reactions are stabilised as well as each
+body's own; ``"per-body"`` keeps each body's 6x6 block only (stable for two bodies, not
+always for three: ``moorfsi.bodies.stabilisation.lagged_radius``).  Not yet here: ISS.
 """
 
 from __future__ import annotations
@@ -37,6 +39,9 @@ from moorfsi.fluid.ale import MeshMotion, WallPose
 from moorfsi.fluid.forces import wall_load
 from moorfsi.fluid.twophase import TwoPhaseSolver
 
+#: how several bodies' added mass enters the stabilisation: the whole 6N x 6N matrix, or
+#: each body's own 6x6 block
+ADDED_MASS_COUPLINGS = ("coupled", "per-body")
 #: the fluid-plane coordinates of a 3D vector in 2D: x and z
 PLANE = (0, 2)
 
@@ -104,7 +109,8 @@ class FluidStructureCoupling:
 
     def __init__(self, fluid: TwoPhaseSolver, multibody: MultibodySystem, walls: Mapping[str, str],
                  mesh_motion: MeshMotion | None = None, added_mass: AddedMassSolver | None = None,
-                 added_mass_scale: float = 1.0, added_mass_every: int = 1):
+                 added_mass_scale: float = 1.0, added_mass_every: int = 1,
+                 added_mass_coupling: str = "coupled"):
         for name, wall in walls.items():
             multibody.body(name)
             if wall not in fluid.moving_walls:
@@ -116,6 +122,10 @@ class FluidStructureCoupling:
             raise ValueError(f"added_mass_scale (C_am) must be >= 0, got {added_mass_scale!r}")
         if int(added_mass_every) < 1:
             raise ValueError(f"added_mass_every must be >= 1 step, got {added_mass_every!r}")
+        if added_mass_coupling not in ADDED_MASS_COUPLINGS:
+            raise ValueError(f"added_mass_coupling must be one of {ADDED_MASS_COUPLINGS}, got "
+                             f"{added_mass_coupling!r}")
+        self.added_mass_coupling = added_mass_coupling
         self.fluid, self.multibody, self.walls = fluid, multibody, dict(walls)
         self.mesh_motion, self.added_mass = mesh_motion, added_mass
         self.added_mass_scale, self.added_mass_every = float(added_mass_scale), int(added_mass_every)
@@ -152,9 +162,13 @@ class FluidStructureCoupling:
             if self.step_count % self.added_mass_every == 0 or self.last_added_mass is None:
                 points = [fluid_point(bodies[name], self.dim) for name in self.walls]
                 self.last_added_mass = self.added_mass.matrix(self.fluid.rho, points)
+            if self.added_mass_coupling == "coupled" and len(self.walls) > 1:
+                self.multibody.set_coupled_added_mass_estimate(list(self.walls), self.last_added_mass,
+                                                               self.added_mass_scale)
             for k, name in enumerate(self.walls):
                 block = self.last_added_mass[6 * k:6 * k + 6, 6 * k:6 * k + 6]
-                bodies[name].set_added_mass_estimate(block, self.added_mass_scale)
+                if self.added_mass_coupling == "per-body" or len(self.walls) == 1:
+                    bodies[name].set_added_mass_estimate(block, self.added_mass_scale)
                 diagonal[name] = np.diag(block).copy()
         # 4. fluid loads f(n+1) on each wall
         loads = {name: wall_load(self.fluid.mesh, wall, fluid_point(bodies[name], self.dim),

@@ -69,7 +69,8 @@ class FluidRun:
             columns = ["t_s"]
             for body in fluid.bodies:
                 columns += [f"{body.name}_{key}" for key in MOTION_COLUMNS]
-            self.series["motions.csv"] = columns + ["min_volume_ratio", "inverted_elements"]
+            self.series["motions.csv"] = columns + ["min_volume_ratio", "max_inverse_mean_ratio",
+                                                    "inverted_elements"]
         self.vtk = None
         self.resumed = 0
         self.vtk_path = None
@@ -161,8 +162,10 @@ class FluidRun:
                       rigid.velocity[0], rigid.velocity[2], math.degrees(omega[1]),
                       load[0], load[2], load[4], added[0], added[2], added[4]]
             row += [f"{value:.10g}" for value in values]
-        quality = state.mesh_quality or {"min_volume_ratio": 1.0, "inverted_elements": 0}
-        return row + [f"{quality['min_volume_ratio']:.6g}", str(quality["inverted_elements"])]
+        quality = state.mesh_quality or {"min_volume_ratio": 1.0, "max_inverse_mean_ratio": 1.0,
+                                         "inverted_elements": 0}
+        return row + [f"{quality['min_volume_ratio']:.6g}", f"{quality['max_inverse_mean_ratio']:.6g}",
+                      str(quality["inverted_elements"])]
 
     def _plot_motions(self, out: Path, plt) -> None:
         motions = read_series(out / "motions.csv")

@@ -60,6 +60,8 @@ class ValidationContext:
     out_dir: Path
     quick: bool = False
     notes: list[str] = field(default_factory=list)
+    #: processes the case ran on (a case that runs its parts side by side sets it)
+    processes: int = 1
 
     def note(self, text: str) -> None:
         """Add a paragraph to the case's report.md."""
@@ -129,7 +131,7 @@ def run_validation(name: str, out_dir: str | Path = "validation", quick: bool = 
         "case": name,
         "moorfsi_version": moorfsi.__version__,
         "wall_time_s": round(wall, 3),
-        "processes": 1,
+        "processes": ctx.processes,
         "quick": quick,
         "metrics": {key: metric.as_json() for key, metric in metrics.items()},
     }

@@ -101,7 +101,8 @@ class Entry:
 FLUID_RTOL = RTOL
 FLUID = {"run/fluid_sloshing-short", "run/fluid_wave_tank-short", "validate/still-water",
          "validate/sloshing", "validate/wave-tank", "run/fluid_heave_decay-short",
-         "validate/added-mass-effect", "validate/heave-decay"}
+         "validate/added-mass-effect", "validate/heave-decay", "run/fluid_roll_decay-short",
+         "run/fluid_box_in_waves-short", "validate/added-mass-cluster"}
 
 
 def rtol_for(name: str) -> float:
@@ -127,6 +128,10 @@ MODIFY = {
     "two_bodies_hinged": {"dynamics.duration": 1.0},
     # the coupled heave decay (issue 15): 4 s -> 10 steps of 2 ms
     "fluid_heave_decay": {"fluid.duration": 0.02, "fluid.threads": 1},
+    # the coupled roll decay (issue 15): 4.2 s -> 8 steps of about 2.5 ms
+    "fluid_roll_decay": {"fluid.duration": 0.02, "fluid.threads": 1},
+    # the box in waves (issue 15): 16 s -> 10 steps of about 4 ms
+    "fluid_box_in_waves": {"fluid.duration": 0.04, "fluid.threads": 1},
 }
 # cases/oc4_potential.toml (issue 17) is recorded by its waves/ entry only: its run starts
 # with a Capytaine solve, whose threaded LAPACK gives run-to-run differences of ~1e-9
@@ -144,6 +149,7 @@ SLOW = {
     "validate/mooring-damping", "validate/stabilisation-1dof",
     "run/fluid_heave_decay-short", "validate/added-mass-effect", "validate/added-mass-pair",
     "validate/added-mass-square", "validate/heave-decay",
+    "run/fluid_roll_decay-short", "run/fluid_box_in_waves-short", "validate/added-mass-cluster",
 }
 
 
