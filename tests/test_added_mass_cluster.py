@@ -47,3 +47,15 @@ def test_added_mass_cluster_validation_quick(tmp_path):
     assert metrics["stable_coupled"]["met"] and metrics["stable_pair_per_body"]["met"]
     assert metrics["zigzag_final_coupled_m_s2"]["met"]
     assert metrics["lagged_radius_per_body_multipole"]["met"] and metrics["lagged_radius_pair_multipole"]["met"]
+
+
+def test_the_effective_reaction_fraction_inverts_the_lagged_radius():
+    """Identity check: the gamma whose lagged radius is the radius at gamma = 0.9 is 0.9
+    (to the 0.001 grid and the 0.01 radius tolerance)."""
+    from moorfsi.validation.added_mass_cluster import DENSITY_RATIO, effective_reaction_fraction
+
+    added = multipole_added_mass(RADIUS, triangle_centres(3), density=WATER)
+    mass = DENSITY_RATIO * WATER * np.pi * RADIUS ** 2 * np.eye(6)
+    estimate = per_body_blocks(added, 2)
+    growth = lagged_radius(mass, 0.9 * added, estimate)
+    assert effective_reaction_fraction(mass, added, estimate, growth) == pytest.approx(0.9, abs=0.01)

@@ -138,6 +138,25 @@ def _growth(rows, first: int, last: int) -> float:
     return float((values[last - 1] / values[first - 1]) ** (1 / (last - first)))
 
 
+def effective_reaction_fraction(mass_matrix, added_mass, estimate, growth: float) -> float:
+    """The fraction gamma of A (0.5-1.5) for which the lagged model with reaction gamma A,
+    |eig((M + E)^-1 (E - gamma A))|, grows by ``growth`` per step: how strongly the
+    Navier-Stokes step's one-step reaction carries the added mass (the single-body runs of
+    added-mass-effect measure 0.77-0.87 of it; 1 is the lagged model).  NaN when no gamma
+    in the range fits."""
+    from moorfsi.bodies.stabilisation import lagged_radius
+
+    if not np.isfinite(growth):
+        return float("nan")
+    gammas = np.linspace(0.5, 1.5, 1001)
+    radii = np.array([lagged_radius(mass_matrix, g * added_mass, estimate) for g in gammas])
+    # the branch where the radius rises through the measured growth with gamma (gamma > the
+    # radius's minimum, where E - gamma A changes sign)
+    rising = gammas >= gammas[np.argmin(radii)]
+    candidates = gammas[rising][np.abs(radii[rising] - growth) < 0.01]
+    return float(np.median(candidates)) if len(candidates) else float("nan")
+
+
 @validation_case("added-mass-cluster", "Beyond the thesis (VI.3): three light bodies close together "
                  "under CSS, the added-mass stabilisation per body against the coupled 6N x 6N matrix; "
                  "a pair cannot diverge")
@@ -210,6 +229,12 @@ def added_mass_cluster(ctx: ValidationContext) -> dict[str, Metric]:
                                            reference=predicted["triangle, per-body"],
                                            source="lagged radius of the PDE's 6x6 planar A, per-body blocks",
                                            goal="reported"),
+        "effective_reaction_fraction": Metric(
+            effective_reaction_fraction(per_body["mass"] * np.eye(6), per_body["added"],
+                                        per_body_blocks(per_body["added"], 2),
+                                        _growth(per_body["rows"], *window)),
+            reference=1.0, source="the lagged model (1); added-mass-effect's single body: 0.77 (quick) "
+            "and 0.87 (full) of -A/m", goal="reported"),
         "lagged_radius_per_body_multipole": Metric(potential_radius[3], reference=predicted["triangle, per-body"],
                                                    source="the same from the multipole potential-flow A "
                                                    "(unbounded fluid; ours: the PDE in the tank)",

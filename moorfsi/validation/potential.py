@@ -390,15 +390,15 @@ def caisson_rao(panel_size=0.03, omegas=None, cache_dir=None):
                                cache_dir=cache_dir)
     wall = time.perf_counter() - start
     M = np.diag([mass] * 3 + [p["inertia"]] * 3)
-    # natural frequency of the hinged roll and the hinge damper of C_d x critical there
+    # natural frequency of the hinged roll; the hinge friction C_d as a linear damper of
+    # C_d N m s/rad on the whole caisson (moorfsi.validation.roll_decay says why this reading)
     fd = complex_natural_frequency(c, p["inertia"], 4)
     omega_n = fd["omega"].real
-    critical = 2 * math.sqrt(c.stiffness[4, 4] * (p["inertia"] + c.added_mass_at(omega_n)[4, 4]))
     k = wavenumber(omegas, p["depth"], G)
     raos = {}
     for cd in (0.0, 0.275):
         B = np.zeros((6, 6))
-        B[4, 4] = cd * critical
+        B[4, 4] = cd
         _, rao = response_amplitude_operators(c, M, omegas, free_dofs=[4], extra_damping=B)
         raos[cd] = np.abs(rao[:, 4]) / k          # phi / (k a)
     return {"coefficients": c, "omegas": omegas, "raos": raos, "omega_n": omega_n,
@@ -465,7 +465,7 @@ def caisson_rao_potential(ctx: ValidationContext) -> dict[str, Metric]:
         f"tank's 2D flow (walls mirroring the body) is not reproduced; the flow around the "
         f"ends lowers the added mass and the damping relative to the 2D slice.  Linear "
         f"RAO phi/(k a) with only roll free and the hinge friction C_d as a linear damper "
-        f"of C_d x critical (at the natural frequency).  Thesis values: phi/ka of Table "
+        f"of C_d N m s/rad on the 0.9 m caisson (as the CFD roll-decay validation reads it).  Thesis values: phi/ka of Table "
         f"V.5 (its CFD, both C_d).  The CFD of this project (the FSI issue) does not exist "
         f"yet, so it is not on the plot.  Median |ours/thesis - 1| for omega/omega_n > 1.1 "
         f"(where the thesis says linear theory and experiment agree): C_d = 0: "
