@@ -27,6 +27,8 @@ def test_the_pde_and_the_multipole_series_agree_the_triangle_is_unstable_per_bod
     multipole = lagged_radius(run["mass"] * np.eye(6), potential, per_body_blocks(potential, 2))
     assert pde > 1.1 and multipole > 1.1
     assert pde == pytest.approx(multipole, rel=0.02)
+    # the numbers README.md quotes: 1.17 (PDE, quick mesh 1.1725) and 1.19 (multipole 1.1905)
+    assert pde == pytest.approx(1.17, abs=0.006) and multipole == pytest.approx(1.19, abs=0.002)
 
 
 def test_the_coupled_matrix_removes_the_zigzag_of_per_body_blocks(runs):
@@ -59,3 +61,4 @@ def test_the_effective_reaction_fraction_inverts_the_lagged_radius():
     estimate = per_body_blocks(added, 2)
     growth = lagged_radius(mass, 0.9 * added, estimate)
     assert effective_reaction_fraction(mass, added, estimate, growth) == pytest.approx(0.9, abs=0.01)
+

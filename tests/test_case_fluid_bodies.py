@@ -21,7 +21,7 @@ def _box_case(**replacements):
 
 def test_a_surge_spring_needs_surge_free():
     text = _box_case(**{'free_dofs = ["surge", "heave", "pitch"]': 'free_dofs = ["heave", "pitch"]'})
-    with pytest.raises(Exception, match=r"surge_stiffness = 10.0: surge is not in free_dofs"):
+    with pytest.raises(Exception, match=r"surge_stiffness = 80.0: surge is not in free_dofs"):
         load_case_text(text, source="box")
 
 
@@ -45,5 +45,5 @@ def test_the_surge_spring_pulls_the_body_back_horizontally():
     body.position = body.position + np.array([0.02, 0.0, 0.01])
     force_on_anchor = springs[0].point_forces(0.0)[0]
     force_on_body = -force_on_anchor
-    assert force_on_body[0] == pytest.approx(-10.0 * 0.02, rel=1e-5)
+    assert force_on_body[0] == pytest.approx(-80.0 * 0.02, rel=1e-5)
     assert abs(force_on_body[2]) < 1e-5 * abs(force_on_body[0])

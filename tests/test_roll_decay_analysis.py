@@ -49,3 +49,20 @@ def test_the_roll_decay_validation_case_is_the_example_case():
     example = load_case(Path(__file__).parents[1] / "cases" / "fluid_roll_decay.toml").model_dump()
     validation.pop("source", None), example.pop("source", None)
     assert validation == example
+    # the analysis puts the release (t = 0, at rest) before the first row of motions.csv
+    from moorfsi.validation.roll_decay import RELEASE_DEG
+
+    assert example["fluid"]["bodies"][0]["initial_pitch_deg"] == RELEASE_DEG
+
+
+@pytest.mark.slow
+def test_roll_decay_validation_quick(tmp_path):
+    """The quick V.4.2 runs (coarse mesh, two periods, both scenarios side by side, about 20
+    core-minutes).  Measured on 2a224ca for C_d = 0: periods 0.910 and 0.918 s, mean 0.914 s
+    (experiment 0.93 s), extinction slope 0.189 (thesis 0.197)."""
+    from moorfsi.validation.registry import run_validation
+
+    metrics = run_validation("roll-decay", tmp_path, quick=True)["metrics"]
+    assert metrics["mean_period_s"]["value"] == pytest.approx(0.93, rel=0.03)
+    assert metrics["extinction_slope_cd0"]["value"] == pytest.approx(0.197, rel=0.25)
+    assert len(metrics["periods_cd0275"]["value"]) == 2

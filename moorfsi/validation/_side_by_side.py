@@ -23,9 +23,16 @@ def run_side_by_side(case_texts: dict[str, str], out_dir: Path) -> dict[str, int
                    "run", str(folder / "case.toml"), "--out", str(folder / "run")]
         processes[label] = (subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT), log)
     status = {}
-    for label, (process, log) in processes.items():
-        status[label] = process.wait()
-        log.close()
+    try:
+        for label, (process, log) in processes.items():
+            status[label] = process.wait()
+            log.close()
+    finally:        # stopped (Ctrl-C, a kill): the runs stop too, not left running alone
+        for process, log in processes.values():
+            if process.poll() is None:
+                process.terminate()
+                process.wait()
+            log.close()
     return status
 
 

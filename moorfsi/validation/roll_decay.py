@@ -53,6 +53,7 @@ ETA_EXPERIMENT = 0.106                   # damping ratio of the experiment's fit
 PERIOD_EXPERIMENT = 0.93                 # s
 THESIS_SLOPES = {0.0: 0.197, 0.275: 0.345}
 SCENARIOS = (0.0, 0.275)
+RELEASE_DEG = 15.0                       # the case's initial_pitch_deg
 
 
 def roll_stiffness() -> float:
@@ -150,7 +151,9 @@ def roll_decay(ctx: ValidationContext) -> dict[str, Metric]:
     for ratio in SCENARIOS:
         data = np.genfromtxt(Path(ctx.out_dir) / f"cd_{ratio:g}" / "run" / "motions.csv", delimiter=",",
                              names=True)
-        t, phi = data["t_s"], np.radians(data["caisson_pitch_deg"])
+        # motions.csv starts after the first step: the release at rest, t = 0, goes first
+        t = np.concatenate([[0.0], data["t_s"]])
+        phi = np.concatenate([[math.radians(RELEASE_DEG)], np.radians(data["caisson_pitch_deg"])])
         series[ratio] = (t, phi)
         measures[ratio] = decay_measures(t, phi)
 
