@@ -125,3 +125,14 @@ class LumpedMassLine:
             data = np.concatenate([blocks, blocks, -blocks, -blocks]).reshape(-1)
             out.append(scipy.sparse.csc_matrix((data, (rows, cols)), shape=(self.n_dof, self.n_dof)))
         return out[0], out[1]
+
+
+def boundary_vertices(mesh, name):
+    """Sorted vertex numbers of the boundary ``name`` of an NGSolve mesh."""
+    import ngsolve
+
+    vertices = set()
+    for element in mesh.Elements(ngsolve.BND):
+        if element.mat == name:
+            vertices.update(v.nr for v in element.vertices)
+    return np.array(sorted(vertices))

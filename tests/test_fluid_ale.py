@@ -5,6 +5,7 @@ velocity, checkpoints."""
 import numpy as np
 import ngsolve
 import pytest
+from doubles import boundary_vertices
 
 from moorfsi.fluid.ale import MeshMotion, WallPose
 from moorfsi.fluid.body_mesh import BodyWall, Rectangle, box_domain_with_bodies
@@ -18,12 +19,6 @@ def mesh():
                                   h_far=0.5, grading=0.2)
 
 
-def _boundary_vertices(mesh, name):
-    vertices = set()
-    for element in mesh.Elements(ngsolve.BND):
-        if element.mat == name:
-            vertices.update(v.nr for v in element.vertices)
-    return np.array(sorted(vertices))
 
 
 def _cycle(k, steps=40):
@@ -39,7 +34,7 @@ def test_wall_vertices_follow_the_rigid_motion_exactly(mesh, mode):
     for k in range(1, 4):
         pose = _cycle(k)
         motion.move({"body": pose}, time_step=0.01)
-    body, wall = _boundary_vertices(mesh, "body"), _boundary_vertices(mesh, "wall")
+    body, wall = boundary_vertices(mesh, "body"), boundary_vertices(mesh, "wall")
     present = motion.vertex_coordinates()
     expected = initial[body] @ pose.rotation.T + pose.reference_point
     assert np.allclose(present[body], expected, atol=1e-12)
@@ -67,7 +62,7 @@ def test_sliding_walls_keep_vertices_on_their_lines(mesh):
     motion.move({"body": WallPose.planar(0.0, (0.6, 0.0))})
     # a wall sliding in both axes cannot move at all: the check that per-axis clamps apply
     initial, _ = mesh_points_and_elements(mesh)
-    wall = _boundary_vertices(mesh, "wall")
+    wall = boundary_vertices(mesh, "wall")
     assert np.allclose(motion.vertex_coordinates()[wall], initial[wall])
     mesh.UnsetDeformation()
     left_right_only = box_domain_with_bodies((-2.0, -2.0), (2.0, 2.0),
@@ -77,7 +72,7 @@ def test_sliding_walls_keep_vertices_on_their_lines(mesh):
     motion.move({"body": WallPose.planar(0.0, (0.6, 0.0))})
     present = motion.vertex_coordinates()
     initial, _ = mesh_points_and_elements(left_right_only)
-    wall = _boundary_vertices(left_right_only, "wall")
+    wall = boundary_vertices(left_right_only, "wall")
     on_top_or_bottom = np.abs(np.abs(initial[wall, 1]) - 2.0) < 1e-9
     # z held, x free: top and bottom vertices slide along x, towards the body's motion
     assert np.allclose(present[wall, 1], initial[wall, 1])
@@ -99,7 +94,7 @@ def test_mesh_velocity_and_checkpoint(mesh, one_thread):
     motion.move({"body": WallPose.planar(0.0, (0.01, 0.0))}, time_step=0.1)
     state = motion.snapshot()
     velocity = motion.move({"body": WallPose.planar(0.0, (0.02, 0.0))}, time_step=0.1)
-    body = _boundary_vertices(mesh, "body")
+    body = boundary_vertices(mesh, "body")
     assert np.allclose(velocity.components[0].vec.FV().NumPy()[body], 0.1)
     after = motion.deformation.vec.FV().NumPy().copy()
     motion.restore(state)

@@ -6,6 +6,7 @@ stabilisation the whole 6N x 6N added mass."""
 import numpy as np
 import ngsolve
 import pytest
+from doubles import boundary_vertices
 
 from moorfsi.fluid.ale import MeshMotion, WallPose
 from moorfsi.fluid.body_mesh import BodyWall, Circle, box_domain_with_bodies, tank_mesh_with_bodies
@@ -14,12 +15,6 @@ from moorfsi.fluid.mesh_quality import mesh_points_and_elements
 CENTRES = {"left_body": (-0.6, 0.0), "right_body": (0.6, 0.0)}
 
 
-def _boundary_vertices(mesh, name):
-    vertices = set()
-    for element in mesh.Elements(ngsolve.BND):
-        if element.mat == name:
-            vertices.update(v.nr for v in element.vertices)
-    return np.array(sorted(vertices))
 
 
 @pytest.fixture
@@ -39,13 +34,13 @@ def test_each_wall_follows_its_own_pose(mesh, mode):
                     time_step=0.01)
     present = motion.vertex_coordinates()
     for name, shift in shifts.items():
-        vertices = _boundary_vertices(mesh, name)
+        vertices = boundary_vertices(mesh, name)
         assert np.allclose(present[vertices] - initial[vertices], shift, atol=1e-12), name
     # a wall left out of a total-ALE move stays where it was
     if mode == "total":
         motion.move({"left_body": WallPose.planar(0.0, CENTRES["left_body"])})
         present = motion.vertex_coordinates()
-        right = _boundary_vertices(mesh, "right_body")
+        right = boundary_vertices(mesh, "right_body")
         assert np.allclose(present[right] - initial[right], shifts["right_body"], atol=1e-12)
 
 

@@ -57,12 +57,13 @@ def test_the_roll_decay_validation_case_is_the_example_case():
 
 @pytest.mark.slow
 def test_roll_decay_validation_quick(tmp_path):
-    """The quick V.4.2 runs (coarse mesh, two periods, both scenarios side by side, about 20
-    core-minutes).  Measured on 2a224ca for C_d = 0: periods 0.910 and 0.918 s, mean 0.914 s
-    (experiment 0.93 s), extinction slope 0.189 (thesis 0.197)."""
+    """The quick V.4.2 runs (coarse mesh, the whole 4.2 s, both scenarios side by side,
+    about 35 core-minutes): four peak-to-peak periods each, the mean within 3 % of the
+    experiment's 0.93 s, the C_d = 0.275 extinction slope within 15 % of the experiment's
+    fit (0.332)."""
     from moorfsi.validation.registry import run_validation
 
     metrics = run_validation("roll-decay", tmp_path, quick=True)["metrics"]
+    assert len(metrics["periods_cd0"]["value"]) == 4 and len(metrics["periods_cd0275"]["value"]) == 4
     assert metrics["mean_period_s"]["value"] == pytest.approx(0.93, rel=0.03)
-    assert metrics["extinction_slope_cd0"]["value"] == pytest.approx(0.197, rel=0.25)
-    assert len(metrics["periods_cd0275"]["value"]) == 2
+    assert metrics["extinction_slope"]["value"] == pytest.approx(0.332, rel=0.15)

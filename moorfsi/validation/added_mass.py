@@ -39,6 +39,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from moorfsi.validation._plots import finish_figure  # noqa: E402
 from moorfsi.validation.registry import Metric, ValidationContext, validation_case  # noqa: E402
 
 DENSITY = 1000.0          # kg/m^3
@@ -262,11 +263,7 @@ def added_mass_pair(ctx: ValidationContext) -> dict[str, Metric]:
     axis.set_xlabel("gap / D")
     axis.set_ylabel("A / (rho pi a^2)")
     axis.set_title("Two circles: coupled added mass")
-    axis.grid(True, alpha=0.3)
-    axis.legend(fontsize=7)
-    figure.tight_layout()
-    figure.savefig(ctx.out_dir / "added_mass_pair.png", dpi=120)
-    plt.close(figure)
+    finish_figure(figure, axis, ctx.out_dir / "added_mass_pair.png", legend_size=7)
     return {
         "coupled_rel_error_max": Metric(
             worst, reference=0.0, source="multipole series of 2D potential flow (unbounded fluid); "

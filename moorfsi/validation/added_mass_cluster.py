@@ -32,7 +32,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from moorfsi.errors import DivergenceError  # noqa: E402
+from moorfsi.validation._plots import finish_figure  # noqa: E402
+from moorfsi.validation.fsi import fixed_steps  # noqa: E402
 from moorfsi.validation.registry import Metric, ValidationContext, validation_case  # noqa: E402
 
 RADIUS = 0.25           # m
@@ -91,11 +92,9 @@ def _coupled_cluster(count: int, coupling_mode: str, quick: bool):
 def _run(count: int, coupling_mode: str, steps: int, quick: bool) -> dict:
     coupling, names, centres, mass, elements = _coupled_cluster(count, coupling_mode, quick)
     rows, failure, history = [], None, []
-    for step in range(1, steps + 1):
-        try:
-            state = coupling.step(TIME_STEP)
-        except (DivergenceError, FloatingPointError, RuntimeError) as error:
-            failure = (step, f"{type(error).__name__}: {error}")
+    for step, state, error in fixed_steps(coupling, TIME_STEP, steps):
+        if error:
+            failure = (step, error)
             break
         positions = np.array([[state.bodies[n]["position"][0], state.bodies[n]["position"][2]] for n in names])
         accelerations = np.array([[state.bodies[n]["acceleration"][0], state.bodies[n]["acceleration"][2]]
@@ -191,11 +190,7 @@ def added_mass_cluster(ctx: ValidationContext) -> dict[str, Metric]:
     axis.set_xlabel(f"step (dt = {TIME_STEP} s)")
     axis.set_ylabel("|a(n) - 2a(n-1) + a(n-2)| / 4 (m/s^2)")
     axis.set_title("Added-mass stabilisation of bodies close together")
-    axis.grid(True, alpha=0.3)
-    axis.legend(fontsize=8)
-    figure.tight_layout()
-    figure.savefig(ctx.out_dir / "added_mass_cluster.png", dpi=120)
-    plt.close(figure)
+    finish_figure(figure, axis, ctx.out_dir / "added_mass_cluster.png")
 
     per_body, coupled, pair = runs["triangle, per-body"], runs["triangle, coupled"], runs["pair, per-body"]
     stable_coupled = coupled["failure"] is None and len(coupled["rows"]) == steps

@@ -27,6 +27,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from moorfsi.validation._plots import finish_figure  # noqa: E402
 from moorfsi.validation._side_by_side import replace_keys, run_side_by_side  # noqa: E402
 from moorfsi.validation.registry import Metric, ValidationContext, validation_case  # noqa: E402
 
@@ -62,12 +63,7 @@ def ale_long_run(ctx: ValidationContext) -> dict[str, Metric]:
     bottom.set_ylabel("inverted elements")
     bottom.set_xlabel("t / T")
     top.set_title("Box in regular waves (surge, heave, pitch free): the worst element")
-    for axis in (top, middle, bottom):
-        axis.grid(True, alpha=0.3)
-        axis.legend(fontsize=8)
-    figure.tight_layout()
-    figure.savefig(ctx.out_dir / "ale_long_run.png", dpi=120)
-    plt.close(figure)
+    finish_figure(figure, [top, middle, bottom], ctx.out_dir / "ale_long_run.png")
 
     def summary(mode):
         d = data[mode]

@@ -26,6 +26,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from moorfsi.errors import DivergenceError  # noqa: E402
+from moorfsi.validation._plots import finish_figure  # noqa: E402
 from moorfsi.validation.registry import Metric, ValidationContext, validation_case  # noqa: E402
 
 WIDTH, HEIGHT = 1.0, 0.5          # m, the body (thesis V.3.1, Fig. V.7)
@@ -68,14 +69,24 @@ def _coupled_box(stabilised: bool, quick: bool):
     return coupling, mass, mesh.ne
 
 
+def fixed_steps(coupling, time_step: float, steps: int):
+    """Step a coupling ``steps`` times by ``time_step`` (s), yielding (step number, state,
+    None), or (step number, None, what stopped it) once and no more if a step fails."""
+    for step in range(1, steps + 1):
+        try:
+            state = coupling.step(time_step)
+        except (DivergenceError, FloatingPointError, RuntimeError) as error:
+            yield step, None, f"{type(error).__name__}: {error}"
+            return
+        yield step, state, None
+
+
 def _run(stabilised: bool, steps: int, quick: bool):
     coupling, mass, elements = _coupled_box(stabilised, quick)
     rows, failure = [], None
-    for step in range(1, steps + 1):
-        try:
-            state = coupling.step(TIME_STEP)
-        except (DivergenceError, FloatingPointError, RuntimeError) as error:
-            failure = (step, f"{type(error).__name__}: {error}")
+    for step, state, error in fixed_steps(coupling, TIME_STEP, steps):
+        if error:
+            failure = (step, error)
             break
         body = state.bodies["box"]
         rows.append({"step": step, "time_s": state.time, "heave_m": body["position"][2] + 5.0,
@@ -144,8 +155,4 @@ def _plot(ctx: ValidationContext, unstable, stable) -> None:
     axis.set_xlabel("step (dt = 0.001 s)")
     axis.set_ylabel("vertical fluid force on the body (N/m)")
     axis.set_title("Added-mass effect (thesis V.3.1)")
-    axis.grid(True, alpha=0.3)
-    axis.legend(fontsize=8)
-    figure.tight_layout()
-    figure.savefig(ctx.out_dir / "added_mass_effect.png", dpi=120)
-    plt.close(figure)
+    finish_figure(figure, axis, ctx.out_dir / "added_mass_effect.png")

@@ -31,6 +31,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from moorfsi.validation._plots import finish_figure  # noqa: E402
 from moorfsi.validation.registry import Metric, ValidationContext, validation_case  # noqa: E402
 
 RADIUS = 0.0762
@@ -139,11 +140,7 @@ def heave_decay(ctx: ValidationContext) -> dict[str, Metric]:
     axis.set_xlabel("t sqrt(g / (D/2))")
     axis.set_ylabel("heave / heave(0)")
     axis.set_title("Heave decay of a half-immersed cylinder (thesis V.4.1)")
-    axis.grid(True, alpha=0.3)
-    axis.legend(fontsize=8)
-    figure.tight_layout()
-    figure.savefig(ctx.out_dir / "heave_decay.png", dpi=120)
-    plt.close(figure)
+    finish_figure(figure, axis, ctx.out_dir / "heave_decay.png")
 
     period_error = ours["period"] / theirs["period"] - 1
     decrement_error = ours["decrement"] / theirs["decrement"] - 1

@@ -26,7 +26,7 @@ Metrics: ``mean_period_s`` (C_d = 0: the mean of the four peak-to-peak periods, 
 0.93 s, goal 1 %), ``mean_period_s_cd0275``, ``periods_cd0`` and ``periods_cd0275`` (beside
 Table V.4), ``extinction_slope`` (C_d = 0.275, against the experiment's 0.332 and the
 thesis's 0.345), ``extinction_slope_cd0`` (the thesis: 0.197).  The quick version runs a
-coarser mesh for two periods (two peak-to-peak periods).
+coarser mesh (h = 2 cm at the surface, 1 cm on the caisson) for the same 4.2 s.
 """
 
 from __future__ import annotations
@@ -42,6 +42,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from moorfsi.validation._plots import finish_figure  # noqa: E402
 from moorfsi.validation._side_by_side import replace_keys, run_side_by_side  # noqa: E402
 from moorfsi.validation.registry import Metric, ValidationContext, validation_case  # noqa: E402
 
@@ -128,9 +129,8 @@ def _table_v4() -> dict[float, list[float]]:
 
 def _scenario_text(text: str, coefficient: float, quick: bool) -> str:
     changes = {"pitch_damping": f"{hinge_damping(coefficient):.6g}"}
-    if quick:      # a coarser mesh and two periods; the physics and the case are the same
-        changes.update({"duration": "2.0", "h_surface": "0.02", "h_wall": "0.01", "h_far": "0.2",
-                        "dt_max": "4e-3"})
+    if quick:      # a coarser mesh; the physics, the record and the case are the same
+        changes.update({"h_surface": "0.02", "h_wall": "0.01", "h_far": "0.2", "dt_max": "4e-3"})
     return replace_keys(text, changes)
 
 
@@ -174,12 +174,7 @@ def roll_decay(ctx: ValidationContext) -> dict[str, Metric]:
     right.set_xlabel("mean swing amplitude (deg)")
     right.set_ylabel("loss per swing (deg)")
     right.set_title("Extinction")
-    for axis in (left, right):
-        axis.grid(True, alpha=0.3)
-        axis.legend(fontsize=7)
-    figure.tight_layout()
-    figure.savefig(ctx.out_dir / "roll_decay.png", dpi=120)
-    plt.close(figure)
+    finish_figure(figure, [left, right], ctx.out_dir / "roll_decay.png", legend_size=7)
 
     with open(ctx.out_dir / "periods.csv", "w", newline="") as f:
         writer = csv.writer(f)
