@@ -67,3 +67,22 @@ def test_roll_decay_validation_quick(tmp_path):
     assert len(metrics["periods_cd0"]["value"]) == 4 and len(metrics["periods_cd0275"]["value"]) == 4
     assert metrics["mean_period_s"]["value"] == pytest.approx(0.93, rel=0.03)
     assert metrics["extinction_slope"]["value"] == pytest.approx(0.332, rel=0.15)
+
+
+def test_the_scenarios_change_only_the_damper_and_the_quick_mesh():
+    """_scenario_text: C_d = 0.275 sets pitch_damping = 0.275 / 0.9 N m s/rad per metre; the
+    quick version coarsens the mesh and keeps the record and the physics."""
+    from pathlib import Path
+
+    from moorfsi.case.loader import load_case_text
+    from moorfsi.validation.roll_decay import _scenario_text
+
+    text = (Path(__file__).parents[1] / "cases" / "fluid_roll_decay.toml").read_text()
+    base = load_case_text(text, source="case").fluid
+    full = load_case_text(_scenario_text(text, 0.275, quick=False), source="full").fluid
+    quick = load_case_text(_scenario_text(text, 0.0, quick=True), source="quick").fluid
+    assert full.bodies[0].pitch_damping == pytest.approx(0.275 / 0.9, rel=1e-5)
+    assert full.tank == base.tank and full.duration == base.duration
+    assert quick.bodies[0].pitch_damping == 0.0 and quick.duration == base.duration
+    assert (quick.tank.h_surface, quick.bodies[0].h_wall) == (0.02, 0.01)
+    assert quick.rotational_viscosity == base.rotational_viscosity

@@ -32,6 +32,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from moorfsi.validation._plots import finish_figure  # noqa: E402
+from moorfsi.validation._side_by_side import replace_keys  # noqa: E402
 from moorfsi.validation.registry import Metric, ValidationContext, validation_case  # noqa: E402
 
 RADIUS = 0.0762
@@ -112,10 +113,8 @@ def heave_decay(ctx: ValidationContext) -> dict[str, Metric]:
     text = case_path.read_text()
     duration = 1.25 if ctx.quick else 4.0      # quick: two periods (two crests)
     if ctx.quick:      # a coarser mesh and a shorter record; the physics and case are the same
-        for key, value in {"duration": str(duration), "h_surface": "0.02", "h_wall": "0.01", "h_far": "0.2",
-                           "added_mass_every": "5", "dt_max": "4e-3"}.items():
-            text = "\n".join(f"{key} = {value}" if line.split("=")[0].strip() == key else line
-                             for line in text.splitlines())
+        text = replace_keys(text, {"duration": str(duration), "h_surface": "0.02", "h_wall": "0.01",
+                                   "h_far": "0.2", "added_mass_every": "5", "dt_max": "4e-3"})
     run_path = Path(ctx.out_dir) / "case.toml"
     run_path.write_text(text)
     case = load_case_text(text, source=str(run_path))
