@@ -317,11 +317,6 @@ class MultibodySystem:
                     self._mutual_estimate[(body.name, other.name)] = \
                         float(scale) * matrix[6 * k:6 * k + 6, 6 * l:6 * l + 6].copy()
 
-    def clear_coupled_added_mass_estimate(self) -> None:
-        """Drop the mutual blocks of :meth:`set_coupled_added_mass_estimate` (each body's own
-        block stays on the body)."""
-        self._mutual_estimate = {}
-
     def step(self, dt: float, external_forces: Mapping[str, Sequence[float]] | None = None) -> dict:
         """Advance by ``dt`` (s) in ``substeps`` sub-steps and return the new state.
 
@@ -486,9 +481,8 @@ class MultibodySystem:
             triplets.add(cols, cols, body.mass_matrix())
         for (name, other), block in self._mutual_estimate.items():
             body_k, body_l = self.body(name), self.body(other)
-            T_k, T_l = np.eye(6), np.eye(6)
-            T_k[3:, 3:], T_l[3:, 3:] = body_k.rotation(), body_l.rotation()
-            triplets.add(self._columns[id(body_k)], self._columns[id(body_l)], T_k.T @ block @ T_l)
+            triplets.add(self._columns[id(body_k)], self._columns[id(body_l)],
+                         body_k.velocity_transform().T @ block @ body_l.velocity_transform())
         for component in self.components:
             cols = self._columns[id(component)]
             triplets.add(cols, cols, component.mass_matrix())

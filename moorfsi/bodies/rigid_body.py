@@ -188,10 +188,15 @@ class RigidBody:
             return np.zeros((6, 6))
         return self.added_mass_scale * self.added_mass_estimate
 
-    def to_generalized(self, matrix_global) -> np.ndarray:
-        """Rotate a 6x6 global-axes matrix into u = (v, omega_b) coordinates: T^T A T."""
+    def velocity_transform(self) -> np.ndarray:
+        """T with (v, omega_global) = T u, u = (v, omega_b): identity and the rotation."""
         T = np.eye(6)
         T[3:, 3:] = self.rotation()
+        return T
+
+    def to_generalized(self, matrix_global) -> np.ndarray:
+        """Rotate a 6x6 global-axes matrix into u = (v, omega_b) coordinates: T^T A T."""
+        T = self.velocity_transform()
         return T.T @ matrix_global @ T
 
     def mass_matrix(self, include_stabilisation: bool = True) -> np.ndarray:

@@ -95,8 +95,9 @@ class FluidBody(Strict):
     surge, heave, pitch.  ``pivot`` (x, z): locked translations act there (a hinge with
     only pitch free).  ``pitch_damping``: a linear damper on the pitch rate (N m s/rad per
     metre).  ``surge_stiffness``: a horizontal spring on the centre of gravity (N/m per
-    metre; a soft mooring that keeps a free body from drifting off).  The run starts displaced by ``initial_surge``, ``initial_heave`` (m) and
-    ``initial_pitch_deg`` (degrees, about +y) from where the body was meshed."""
+    metre; a soft mooring that keeps a free body from drifting off).  The run starts
+    displaced by ``initial_surge``, ``initial_heave`` (m) and ``initial_pitch_deg``
+    (degrees, about +y) from where the body was meshed."""
 
     name: Annotated[str, Field(min_length=1, pattern=r"^[A-Za-z][A-Za-z0-9_]*$")]
     shape: Literal["rectangle", "circle", "polygon"]
