@@ -15,8 +15,10 @@ def run_side_by_side(case_texts: dict[str, str], out_dir: Path) -> dict[str, int
     for label, text in case_texts.items():
         folder = Path(out_dir) / label
         folder.mkdir(parents=True, exist_ok=True)
-        if "[fluid]\nthreads" not in text:
-            text = text.replace("[fluid]\n", "[fluid]\nthreads = 1\n", 1)
+        # one NGSolve thread per run: the case's own threads key set, or one added
+        has_threads = any(line.split("=")[0].strip() == "threads" for line in text.splitlines())
+        text = replace_keys(text, {"threads": "1"}) if has_threads else \
+            text.replace("[fluid]\n", "[fluid]\nthreads = 1\n", 1)
         (folder / "case.toml").write_text(text)
         log = open(folder / "run.log", "w")
         command = [sys.executable, "-c", "import sys; from moorfsi.cli import main; sys.exit(main())",
