@@ -134,9 +134,12 @@ class FluidRun:
                               "from the cache)")
                 compiling = False
             self.last_volume = info.water_volume
-            # t, gauges 10 digits; the volume 12 (its changes are small); dt 6, CFL 4
+            # t, gauges 10 digits; the volume 12 (its changes are small); dt 6, CFL 4.  The
+            # volume is the mass correction's integral of the new phi (over the smoothing band
+            # plus the all-water elements: the whole-mesh integral to roundoff, at a tenth of
+            # its cost; a whole-mesh integral here was 13 % of a coupled step)
             row = [f"{info.time:.10g}", f"{info.dt:.6g}", f"{info.cfl:.4g}",
-                   f"{solver.water_volume():.12g}"]
+                   f"{info.water_volume:.12g}"]
             row += [f"{gauge(solver):.10g}" for gauge in self.gauges.values()]
             if self.vtk is not None and fluid.output_every and solver.step_count % fluid.output_every == 0:
                 self.vtk.Do(time=solver.time)
