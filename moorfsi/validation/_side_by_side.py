@@ -3,15 +3,23 @@ NGSolve thread each), so two runs on a two-core machine take the wall time of on
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 
-def run_side_by_side(case_texts: dict[str, str], out_dir: Path) -> dict[str, int]:
-    """Write each case text to ``out_dir/<label>/case.toml``, run them all at once (output in
-    ``out_dir/<label>/run``, log in ``run.log``) and return each run's exit status."""
-    processes = {}
+def run_side_by_side(case_texts: dict[str, str], out_dir: Path, max_parallel: int | None = None,
+                     resume: bool = False) -> dict[str, int]:
+    """Write each case text to ``out_dir/<label>/case.toml``, run them (output in
+    ``out_dir/<label>/run``, log in ``run.log``) and return each run's exit status.
+
+    ``max_parallel``: at most this many runs at once (the next starts when one ends; None:
+    all at once).  ``resume``: a run whose folder already holds a complete run of the same
+    case text is not run again (status 0), so a validation stopped half-way and restarted
+    only runs what is missing."""
+    pending, status = [], {}
     for label, text in case_texts.items():
         folder = Path(out_dir) / label
         folder.mkdir(parents=True, exist_ok=True)
@@ -19,23 +27,66 @@ def run_side_by_side(case_texts: dict[str, str], out_dir: Path) -> dict[str, int
         has_threads = any(line.split("=")[0].strip() == "threads" for line in text.splitlines())
         text = replace_keys(text, {"threads": "1"}) if has_threads else \
             text.replace("[fluid]\n", "[fluid]\nthreads = 1\n", 1)
-        (folder / "case.toml").write_text(text)
-        log = open(folder / "run.log", "w")
-        command = [sys.executable, "-c", "import sys; from moorfsi.cli import main; sys.exit(main())",
-                   "run", str(folder / "case.toml"), "--out", str(folder / "run")]
-        processes[label] = (subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT), log)
-    status = {}
+        case_file = folder / "case.toml"
+        if resume and _complete(folder / "run") and case_file.exists() and case_file.read_text() == text:
+            status[label] = 0
+            continue
+        case_file.write_text(text)
+        pending.append(label)
+    limit = len(pending) if max_parallel is None else max(1, int(max_parallel))
+    running = {}
     try:
-        for label, (process, log) in processes.items():
-            status[label] = process.wait()
-            log.close()
+        while pending or running:
+            while pending and len(running) < limit:
+                label = pending.pop(0)
+                folder = Path(out_dir) / label
+                log = open(folder / "run.log", "w")
+                command = [sys.executable, "-c", "import sys; from moorfsi.cli import main; sys.exit(main())",
+                           "run", str(folder / "case.toml"), "--out", str(folder / "run")]
+                running[label] = (subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT), log)
+            for label, (process, log) in list(running.items()):
+                if process.poll() is not None:
+                    status[label] = process.returncode
+                    log.close()
+                    del running[label]
+            if running:
+                time.sleep(0.5)
     finally:        # stopped (Ctrl-C, a kill): the runs stop too, not left running alone
-        for process, log in processes.values():
+        for process, log in running.values():
             if process.poll() is None:
                 process.terminate()
                 process.wait()
             log.close()
-    return status
+    return {label: status[label] for label in case_texts}
+
+
+def _complete(run_folder: Path) -> bool:
+    """Whether ``run_folder`` holds a run that finished (its run.json says complete)."""
+    try:
+        return bool(json.loads((run_folder / "run.json").read_text()).get("complete"))
+    except (OSError, ValueError):
+        return False
+
+
+def replace_in_table(text: str, header: str, changes: dict[str, str], occurrence: int = 0) -> str:
+    """The case text with each ``key = value`` line of ``changes`` set to its new value in
+    the ``occurrence``-th table headed ``header`` (``"[waves]"``, ``"[[fluid.zones]]"``: 0 the
+    first).  Raises KeyError naming the header or the key when it is not there."""
+    lines = text.splitlines()
+    starts = [i for i, line in enumerate(lines) if line.split("#")[0].strip() == header]
+    if occurrence >= len(starts):
+        raise KeyError(f"the case has {len(starts)} table(s) {header}, not {occurrence + 1}")
+    start = starts[occurrence]
+    end = next((i for i in range(start + 1, len(lines)) if lines[i].lstrip().startswith("[")), len(lines))
+    missing = set(changes)
+    for i in range(start + 1, end):
+        key = lines[i].split("=")[0].strip()
+        if "=" in lines[i] and key in changes:
+            lines[i] = f"{key} = {changes[key]}"
+            missing.discard(key)
+    if missing:
+        raise KeyError(f"{header} (table {occurrence + 1}) has no key(s) {sorted(missing)}")
+    return "\n".join(lines) + "\n"
 
 
 def replace_keys(text: str, changes: dict[str, str]) -> str:
