@@ -102,7 +102,8 @@ FLUID_RTOL = RTOL
 FLUID = {"run/fluid_sloshing-short", "run/fluid_wave_tank-short", "validate/still-water",
          "validate/sloshing", "validate/wave-tank", "run/fluid_heave_decay-short",
          "validate/added-mass-effect", "validate/heave-decay", "run/fluid_roll_decay-short",
-         "run/fluid_box_in_waves-short", "validate/added-mass-cluster", "run/fluid_roll_rao-short"}
+         "run/fluid_box_in_waves-short", "validate/added-mass-cluster", "run/fluid_roll_rao-short",
+         "run/fluid_focused_wave-short"}
 
 
 def rtol_for(name: str) -> float:
@@ -134,6 +135,8 @@ MODIFY = {
     "fluid_box_in_waves": {"fluid.duration": 0.04, "fluid.threads": 1},
     # the caisson in a regular wave (issue 15, V.4.3): 18.6 s -> 8 steps of about 2.4 ms
     "fluid_roll_rao": {"fluid.duration": 0.02, "fluid.threads": 1},
+    # the hull under the focused wave (issue 15, V.4.4): 20 s -> 8 steps of 2.5 ms
+    "fluid_focused_wave": {"fluid.duration": 0.02, "fluid.threads": 1},
 }
 # cases/oc4_potential.toml (issue 17) is recorded by its waves/ entry only: its run starts
 # with a Capytaine solve, whose threaded LAPACK gives run-to-run differences of ~1e-9
@@ -152,7 +155,7 @@ SLOW = {
     "run/fluid_heave_decay-short", "validate/added-mass-effect", "validate/added-mass-pair",
     "validate/added-mass-square", "validate/heave-decay",
     "run/fluid_roll_decay-short", "run/fluid_box_in_waves-short", "validate/added-mass-cluster",
-    "run/fluid_roll_rao-short",
+    "run/fluid_roll_rao-short", "run/fluid_focused_wave-short",
 }
 
 
