@@ -113,3 +113,14 @@ def test_roll_rao_quick_runs_and_is_scored(tmp_path):
     assert metrics["n_waves"]["value"] == 2
     assert np.isfinite(metrics["max_rel_diff_vs_thesis"]["value"])
     assert all(0.5 < ratio < 1.5 for ratio in metrics["incident_height_ratio"]["value"])
+
+
+def test_side_by_side_resume_keeps_a_diverged_run_diverged(tmp_path):
+    # a diverged serial run diverges again: skipped on a rerun, with the diverged status 1
+    text = "[fluid]\nduration = 1.0\n"
+    folder = tmp_path / "diverged"
+    (folder / "run").mkdir(parents=True)
+    (folder / "case.toml").write_text(text.replace("[fluid]\n", "[fluid]\nthreads = 1\n", 1))
+    (folder / "run" / "run.json").write_text(json.dumps({"complete": False, "diverged": "step collapsed"}))
+    assert run_side_by_side({"diverged": text}, tmp_path, max_parallel=1, resume=True) == {"diverged": 1}
+    assert not (folder / "run.log").exists()

@@ -11,14 +11,15 @@ from pathlib import Path
 
 
 def run_side_by_side(case_texts: dict[str, str], out_dir: Path, max_parallel: int | None = None,
-                     resume: bool = False) -> dict[str, int]:
+                     resume: bool = False, skipped: list | None = None) -> dict[str, int]:
     """Write each case text to ``out_dir/<label>/case.toml``, run them (output in
     ``out_dir/<label>/run``, log in ``run.log``) and return each run's exit status.
 
     ``max_parallel``: at most this many runs at once (the next starts when one ends; None:
-    all at once).  ``resume``: a run whose folder already holds a complete run of the same
-    case text is not run again (status 0), so a validation stopped half-way and restarted
-    only runs what is missing."""
+    all at once).  ``resume``: a run whose folder already holds a finished run of the same
+    case text is not run again (status 0 if it completed, 1 if it diverged: a serial run
+    of the same case diverges again), so a validation stopped half-way and restarted only
+    runs what is missing; the labels not run again are appended to ``skipped``."""
     pending, status = [], {}
     for label, text in case_texts.items():
         folder = Path(out_dir) / label
@@ -28,8 +29,11 @@ def run_side_by_side(case_texts: dict[str, str], out_dir: Path, max_parallel: in
         text = replace_keys(text, {"threads": "1"}) if has_threads else \
             text.replace("[fluid]\n", "[fluid]\nthreads = 1\n", 1)
         case_file = folder / "case.toml"
-        if resume and _complete(folder / "run") and case_file.exists() and case_file.read_text() == text:
-            status[label] = 0
+        finished = _finished(folder / "run") if resume else None
+        if finished is not None and case_file.exists() and case_file.read_text() == text:
+            status[label] = finished
+            if skipped is not None:
+                skipped.append(label)
             continue
         case_file.write_text(text)
         pending.append(label)
@@ -60,12 +64,16 @@ def run_side_by_side(case_texts: dict[str, str], out_dir: Path, max_parallel: in
     return {label: status[label] for label in case_texts}
 
 
-def _complete(run_folder: Path) -> bool:
-    """Whether ``run_folder`` holds a run that finished (its run.json says complete)."""
+def _finished(run_folder: Path) -> int | None:
+    """The exit status of the run in ``run_folder`` if it finished (0: its run.json says
+    complete, 1: diverged), None if it did not (or there is none)."""
     try:
-        return bool(json.loads((run_folder / "run.json").read_text()).get("complete"))
+        record = json.loads((run_folder / "run.json").read_text())
     except (OSError, ValueError):
-        return False
+        return None
+    if record.get("complete"):
+        return 0
+    return 1 if record.get("diverged") else None
 
 
 def replace_in_table(text: str, header: str, changes: dict[str, str], occurrence: int = 0) -> str:
@@ -97,3 +105,11 @@ def replace_keys(text: str, changes: dict[str, str]) -> str:
         key = line.split("=")[0].strip()
         lines.append(f"{key} = {changes[key]}" if "=" in line and key in changes else line)
     return "\n".join(lines) + "\n"
+
+
+def wall_text(wall: float | None, skipped: list) -> str:
+    """How long a validation's runs took (s), or which of them an earlier invocation had
+    finished (``wall`` None: they were not rerun, so this invocation did not time them)."""
+    if wall is not None:
+        return f"{wall:.0f} s wall"
+    return f"runs {skipped} finished by an earlier invocation (not rerun), so no wall time here"

@@ -22,9 +22,10 @@ window, zero-padded to 1/16 of the record's resolution) between 0.3 and 3 Hz, re
 parabola through the peak bin and its neighbours.  Metrics: ``heave_peak_hz``,
 ``roll_peak_hz``, ``stable_unstabilised`` (False is what the thesis found),
 ``steps_to_failure_unstabilised``, ``stable_with_stabilisation``, the added masses at t = 0,
-the largest heave and roll, the largest crest at the gauges and its time.  The quick
-version runs the coarser mesh of ``roll-decay --quick`` (h = 2.5 cm at the surface) for the
-same record.
+the largest heave and roll, the largest crest at the gauges and its time.  A stabilised
+run that diverges after ``MINIMUM_RECORD`` (3 s past the focus) is analysed over the record
+it has and scored ``stable_with_stabilisation`` False.  The quick version runs a coarser
+mesh (h = 2.5 cm at the surface, 1.25 cm on the hull) for the same record.
 """
 
 from __future__ import annotations
@@ -40,7 +41,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from moorfsi.validation._plots import finish_figure  # noqa: E402
-from moorfsi.validation._side_by_side import replace_in_table, replace_keys, run_side_by_side  # noqa: E402
+from moorfsi.validation._side_by_side import replace_in_table, replace_keys, run_side_by_side, wall_text  # noqa: E402
 from moorfsi.validation.registry import Metric, ValidationContext, validation_case  # noqa: E402
 
 WIDTH = 0.29                        # m, the body's width across the tank
@@ -50,19 +51,26 @@ ROLL_PEAK_HZ_THESIS = 1.00 * (1 - 0.0667)
 THESIS_ADDED_MASS = {"surge": 2.478, "heave": 45.271, "pitch": 0.268}   # kg, kg, kg m^2 (A22, A33, A44)
 UNSTABILISED_DURATION = 0.5         # s: long enough for the lagged added mass to blow up
 EXPERIMENT_TIME_SHIFT = 8.0         # s: our t = 0 is the experiment's t = 8 s (the case file)
+#: s: a stabilised run that diverged is analysed if it got this far (3 s past the focus)
+MINIMUM_RECORD = 15.0
 
 
-def peak_frequency(t, signal, f_min: float = 0.3, f_max: float = 3.0, pad: int = 16) -> float:
-    """Frequency (Hz) of the largest amplitude-spectrum value of ``signal`` (mean removed,
-    Hann window, resampled uniformly and zero-padded ``pad`` times) in [f_min, f_max],
-    refined by the parabola through the peak and its two neighbours."""
+def amplitude_spectrum(t, signal, pad: int = 16) -> tuple[np.ndarray, np.ndarray]:
+    """(frequency Hz, |FFT|) of ``signal`` at the times ``t`` (s; the steps may vary: the
+    record is resampled uniformly first), mean removed, Hann window, zero-padded ``pad``
+    times."""
     t = np.asarray(t, float)
     n = len(t)
     uniform = np.linspace(t[0], t[-1], n)
     y = np.interp(uniform, t, np.asarray(signal, float))
     y = (y - y.mean()) * np.hanning(n)
-    spectrum = np.abs(np.fft.rfft(y, n=pad * n))
-    frequency = np.fft.rfftfreq(pad * n, d=uniform[1] - uniform[0])
+    return np.fft.rfftfreq(pad * n, d=uniform[1] - uniform[0]), np.abs(np.fft.rfft(y, n=pad * n))
+
+
+def peak_frequency(t, signal, f_min: float = 0.3, f_max: float = 3.0, pad: int = 16) -> float:
+    """Frequency (Hz) of the largest value of :func:`amplitude_spectrum` in [f_min, f_max],
+    refined by the parabola through the peak and its two neighbours."""
+    frequency, spectrum = amplitude_spectrum(t, signal, pad)
     band = np.flatnonzero((frequency >= f_min) & (frequency <= f_max))
     k = band[np.argmax(spectrum[band])]
     if 0 < k < len(spectrum) - 1:
@@ -86,15 +94,21 @@ def _texts(text: str, quick: bool) -> dict[str, str]:
 def focused_wave(ctx: ValidationContext) -> dict[str, Metric]:
     text = ctx.case_path("fluid_focused_wave.toml").read_text()
     start = time.perf_counter()
-    status = run_side_by_side(_texts(text, ctx.quick), Path(ctx.out_dir), max_parallel=2, resume=True)
-    wall = time.perf_counter() - start
+    status = run_side_by_side(_texts(text, ctx.quick), Path(ctx.out_dir), max_parallel=2, resume=True,
+                              skipped=(skipped := []))
+    # runs finished by an earlier invocation are not rerun: their time is not this one's
+    wall = None if skipped else time.perf_counter() - start
     ctx.processes = 2
     out = Path(ctx.out_dir)
-    if status["stabilised"] != 0:
-        raise RuntimeError(f"the stabilised run stopped with status {status['stabilised']}; see "
-                           f"{out}/stabilised/run.log")
     runs = {label: np.genfromtxt(out / label / "run" / "motions.csv", delimiter=",", names=True, ndmin=1)
             for label in status}
+    # a stabilised run that diverged after the focus is analysed over the record it has
+    stabilised_json = json.loads((out / "stabilised" / "run" / "run.json").read_text())
+    stable = status["stabilised"] == 0 and bool(stabilised_json.get("complete"))
+    reached = float(runs["stabilised"]["t_s"][-1])
+    if not stable and reached < MINIMUM_RECORD:
+        raise RuntimeError(f"the stabilised run stopped at t = {reached:.3g} s, before {MINIMUM_RECORD} s "
+                           f"(status {status['stabilised']}); see {out}/stabilised/run.log")
     unstabilised_json = json.loads((out / "unstabilised" / "run" / "run.json").read_text())
     stable_unstabilised = status["unstabilised"] == 0 and bool(unstabilised_json.get("complete"))
     steps_unstabilised = int(len(runs["unstabilised"]))
@@ -123,8 +137,11 @@ def focused_wave(ctx: ValidationContext) -> dict[str, Metric]:
     ctx.note("\n".join(lines))
     crest_text = ", ".join(f"{name}: {value:.4f} m at t = {when:.2f} s (experiment's {when + EXPERIMENT_TIME_SHIFT:.2f} s)"
                            for name, (value, when) in crests.items())
-    ctx.note(f"Largest crests at the gauges: {crest_text}.  Both runs {wall:.0f} s wall side by side; the "
-             f"unstabilised one ran {UNSTABILISED_DURATION} s at most ({unstabilised_json.get('diverged', 'no divergence')}).")
+    ctx.note(f"Largest crests at the gauges: {crest_text}.  Both runs side by side: {wall_text(wall, skipped)}; the "
+             f"unstabilised one ran {UNSTABILISED_DURATION} s at most ({unstabilised_json.get('diverged', 'no divergence')}).  "
+             + ("The stabilised run completed." if stable else
+                f"The stabilised run diverged at t = {reached:.4g} s (the experiment's {reached + EXPERIMENT_TIME_SHIFT:.4g} s): "
+                f"{stabilised_json.get('diverged')}; its record up to there is analysed."))
     return {
         "heave_peak_hz": Metric(heave_peak, reference=HEAVE_PEAK_HZ, unit="Hz",
                                 source="experiment (Zhao & Hu), thesis and monolithic code alike (thesis V.4.4)",
@@ -138,8 +155,9 @@ def focused_wave(ctx: ValidationContext) -> dict[str, Metric]:
                                       met=not stable_unstabilised),
         "steps_to_failure_unstabilised": Metric(None if stable_unstabilised else steps_unstabilised,
                                                 goal="reported (thesis: a few iterations)"),
-        "stable_with_stabilisation": Metric(True, reference=True, goal="the whole record",
-                                            source="thesis V.4.4 (stable with AME + IV.17)", met=True),
+        "stable_with_stabilisation": Metric(stable, reference=True, goal="the whole record",
+                                            source="thesis V.4.4 (stable with AME + IV.17)", met=stable),
+        "stabilised_record_s": Metric(reached, unit="s", goal="the case's duration (the analysed record)"),
         "added_mass_heave_0_kg": Metric(added["heave"], reference=THESIS_ADDED_MASS["heave"], unit="kg",
                                         source="thesis V.4.4, A33(0) from its PDE (per 0.29 m of width here)"),
         "added_mass_sway_0_kg": Metric(added["surge"], reference=THESIS_ADDED_MASS["surge"], unit="kg",
@@ -166,10 +184,7 @@ def _plot(ctx, runs, gauges, gauge_names, heave_peak, roll_peak) -> None:
     axes[1, 0].set_title("Motions, with the stabilisation")
     for key, label, peak, reference in (("hull_heave_m", "heave", heave_peak, HEAVE_PEAK_HZ),
                                         ("hull_pitch_deg", "roll", roll_peak, ROLL_PEAK_HZ)):
-        y = d[key] - np.mean(d[key])
-        n = len(y)
-        spectrum = np.abs(np.fft.rfft(y * np.hanning(n), n=16 * n))
-        frequency = np.fft.rfftfreq(16 * n, d=np.mean(np.diff(d["t_s"])))
+        frequency, spectrum = amplitude_spectrum(d["t_s"], d[key])
         axes[0, 1].plot(frequency, spectrum / spectrum.max(), label=f"{label}: peak {peak:.3f} Hz (ref. {reference})")
     axes[0, 1].set_xlim(0, 2.5)
     axes[0, 1].set_xlabel("f (Hz)")
