@@ -124,3 +124,11 @@ def test_side_by_side_resume_keeps_a_diverged_run_diverged(tmp_path):
     (folder / "run" / "run.json").write_text(json.dumps({"complete": False, "diverged": "step collapsed"}))
     assert run_side_by_side({"diverged": text}, tmp_path, max_parallel=1, resume=True) == {"diverged": 1}
     assert not (folder / "run.log").exists()
+
+
+def test_replace_in_table_reads_past_a_multiline_array():
+    # the focused-wave case's vertices run over two lines, the second starting with "["
+    text = ValidationContext.case_path("fluid_focused_wave.toml").read_text()
+    changed = replace_in_table(text, "[[fluid.bodies]]", {"pivot": "[4.0, 0.01]", "h_wall": "0.01"})
+    assert "pivot = [4.0, 0.01]" in changed and "h_wall = 0.01" in changed
+    assert changed.count("[3.9, 0.273]") == 1          # the array's second line is kept

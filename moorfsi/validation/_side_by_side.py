@@ -4,6 +4,7 @@ NGSolve thread each), so two runs on a two-core machine take the wall time of on
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 import time
@@ -76,6 +77,9 @@ def _finished(run_folder: Path) -> int | None:
     return 1 if record.get("diverged") else None
 
 
+_TABLE_HEADER = re.compile(r"^\s*\[\[?\s*[A-Za-z0-9_.\-]+\s*\]\]?\s*(#.*)?$")
+
+
 def replace_in_table(text: str, header: str, changes: dict[str, str], occurrence: int = 0) -> str:
     """The case text with each ``key = value`` line of ``changes`` set to its new value in
     the ``occurrence``-th table headed ``header`` (``"[waves]"``, ``"[[fluid.zones]]"``: 0 the
@@ -85,7 +89,8 @@ def replace_in_table(text: str, header: str, changes: dict[str, str], occurrence
     if occurrence >= len(starts):
         raise KeyError(f"the case has {len(starts)} table(s) {header}, not {occurrence + 1}")
     start = starts[occurrence]
-    end = next((i for i in range(start + 1, len(lines)) if lines[i].lstrip().startswith("[")), len(lines))
+    # the next table header ends it (not a continuation line of an array, "[3.9, 0.27], ...")
+    end = next((i for i in range(start + 1, len(lines)) if _TABLE_HEADER.match(lines[i])), len(lines))
     missing = set(changes)
     for i in range(start + 1, end):
         key = lines[i].split("=")[0].strip()
