@@ -82,7 +82,8 @@ def build_solver(fluid: Fluid, waves=None, environment=None, base_dir=None, *,
                             moving_walls=moving_walls, mesh_velocity=mesh_velocity,
                             wall_condition=wall_condition,
                             rotational_viscosity=fluid.rotational_viscosity,
-                            rotational_smagorinsky=fluid.rotational_smagorinsky)
+                            rotational_smagorinsky=fluid.rotational_smagorinsky,
+                            convection=fluid.convection)
     if maker is not None:
         maker.attach(solver)
     _set_initial_state(solver, fluid)

@@ -200,6 +200,12 @@ class Fluid(Strict):
     #: matrix for all components, the skew part lagged; exact for irrotational flow) or
     #: "full" (coupled implicit; for viscosity-dominated rotational flows)
     viscous_form: Literal["split", "full"] = "split"
+    #: the predictor's convection (TwoPhaseSolver.convection): "explicit" (at the last
+    #: step's velocity, with Taylor-Galerkin streamline diffusion; symmetric matrix, CG) or
+    #: "skew" (Guermond-Quartapelle: implicit skew-symmetric convection and the time
+    #: derivative ((rho^{n+1} + rho^n)/2 u - rho^n u^n)/dt, energy-stable however the
+    #: interface moves; non-symmetric matrix, GMRES)
+    convection: Literal["explicit", "skew"] = "explicit"
     initial: FluidInitial = FluidInitial()
     pressure_gauges: list[list[FiniteFloat]] = []
     elevation_gauges: list[FiniteFloat] = []

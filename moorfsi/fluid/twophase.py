@@ -145,6 +145,7 @@ class TwoPhaseSolver:
     """
 
     VISCOUS_FORMS = ("split", "full")
+    CONVECTIONS = ("explicit", "skew")
     WALL_CONDITIONS = ("no-slip", "slip")
     #: slip walls: the penalty on (u - w).n is SLIP_PENALTY rho h / dt per unit area
     SLIP_PENALTY = 100.0
@@ -163,12 +164,16 @@ class TwoPhaseSolver:
                  compile_forms: bool | None = None, viscous_form: str = "split",
                  moving_walls: Sequence[str] = (), mesh_velocity: GridFunction | None = None,
                  wall_condition: str = "no-slip",
-                 rotational_viscosity: float = 0.0, rotational_smagorinsky: float = 0.0):
+                 rotational_viscosity: float = 0.0, rotational_smagorinsky: float = 0.0,
+                 convection: str = "explicit"):
         if not h_surface > 0:
             raise ValueError(f"h_surface must be > 0, got {h_surface!r}")
         if viscous_form not in self.VISCOUS_FORMS:
             raise ValueError(f"viscous_form must be one of {self.VISCOUS_FORMS}, got {viscous_form!r}")
         self.viscous_form = viscous_form
+        if convection not in self.CONVECTIONS:
+            raise ValueError(f"convection must be one of {self.CONVECTIONS}, got {convection!r}")
+        self.convection = convection
         self.mesh = mesh
         self.dim = mesh.dim
         self.props = properties or FluidProperties()
@@ -339,9 +344,15 @@ class TwoPhaseSolver:
         # u.grad v): it keeps the explicit convection stable (forward Euler alone amplifies
         # by 1 + (|u| k dt)^2 per step: sloshing grew x2 per 0.25 s without it) and the
         # matrix symmetric
-        old_correction = self._previous_dt * grad(self.increment) / rho_old   # u~n = u*n - correction
-        force = (rho / dt * (self.velocity - old_correction) - rho * (grad(self._advected) * self._advecting)
-                 - grad(self.pressure_d) + self.gravity_force)
+        skew = self.convection == "skew"
+        if skew:
+            # rho^n u~n = rho^n u*n - dt^n grad psi^n: the 1/rho of the correction cancels
+            force = (rho_old / dt * self.velocity - self._previous_dt / dt * grad(self.increment)
+                     - grad(self.pressure_d) + self.gravity_force)
+        else:
+            old_correction = self._previous_dt * grad(self.increment) / rho_old   # u~n = u*n - correction
+            force = (rho / dt * (self.velocity - old_correction) - rho * (grad(self._advected) * self._advecting)
+                     - grad(self.pressure_d) + self.gravity_force)
         if any(zone.target_velocity is not None for zone in self.relaxation_zones):
             force = force + rho * relaxation_target
         rhs = force * v
@@ -360,16 +371,26 @@ class TwoPhaseSolver:
                 # transposed part at u~n (zero in total for irrotational flow)
                 viscous = viscous + rho * nu_r * grad(u) * grad(v_component)
                 rhs = rhs + rho * nu_r * InnerProduct(gradient.trans, grad(v))
-            self._m = ngsolve.BilinearForm(self._component_space, symmetric=True)
+            self._m = ngsolve.BilinearForm(self._component_space, symmetric=not skew)
         else:
             v_component = v
             viscous = 2 * self.mu * InnerProduct(Sym(grad(u)), Sym(grad(v)))
             nu_r = self._rotational_nu(grad(self._advected))
             if nu_r is not None:
                 viscous = viscous + rho * nu_r * InnerProduct(grad(u) - grad(u).trans, grad(v))
-            self._m = ngsolve.BilinearForm(self.V, symmetric=True)
-        matrix = (rho / dt * u * v_component + viscous
-                  + rho * dt / 2 * (grad(u) * self._advecting) * (grad(v_component) * self._advecting))
+            self._m = ngsolve.BilinearForm(self.V, symmetric=not skew)
+        if skew:
+            # Guermond-Quartapelle: ((rho^{n+1} + rho^n)/2 u* - rho^n u~n)/dt plus the
+            # skew-symmetric convection (1/2)[rho^n (c.grad u*).v - rho^n (c.grad v).u*],
+            # c = u~n - w: tested with u* it gives the kinetic energy change
+            # (rho^{n+1}|u*|^2 - rho^n|u~n|^2)/(2 dt) + dissipation, whatever the level set
+            # did to rho, so no energy enters where the interface moved (docs/fluid.md)
+            c = self._advecting
+            convective = (grad(u) * c) * v_component - (grad(v_component) * c) * u
+            matrix = (rho + rho_old) / (2 * dt) * u * v_component + viscous + rho_old / 2 * convective
+        else:
+            matrix = (rho / dt * u * v_component + viscous
+                      + rho * dt / 2 * (grad(u) * self._advecting) * (grad(v_component) * self._advecting))
         if self.relaxation_zones:
             matrix = matrix + rho * relaxation_rate * u * v_component
         self._m += compiled(matrix) * self.dx
@@ -603,11 +624,11 @@ class TwoPhaseSolver:
             return
         jacobi = parallel.jacobi(self._m, self.V)
         self._scaled_rhs.data = jacobi * self._f.vec
-        threshold = self.VELOCITY_TOLERANCE * math.sqrt(abs(ngsolve.InnerProduct(self._scaled_rhs, self._f.vec)))
+        threshold = self.VELOCITY_TOLERANCE * math.sqrt(abs(self._rhs_norm_squared(self._scaled_rhs, self._f.vec)))
         if threshold == 0.0:
             guess[:] = 0.0
             return
-        solver = ngsolve.krylovspace.CGSolver(self._m.mat, jacobi, tol=None, atol=threshold, maxiter=2000)
+        solver = self._krylov(self._m.mat, jacobi, threshold)
         solver.Solve(rhs=self._f.vec, sol=guess, initialize=False)
         self.velocity_iterations = solver.iterations
 
@@ -634,7 +655,7 @@ class TwoPhaseSolver:
                 lift.SetParallelStatus(velocity_status)
                 rhs.data -= matrix * lift
             scaled.data = preconditioner * rhs
-            squared_norm += abs(ngsolve.InnerProduct(scaled, rhs))
+            squared_norm += abs(self._rhs_norm_squared(scaled, rhs))
         threshold = self.VELOCITY_TOLERANCE * math.sqrt(squared_norm / self.dim)
         if threshold == 0.0:
             velocity_all[:] = 0.0
@@ -643,11 +664,27 @@ class TwoPhaseSolver:
         for part, preconditioner, rhs in zip(self._component_slices, jacobi, self._component_rhs):
             solution.FV().NumPy()[:] = velocity_all[part]
             solution.SetParallelStatus(velocity_status)
-            solver = ngsolve.krylovspace.CGSolver(matrix, preconditioner, tol=None, atol=threshold, maxiter=2000)
+            solver = self._krylov(matrix, preconditioner, threshold)
             solver.Solve(rhs=rhs, sol=solution, initialize=False)
             solution.Cumulate()
             velocity_all[part] = solution.FV().NumPy()
             self.velocity_iterations += solver.iterations
+
+    def _rhs_norm_squared(self, scaled, rhs) -> float:
+        """The squared norm the predictor's stop is relative to: <J f, f> for CG (the
+        preconditioned norm CG measures), |J f|^2 for GMRES (left-preconditioned: it
+        measures the Euclidean norm of J r); J the Jacobi preconditioner."""
+        if self.convection == "skew":
+            return ngsolve.InnerProduct(scaled, scaled)
+        return ngsolve.InnerProduct(scaled, rhs)
+
+    def _krylov(self, matrix, preconditioner, threshold: float):
+        """CG for the symmetric predictor (explicit convection), GMRES for the
+        non-symmetric one (convection="skew"); both stop at ``threshold`` (absolute)."""
+        if self.convection == "skew":
+            return ngsolve.krylovspace.GMResSolver(matrix, preconditioner, tol=None, atol=threshold,
+                                                   maxiter=2000, restart=50)
+        return ngsolve.krylovspace.CGSolver(matrix, preconditioner, tol=None, atol=threshold, maxiter=2000)
 
     def _extrapolate_velocity(self, t_new: float) -> None:
         """Store u*^n (at self.time) and overwrite self.velocity with the Lagrange
