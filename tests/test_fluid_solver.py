@@ -105,32 +105,37 @@ def test_simulate_records_gauges_and_writes_vtk(tmp_path):
     assert list(tmp_path.glob("tank*.pvd")) and list(tmp_path.glob("tank*.vtu"))
 
 
-def stepped_sloshing_solver(steps: int, h: float = 0.005, viscous_form: str = "split"):
+def stepped_sloshing_solver(steps: int, h: float = 0.005, viscous_form: str = "split",
+                            convection: str = "explicit"):
     """Inviscid first-mode sloshing (0.1 m tank, 5 mm amplitude) after `steps` steps of 2 ms."""
     mesh = tank_mesh(Tank(length=0.1, height=0.1, depth=0.05, h_far=h, h_surface=h))
-    solver = TwoPhaseSolver(mesh, h, FluidProperties(nu_water=0, nu_air=0), viscous_form=viscous_form)
+    solver = TwoPhaseSolver(mesh, h, FluidProperties(nu_water=0, nu_air=0), viscous_form=viscous_form,
+                            convection=convection)
     solver.set_initial(ngsolve.y - 0.005 * ngsolve.cos(np.pi / 0.1 * ngsolve.x))
     for _ in range(steps):
         solver.step(0.002)
     return solver
 
 
-@pytest.mark.parametrize("viscous_form", ["split", "full"])
-def test_predictor_iterative_solve_matches_direct_solve(viscous_form):
-    """CG + Jacobi from the extrapolated guess reaches the direct solution of the predictor
-    (split: of each component's system with the shared scalar matrix)."""
-    solver = stepped_sloshing_solver(3, viscous_form=viscous_form)
+@pytest.mark.parametrize("viscous_form, convection",
+                         [("split", "explicit"), ("full", "explicit"), ("split", "skew"), ("full", "skew")])
+def test_predictor_iterative_solve_matches_direct_solve(viscous_form, convection):
+    """CG (GMRES for the non-symmetric skew predictor) + Jacobi from the extrapolated guess
+    reaches the direct solution of the predictor (split: of each component's system with
+    the shared scalar matrix)."""
+    solver = stepped_sloshing_solver(3, viscous_form=viscous_form, convection=convection)
+    direct_inverse = "sparsecholesky" if convection == "explicit" else "umfpack"
     captured = {}
     solve = solver._solve_predictor
 
     def capture():
         solve()
         if viscous_form == "full":
-            inverse = solver._m.mat.Inverse(solver.V.FreeDofs(), inverse="sparsecholesky")
+            inverse = solver._m.mat.Inverse(solver.V.FreeDofs(), inverse=direct_inverse)
             captured["direct"] = (inverse * solver._f.vec).Evaluate().FV().NumPy().copy()
         else:
             captured["direct"] = np.concatenate([
-                (solver._m.mat.Inverse(free, inverse="sparsecholesky") * rhs).Evaluate().FV().NumPy()
+                (solver._m.mat.Inverse(free, inverse=direct_inverse) * rhs).Evaluate().FV().NumPy()
                 for free, rhs in zip(solver._component_free, solver._component_rhs)])
         captured["iterative"] = solver.velocity.vec.FV().NumPy().copy()
     solver._solve_predictor = capture
@@ -148,6 +153,44 @@ def test_bad_viscous_form_is_a_clear_error():
     mesh = tank_mesh(Tank(length=0.1, height=0.1, depth=0.05, h_far=0.02, h_surface=0.02))
     with pytest.raises(ValueError, match="viscous_form must be one of .*'split'.*got 'lagged'"):
         TwoPhaseSolver(mesh, 0.02, viscous_form="lagged")
+    with pytest.raises(ValueError, match="convection must be one of .*'skew'.*got 'upwind'"):
+        TwoPhaseSolver(mesh, 0.02, convection="upwind")
+
+
+def _vortex_kinetic_energies(convection: str, steps: int = 60):
+    """Kinetic energy 1/2 int rho |u~|^2 (J/m) after each step of an inviscid air-water
+    vortex without gravity: stream function A sin^2(pi x/L) sin^2(pi (z + D)/H), zero on
+    every wall, which winds the interface z = 0 up (0.2 m x 0.1 m tank, h = 1 cm, CFL 0.5)."""
+    import math
+    from ngsolve import CF, sin, x, y
+    L, H, D, h, A = 0.2, 0.1, 0.05, 0.01, 0.02
+    mesh = tank_mesh(Tank(length=L, height=H, depth=D, h_far=h, h_surface=h))
+    solver = TwoPhaseSolver(mesh, h, FluidProperties(nu_water=0.0, nu_air=0.0, gravity=0.0),
+                            air_artificial_viscosity=0.0, convection=convection)
+    sx, sz = sin(math.pi * x / L), sin(math.pi * (y + D) / H)
+    solver.set_initial(y, CF((A * math.pi / H * sx * sx * sin(2 * math.pi * (y + D) / H),
+                              -A * math.pi / L * sin(2 * math.pi * x / L) * sz * sz)))
+    dt = 0.5 * h / (A * math.pi / H)
+    energies = []
+    for _ in range(steps):
+        solver.step(dt)
+        energies.append(0.5 * ngsolve.Integrate(solver.rho * solver.corrected_velocity ** 2, mesh, order=6))
+    return np.array(energies)
+
+
+def test_skew_convection_never_adds_kinetic_energy():
+    """convection="skew" (Guermond-Quartapelle): with no gravity and no viscosity, the
+    kinetic energy may only fall, step by step, however the interface moves (the scheme's
+    energy inequality; measured: falls every step, to 0.14 of the first after 60 steps,
+    the backward-Euler dissipation of a flow that turns over in ~20 steps).  The explicit
+    convection with rho^{n+1} in the time derivative adds energy where the interface moves
+    into the air's fast velocity field (measured x1e10 in 60 steps): the same test fails
+    for it, and that is the instability of the coupled runs (docs/fluid.md)."""
+    skew = _vortex_kinetic_energies("skew")
+    assert np.all(np.diff(skew) <= 1e-12 * skew[0])
+    assert skew[-1] > 0.05 * skew[0]
+    explicit = _vortex_kinetic_energies("explicit")
+    assert explicit.max() > 10 * explicit[0]
 
 
 @pytest.mark.slow
