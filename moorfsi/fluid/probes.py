@@ -1,7 +1,9 @@
 """Gauges: point probes (pressure, velocity), free-surface elevation, water volume.
 
-Point lookup uses NGSolve's ``mesh(x, z)``, which searches the UNDEFORMED mesh: on a
-moving mesh (SetDeformation) locate points yourself.
+Point lookup uses NGSolve's ``mesh(x, z)``, which searches the UNDEFORMED mesh.  On a
+moving (ALE) mesh give the probes the mesh ``deformation``: they then find their points on
+the present mesh at every call, by the walk of :mod:`moorfsi.fluid.localisation` from the
+elements of the last call (serial meshes).
 
 On a distributed mesh (mpirun) each point lives on one process (or a few, on the
 boundary between pieces): it is evaluated where found and the values are reduced over
@@ -19,16 +21,40 @@ from moorfsi.fluid import parallel
 class PointProbe:
     """Value of a CoefficientFunction at fixed points.  points: (n, dim) array in m."""
 
-    def __init__(self, mesh: ngsolve.Mesh, points):
+    def __init__(self, mesh: ngsolve.Mesh, points, deformation: ngsolve.GridFunction | None = None):
         self.mesh = mesh
         self.points = np.atleast_2d(np.asarray(points, dtype=float))
-        self._mapped, self._found = parallel.locate(mesh, self.points)
-        for p, inside in zip(self.points, parallel.found_anywhere(self._found, mesh)):
+        self._moving = _MovingPoints(mesh, self.points, deformation) if deformation is not None else None
+        if self._moving is not None:
+            found = self._moving.location.found
+        else:
+            self._mapped, self._found = parallel.locate(mesh, self.points)
+            found = parallel.found_anywhere(self._found, mesh)
+        for p, inside in zip(self.points, found):
             if not inside:
                 raise ValueError(f"PointProbe: point {tuple(p)} lies outside the mesh")
 
     def __call__(self, field) -> np.ndarray:
+        if self._moving is not None:
+            return self._moving(field)
         return parallel.evaluate_at(field, self._mapped, self._found, self.mesh)
+
+
+class _MovingPoints:
+    """Fixed points (n, dim), m, on a moving mesh: located again at every call from the
+    last call's elements (nan where a point is outside the present mesh, e.g. inside a
+    body that moved over it)."""
+
+    def __init__(self, mesh, points, deformation):
+        from moorfsi.fluid.localisation import PointLocator
+
+        self.points = np.asarray(points, dtype=float)
+        self.locator = PointLocator(mesh, deformation)
+        self.location = self.locator.locate(self.points)
+
+    def __call__(self, field) -> np.ndarray:
+        self.location = self.locator.locate(self.points, start=self.location.elements)
+        return self.locator.evaluate(field, self.location)
 
 
 class ElevationGauge:
@@ -36,16 +62,25 @@ class ElevationGauge:
     a vertical line sampled at ``samples`` points between z_bottom and z_top."""
 
     def __init__(self, mesh: ngsolve.Mesh, horizontal_positions, z_bottom: float, z_top: float,
-                 samples: int = 200):
+                 samples: int = 200, deformation: ngsolve.GridFunction | None = None):
         self.z = np.linspace(z_bottom, z_top, samples)
         positions = np.atleast_2d(np.asarray(horizontal_positions, dtype=float).reshape(len(horizontal_positions), -1))
         self.positions = positions
         self.mesh = mesh
-        self._lines, self._found = parallel.locate(mesh, [(*pos, zz) for pos in positions for zz in self.z])
+        points = [(*pos, zz) for pos in positions for zz in self.z]
+        if deformation is not None:
+            self._moving = _MovingPoints(mesh, points, deformation)
+        else:
+            self._moving = None
+            self._lines, self._found = parallel.locate(mesh, points)
 
     def __call__(self, phi) -> np.ndarray:
         out = np.full(len(self.positions), np.nan)
-        samples = parallel.evaluate_at(phi, self._lines, self._found, self.mesh).reshape(len(self.positions), -1)
+        if self._moving is not None:
+            samples = self._moving(phi)
+        else:
+            samples = parallel.evaluate_at(phi, self._lines, self._found, self.mesh)
+        samples = np.asarray(samples).reshape(len(self.positions), -1)
         for i, values in enumerate(samples):
             change = np.nonzero((values[:-1] < 0) & (values[1:] >= 0))[0]
             if len(change):

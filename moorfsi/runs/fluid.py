@@ -52,16 +52,19 @@ class FluidRun:
                                                       base_dir=base_dir)
         self.distributed = parallel.is_distributed(solver.mesh)
         tank = fluid.tank
+        # on an ALE mesh the gauges find their points on the moved mesh at every step
+        motion = getattr(self.coupling, "mesh_motion", None)
+        deformation = None if motion is None else motion.deformation
         self.gauges = {}
         for k, point in enumerate(fluid.pressure_gauges):
             try:
-                probe = PointProbe(solver.mesh, [point])
+                probe = PointProbe(solver.mesh, [point], deformation=deformation)
             except ValueError:
                 raise ValueError(f"fluid.pressure_gauges.{k} = {point}: outside the tank") from None
             self.gauges[f"pressure_{k}_Pa"] = lambda s, probe=probe: probe(s.pressure)[0]
         if fluid.elevation_gauges:
             elevation = ElevationGauge(solver.mesh, fluid.elevation_gauges, -tank.depth + 1e-9,
-                                       tank.height - tank.depth - 1e-9)
+                                       tank.height - tank.depth - 1e-9, deformation=deformation)
             for k, _ in enumerate(fluid.elevation_gauges):
                 self.gauges[f"elevation_{k}_m"] = lambda s, k=k: elevation(s.phi)[k]
         self.series = {"gauges.csv": ["t_s", "dt_s", "cfl", "water_volume_m3"] + list(self.gauges)}
