@@ -18,6 +18,7 @@ import pytest
 from moorfsi.bodies.multibody import MultibodySystem
 from moorfsi.bodies.rigid_body import RigidBody
 from moorfsi.coupling import FluidStructureCoupling
+from moorfsi.coupling.iss import ImprovedSerialStaggeredCoupling
 from moorfsi.fluid.addedmass import AddedMassBody, AddedMassSolver
 from moorfsi.fluid.ale import MeshMotion
 from moorfsi.fluid.body_mesh import BodyWall, Rectangle, tank_mesh_with_bodies
@@ -29,7 +30,7 @@ MASS = 0.5 * 1000.0 * WIDTH * HEIGHT        # kg per metre of span
 DT = 0.002
 
 
-def _coupled(scale: float) -> FluidStructureCoupling:
+def _coupled(scale: float, scheme: str = "css", predictor=(1.0, 0.5)) -> FluidStructureCoupling:
     tank = Tank(length=2.0, height=1.0, depth=0.5, h_far=0.06, h_surface=0.02)
     mesh = tank_mesh_with_bodies(tank, [BodyWall(Rectangle((1.0, 0.0), WIDTH, HEIGHT), h_wall=0.02)])
     motion = MeshMotion(mesh, {"body": (1.0, 0.0)}, sliding={0: "left|right", 1: "bottom|top"})
@@ -37,8 +38,12 @@ def _coupled(scale: float) -> FluidStructureCoupling:
     body = RigidBody("box", mass=MASS, inertia=(1.0, MASS * (WIDTH ** 2 + HEIGHT ** 2) / 12, 1.0),
                      position=(1.0, 0.0, -0.02), free_dofs=("heave",))
     added_mass = AddedMassSolver(mesh, [AddedMassBody("body", (1.0, -0.02))])
-    coupling = FluidStructureCoupling(fluid, MultibodySystem([body]), {"box": "body"}, motion,
-                                      added_mass, added_mass_scale=scale)
+    if scheme == "iss":
+        coupling = ImprovedSerialStaggeredCoupling(fluid, MultibodySystem([body]), {"box": "body"}, motion,
+                                                   added_mass, added_mass_scale=scale, predictor=predictor)
+    else:
+        coupling = FluidStructureCoupling(fluid, MultibodySystem([body]), {"box": "body"}, motion,
+                                          added_mass, added_mass_scale=scale)
     fluid.set_initial(ngsolve.y)      # on the mesh moved to the body's initial pose
     return coupling
 
@@ -131,3 +136,48 @@ def test_the_mass_correction_follows_the_moved_mesh():
     fresh = summed_minus_integrated()
     assert abs(stale) > 1e-5                             # m^2: the stale areas' error
     assert abs(fresh) < 1e-12
+
+
+def _accelerations(coupling, steps: int) -> np.ndarray:
+    return np.array([coupling.step(DT).bodies["box"]["acceleration"][2] for _ in range(steps)])
+
+
+def test_iss_fluid_is_half_a_step_behind_and_resumes_bit_identical():
+    """ISS (thesis Algorithm 5): the first fluid step is dt/2, the later ones dt, so the
+    fluid sits at t(n) - dt/2; a snapshot (with the predictor's t(n-1) velocities and the
+    walls' fluid-time poses) continues bit for bit."""
+    coupling = _coupled(1.0, "iss")
+    for _ in range(3):
+        coupling.step(DT)
+    assert coupling.time == pytest.approx(3 * DT)
+    assert coupling.fluid.time == pytest.approx(2.5 * DT)
+    state = coupling.snapshot()
+    first = [coupling.step(DT).bodies["box"]["position"][2] for _ in range(2)]
+    coupling.restore(state)
+    second = [coupling.step(DT).bodies["box"]["position"][2] for _ in range(2)]
+    assert first == second
+
+
+def test_iss_predictor_weakens_the_added_mass_stabilisation():
+    """The thesis rejected ISS partly because its interface predictor (IV.9) is less stable
+    than CSS under strong added mass (A/m = 2.1 here).  Measured on the light box of this
+    file, 12 steps of 2 ms:
+    - stabilised (C_am = 1), predictor (1, 1/2): the acceleration alternates 0.38-0.88 m/s^2
+      about the right mean, step after step (CSS: within 5 % of it from step 3);
+      predictor (1, 0): the alternation decays (within 5 % after ~5 steps);
+    - unstabilised: growth -3.5 per step with (1, 1/2), -2.8 with (1, 0), against CSS's
+      -1.65 (the IV.14 model with A/m predicts -1.86 for CSS)."""
+    css = _accelerations(_coupled(1.0), 12)
+    second_order = _accelerations(_coupled(1.0, "iss"), 12)
+    first_order = _accelerations(_coupled(1.0, "iss", predictor=(1.0, 0.0)), 12)
+    mean = css[2:].mean()
+    assert np.max(np.abs(css[2:] / mean - 1)) < 0.1
+    assert second_order[2:].mean() == pytest.approx(mean, rel=0.05)
+    assert np.min(np.abs(second_order[-4:] / mean - 1)) > 0.15       # still alternating
+    assert np.max(np.abs(first_order[-4:] / mean - 1)) < 0.1          # settled
+    growth = {}
+    for name, coupling in (("css", _coupled(0.0)), ("iss", _coupled(0.0, "iss"))):
+        late = _accelerations(coupling, 9)[-5:]
+        growth[name] = np.mean(late[1:] / late[:-1])
+    assert -2.0 < growth["css"] < -1.3
+    assert growth["iss"] < -2.8

@@ -184,10 +184,16 @@ def build_coupling(fluid: Fluid, waves=None, environment=None, base_dir=None):
     added_mass = None
     if coupling.added_mass_scale > 0:
         added_mass = AddedMassSolver(mesh, [AddedMassBody(name, centres[name]) for name in centres])
-    coupled = FluidStructureCoupling(solver, multibody, {name: name for name in centres}, motion,
-                                     added_mass, added_mass_scale=coupling.added_mass_scale,
-                                     added_mass_every=coupling.added_mass_every,
-                                     added_mass_coupling=coupling.added_mass_coupling)
+    options = dict(added_mass_scale=coupling.added_mass_scale, added_mass_every=coupling.added_mass_every,
+                   added_mass_coupling=coupling.added_mass_coupling)
+    if coupling.scheme == "iss":
+        from moorfsi.coupling.iss import ImprovedSerialStaggeredCoupling
+
+        coupled = ImprovedSerialStaggeredCoupling(solver, multibody, {name: name for name in centres}, motion,
+                                                  added_mass, predictor=coupling.iss_predictor, **options)
+    else:
+        coupled = FluidStructureCoupling(solver, multibody, {name: name for name in centres}, motion,
+                                         added_mass, **options)
     # the mesh has moved to the bodies' initial poses: the initial state again, on it
     _set_initial_state(solver, fluid)
     return coupled

@@ -142,13 +142,16 @@ class FluidBody(Strict):
 
 
 class FluidCoupling(Strict):
-    """How the bodies and the fluid are coupled (thesis IV.2): ``scheme = "css"``;
+    """How the bodies and the fluid are coupled (thesis IV.2): ``scheme`` "css" (Algorithm
+    4, the default) or "iss" (Algorithm 5: the fluid at the half steps, the bodies' poses
+    predicted by IV.9 with ``iss_predictor`` = (alpha_0, alpha_1));
     ``added_mass_scale`` C_am of the stabilisation (0: none, 1: the PDE's A);
     ``added_mass_every``: steps between added-mass PDE solves; ``mesh_motion``: "total"
     (from the initial mesh every step) or "updated" (the thesis); ``grading``: Netgen's mesh
     grading away from the walls (0-1, smaller grows slower)."""
 
-    scheme: Literal["css"] = "css"
+    scheme: Literal["css", "iss"] = "css"
+    iss_predictor: tuple[FiniteFloat, FiniteFloat] = (1.0, 0.5)
     added_mass_scale: NonNegativeFloat = 1.0
     added_mass_every: Count(1) = 1
     mesh_motion: Literal["total", "updated"] = "total"
@@ -159,6 +162,13 @@ class FluidCoupling(Strict):
     #: body walls: "no-slip" (u = the body's velocity) or "slip" (u.n only, by a penalty:
     #: the contact line slides; needs fluid.viscous_form = "full")
     wall_condition: Literal["no-slip", "slip"] = "no-slip"
+
+    @model_validator(mode="after")
+    def _predictor_with_iss(self):
+        if "iss_predictor" in self.model_fields_set and self.scheme != "iss":
+            raise ValueError(f"fluid.coupling.iss_predictor = {list(self.iss_predictor)} is for "
+                             f"scheme = 'iss' (scheme is {self.scheme!r})")
+        return self
 
 
 class Fluid(Strict):

@@ -21,7 +21,7 @@ Beyond the thesis: several bodies take the PDE's coupled 6N x 6N added mass whol
 (``added_mass_coupling = "coupled"``, the default; ``MultibodySystem.
 set_coupled_added_mass_estimate``), so the mutual reactions are stabilised as well as each
 body's own; ``"per-body"`` keeps each body's 6x6 block only (stable for two bodies, not
-always for three: ``moorfsi.bodies.stabilisation.lagged_radius``).  Not yet here: ISS.
+always for three: ``moorfsi.bodies.stabilisation.lagged_radius``).  ISS: moorfsi.coupling.iss.
 """
 
 from __future__ import annotations
@@ -157,28 +157,41 @@ class FluidStructureCoupling:
             self.fluid.wall_velocities[wall] = rigid_velocity_field(bodies[name], self.dim)
         fluid_info = self.fluid.step(dt)
         # 3. added mass from the PDE with rho(n+1), about each centre of gravity
-        diagonal = {}
-        if self.added_mass is not None:
-            if self.step_count % self.added_mass_every == 0 or self.last_added_mass is None:
-                points = [fluid_point(bodies[name], self.dim) for name in self.walls]
-                self.last_added_mass = self.added_mass.matrix(self.fluid.rho, points)
-            if self.added_mass_coupling == "coupled" and len(self.walls) > 1:
-                self.multibody.set_coupled_added_mass_estimate(list(self.walls), self.last_added_mass,
-                                                               self.added_mass_scale)
-            for k, name in enumerate(self.walls):
-                block = self.last_added_mass[6 * k:6 * k + 6, 6 * k:6 * k + 6]
-                if self.added_mass_coupling == "per-body" or len(self.walls) == 1:
-                    bodies[name].set_added_mass_estimate(block, self.added_mass_scale)
-                diagonal[name] = np.diag(block).copy()
+        points = {name: fluid_point(bodies[name], self.dim) for name in self.walls}
+        diagonal = self._stabilisation(bodies, points)
         # 4. fluid loads f(n+1) on each wall
-        loads = {name: wall_load(self.fluid.mesh, wall, fluid_point(bodies[name], self.dim),
-                                 self.fluid.pressure, self.fluid.velocity, self.fluid.mu)
-                 for name, wall in self.walls.items()}
+        loads = self._loads(points)
         # 5. bodies: (M + C_am A) a(n+1) = f(n+1) + C_am A a(n) + f_e
         body_state = self.multibody.step(dt, external_forces=loads)
         self.step_count += 1
         return CoupledState(time=self.fluid.time, dt=dt, fluid=fluid_info, loads=loads,
                             added_mass_diagonal=diagonal, mesh_quality=quality, bodies=body_state)
+
+    def _stabilisation(self, bodies: dict, points: dict) -> dict:
+        """Every ``added_mass_every`` steps the PDE's added mass with the fluid's present
+        density about ``points`` (each body's reference point, fluid coordinates, m), set
+        as the bodies' stabilisation (C_am A); returns each body's diagonal in use."""
+        diagonal = {}
+        if self.added_mass is None:
+            return diagonal
+        if self.step_count % self.added_mass_every == 0 or self.last_added_mass is None:
+            self.last_added_mass = self.added_mass.matrix(self.fluid.rho, [points[name] for name in self.walls])
+        if self.added_mass_coupling == "coupled" and len(self.walls) > 1:
+            self.multibody.set_coupled_added_mass_estimate(list(self.walls), self.last_added_mass,
+                                                           self.added_mass_scale)
+        for k, name in enumerate(self.walls):
+            block = self.last_added_mass[6 * k:6 * k + 6, 6 * k:6 * k + 6]
+            if self.added_mass_coupling == "per-body" or len(self.walls) == 1:
+                bodies[name].set_added_mass_estimate(block, self.added_mass_scale)
+            diagonal[name] = np.diag(block).copy()
+        return diagonal
+
+    def _loads(self, points: dict) -> dict:
+        """The fluid's pressure and viscous load on each wall (6-vector, N and N m per
+        metre in 2D), the moment about ``points`` (fluid coordinates, m)."""
+        return {name: wall_load(self.fluid.mesh, wall, points[name], self.fluid.pressure,
+                                self.fluid.velocity, self.fluid.mu)
+                for name, wall in self.walls.items()}
 
     def steps(self, time_step: Callable[["FluidStructureCoupling"], float], t_end: float | None = None):
         """Step until ``t_end`` (s; forever when None), yielding each :class:`CoupledState`;

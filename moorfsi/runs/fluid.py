@@ -81,7 +81,8 @@ class FluidRun:
 
     @property
     def time(self) -> float:
-        return float(self.solver.time)
+        """The run's time (s): the bodies' under ISS, whose fluid is half a step behind."""
+        return float(self.solver.time if self.coupling is None else self.coupling.time)
 
     def attach(self, out: Path, console) -> None:
         self.console = console

@@ -103,7 +103,7 @@ FLUID = {"run/fluid_sloshing-short", "run/fluid_wave_tank-short", "validate/stil
          "validate/sloshing", "validate/wave-tank", "run/fluid_heave_decay-short",
          "validate/added-mass-effect", "validate/heave-decay", "run/fluid_roll_decay-short",
          "run/fluid_box_in_waves-short", "validate/added-mass-cluster", "run/fluid_roll_rao-short",
-         "run/fluid_focused_wave-short"}
+         "run/fluid_focused_wave-short", "run/fluid_heave_decay_iss-short"}
 
 
 def rtol_for(name: str) -> float:
@@ -129,6 +129,8 @@ MODIFY = {
     "two_bodies_hinged": {"dynamics.duration": 1.0},
     # the coupled heave decay (issue 15): 4 s -> 10 steps of 2 ms
     "fluid_heave_decay": {"fluid.duration": 0.02, "fluid.threads": 1},
+    # the same stepped by ISS (issue 15): 10 body steps of 2 ms
+    "fluid_heave_decay_iss": {"fluid.duration": 0.02, "fluid.threads": 1},
     # the coupled roll decay (issue 15): 4.2 s -> 8 steps of about 2.5 ms
     "fluid_roll_decay": {"fluid.duration": 0.02, "fluid.threads": 1},
     # the box in waves (issue 15): 16 s -> 10 steps of about 4 ms
@@ -155,7 +157,7 @@ SLOW = {
     "run/fluid_heave_decay-short", "validate/added-mass-effect", "validate/added-mass-pair",
     "validate/added-mass-square", "validate/heave-decay",
     "run/fluid_roll_decay-short", "run/fluid_box_in_waves-short", "validate/added-mass-cluster",
-    "run/fluid_roll_rao-short", "run/fluid_focused_wave-short",
+    "run/fluid_roll_rao-short", "run/fluid_focused_wave-short", "run/fluid_heave_decay_iss-short",
 }
 
 
