@@ -2,7 +2,7 @@
 
 Point lookup uses NGSolve's ``mesh(x, z)``, which searches the UNDEFORMED mesh.  On a
 moving (ALE) mesh give the probes the mesh ``deformation``: they then find their points on
-the present mesh at every call, by the walk of :mod:`moorfsi.fluid.localisation` from the
+the present mesh at every call, by the walk of :mod:`moorfsi.fluid.locate` from the
 elements of the last call (serial meshes).
 
 On a distributed mesh (mpirun) each point lives on one process (or a few, on the
@@ -46,7 +46,7 @@ class _MovingPoints:
     body that moved over it)."""
 
     def __init__(self, mesh, points, deformation):
-        from moorfsi.fluid.localisation import PointLocator
+        from moorfsi.fluid.locate import PointLocator
 
         self.points = np.asarray(points, dtype=float)
         self.locator = PointLocator(mesh, deformation)

@@ -1,4 +1,4 @@
-"""Particle localisation by a walk through the (deformed) mesh (moorfsi.fluid.localisation)."""
+"""Particle localisation by a walk through the (deformed) mesh (moorfsi.fluid.locate)."""
 
 import numpy as np
 import ngsolve
@@ -7,7 +7,7 @@ from ngsolve import CF, sin, x, y, z
 
 from moorfsi.fluid.ale import MeshMotion, WallPose
 from moorfsi.fluid.body_mesh import BodyWall, Rectangle, box_domain_with_bodies
-from moorfsi.fluid.localisation import PointLocator, face_neighbours
+from moorfsi.fluid.locate import PointLocator, face_neighbours
 from moorfsi.fluid.mesh import Tank, tank_mesh
 
 
@@ -102,3 +102,21 @@ def test_gauges_read_the_moved_mesh(moved_mesh):
     np.testing.assert_allclose(gauge(phi), [0.3, 0.3], atol=1e-12)
     fixed = ElevationGauge(mesh, [0.6], -1.99, 1.99, samples=400)
     assert abs(fixed(phi)[0] - 0.3) > 1e-3
+
+
+def test_locate_benchmark_writes_its_contract(tmp_path, monkeypatch):
+    """benchmarks/locate.py on a small mesh (6^3 x 6 tetrahedra, 3 steps): the JSON keys
+    issue 16 names, every one of moorfsi's answers contained (no timing is asserted)."""
+    import json
+    import runpy
+    import sys
+    from pathlib import Path
+
+    path = tmp_path / "locate.json"
+    monkeypatch.setattr(sys, "argv", ["locate.py", "--cells", "6", "--steps", "3", "--json", str(path)])
+    runpy.run_path(str(Path(__file__).resolve().parents[1] / "benchmarks" / "locate.py"), run_name="__main__")
+    result = json.loads(path.read_text())
+    assert set(result["us_per_point"]) == {"moorfsi", "ngsolve", "kdtree"}
+    assert result["ratio_ngsolve_over_moorfsi"] > 0
+    assert result["all_contained"] is True
+    assert result["tetrahedra"] == 6 ** 3 * 6 and result["points"] == 300
