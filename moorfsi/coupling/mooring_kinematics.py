@@ -1,0 +1,100 @@
+"""Fluid-to-mooring coupling, one way (thesis IV.4.2-4.3, METHODS.md section 21): the fluid
+velocity and acceleration at the cable nodes for their Morison loads.
+
+Where a node is inside the fluid mesh and in the water (phi < 0), the kinematics come from
+the CFD: the P2 velocity u* of the last fluid step at the node, located on the present
+(possibly deformed) mesh by the walk of :mod:`moorfsi.fluid.locate` from the node's
+element of the last call, and the material acceleration
+
+    Du/Dt = (u(x, t_n) - u(x, t_{n-1})) / (t_n - t_{n-1}) + (grad u) u   at the node,
+
+the time derivative from the velocity field of the last two fluid steps at the same
+physical point (a copy of the previous field is kept by :meth:`CfdKinematics.fluid_stepped`).
+Where a node is outside the mesh the wave theory of the case (the inlet's wave) gives
+them, where it is neither (no wave, or above the wave's surface, or in the CFD's air)
+the water is at rest.  2D fluid meshes are the x-z plane: the node's (x, z) is looked
+up and its y velocity is zero.
+
+The callable has the mooring's signature ``(points (n, 3), t) -> (velocity (n, 3),
+acceleration (n, 3))`` (``moorfsi.mooring.morison.FluidKinematics``), so a ``Cable`` takes
+it as its ``kinematics``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import ngsolve
+
+from moorfsi.fluid.locate import PointLocator
+
+#: where each node's kinematics came from (``CfdKinematics.sources``)
+SOURCE_CFD, SOURCE_WAVE, SOURCE_STILL = 0, 1, 2
+
+
+class CfdKinematics:
+    """Fluid kinematics at cable nodes from a ``TwoPhaseSolver`` (``fluid``), with
+    ``wave`` (a ``moorfsi.waves`` wave, or None) outside its mesh.
+
+    Call :meth:`fluid_stepped` after every fluid step (it keeps the velocity field of the
+    step before, for the time derivative); before the second step the acceleration is the
+    convective part only.  ``deformation``: the ALE mesh displacement (None: a fixed mesh).
+    """
+
+    def __init__(self, fluid, wave=None, deformation: ngsolve.GridFunction | None = None):
+        self.fluid, self.wave = fluid, wave
+        self.dim = fluid.mesh.dim
+        self.locator = PointLocator(fluid.mesh, deformation)
+        self._previous = ngsolve.GridFunction(fluid.velocity.space)
+        self._previous_time: float | None = None
+        self._current = ngsolve.GridFunction(fluid.velocity.space)
+        self._current_time: float | None = None
+        self._elements: np.ndarray | None = None
+        #: per node of the last call: SOURCE_CFD, SOURCE_WAVE or SOURCE_STILL
+        self.sources = np.zeros(0, dtype=int)
+
+    def fluid_stepped(self) -> None:
+        """Record the fluid's velocity after a step (the last two give du/dt)."""
+        if self._current_time is not None:
+            self._previous.vec.data = self._current.vec
+            self._previous_time = self._current_time
+        self._current.vec.data = self.fluid.velocity.vec
+        self._current_time = float(self.fluid.time)
+
+    def __call__(self, points, t: float) -> tuple[np.ndarray, np.ndarray]:
+        points = np.atleast_2d(np.asarray(points, dtype=float))
+        count = len(points)
+        velocity, acceleration = np.zeros((count, 3)), np.zeros((count, 3))
+        sources = np.full(count, SOURCE_STILL)
+        plane = points[:, [0, 2]] if self.dim == 2 else points
+        start = self._elements if self._elements is not None and len(self._elements) == count else None
+        location = self.locator.locate(plane, start=start)
+        self._elements = location.elements
+        if self._current_time is None:
+            self.fluid_stepped()
+        inside = location.found.copy()
+        if inside.any():
+            phi = self.locator.evaluate(self.fluid.phi, location)
+            inside &= phi < 0
+        if inside.any():
+            u = self.locator.evaluate(self._current, location)[inside].reshape(-1, self.dim)
+            gradient = self.locator.evaluate(ngsolve.grad(self._current), location)[inside].reshape(-1, self.dim, self.dim)
+            material = np.einsum("nij,nj->ni", gradient, u)        # (grad u) u
+            if self._previous_time is not None and self._current_time > self._previous_time:
+                old = self.locator.evaluate(self._previous, location)[inside].reshape(-1, self.dim)
+                material += (u - old) / (self._current_time - self._previous_time)
+            columns = [0, 2] if self.dim == 2 else [0, 1, 2]
+            velocity[np.ix_(inside, columns)] = u
+            acceleration[np.ix_(inside, columns)] = material
+            sources[inside] = SOURCE_CFD
+        outside = ~location.found
+        if self.wave is not None and outside.any():
+            x, y, z = points[outside, 0], points[outside, 1], points[outside, 2]
+            wet = z <= np.asarray(self.wave.elevation(x, y, t), dtype=float)
+            rows = np.nonzero(outside)[0][wet]
+            if len(rows):
+                velocity[rows] = np.asarray(self.wave.velocity(x[wet], y[wet], z[wet], t), dtype=float).reshape(-1, 3)
+                acceleration[rows] = np.asarray(self.wave.acceleration(x[wet], y[wet], z[wet], t),
+                                                dtype=float).reshape(-1, 3)
+                sources[rows] = SOURCE_WAVE
+        self.sources = sources
+        return velocity, acceleration

@@ -1,0 +1,67 @@
+"""Fluid-to-mooring kinematics at cable nodes (moorfsi.coupling.mooring_kinematics): CFD
+inside the water of the mesh, the wave theory outside, still water elsewhere."""
+
+import numpy as np
+import ngsolve
+import pytest
+from ngsolve import CF, x, y
+
+from moorfsi.coupling.mooring_kinematics import SOURCE_CFD, SOURCE_STILL, SOURCE_WAVE, CfdKinematics
+from moorfsi.fluid.mesh import Tank, tank_mesh
+from moorfsi.fluid.twophase import TwoPhaseSolver
+from moorfsi.waves import Airy
+
+
+def _solver():
+    h = 0.02
+    mesh = tank_mesh(Tank(length=1.0, height=0.4, depth=0.3, h_far=h, h_surface=h))
+    solver = TwoPhaseSolver(mesh, h)
+    solver.set_initial(y)                      # still level z = 0, water below
+    return solver
+
+
+def test_cfd_velocity_and_material_acceleration_at_nodes():
+    """A linear, divergence-free velocity field u = (a x + b z, c x - a z) is exact in P2:
+    at nodes in the water the kinematics are u and (grad u) u exactly; after a "step" to
+    twice the field dt later the acceleration adds (2u - u)/dt.  The node's y coordinate is
+    ignored (2D: the x-z plane) and its y velocity is zero."""
+    a, b, c, dt = 0.3, -0.2, 0.5, 0.01
+    solver = _solver()
+    field = CF((a * x + b * y, c * x - a * y))
+    solver.velocity.Set(field)
+    kinematics = CfdKinematics(solver)
+    nodes = np.array([[0.3, 0.7, -0.1], [0.55, -2.0, -0.25], [0.8, 0.0, -0.05]])
+    u_exact = np.column_stack([a * nodes[:, 0] + b * nodes[:, 2], c * nodes[:, 0] - a * nodes[:, 2]])
+    gradient = np.array([[a, b], [c, -a]])
+    velocity, acceleration = kinematics(nodes, 0.0)
+    assert (kinematics.sources == SOURCE_CFD).all()
+    np.testing.assert_allclose(velocity[:, [0, 2]], u_exact, atol=1e-12)
+    np.testing.assert_allclose(velocity[:, 1], 0.0, atol=0)
+    np.testing.assert_allclose(acceleration[:, [0, 2]], u_exact @ gradient.T, atol=1e-12)
+    solver.velocity.Set(2 * field)
+    solver.time = dt
+    kinematics.fluid_stepped()
+    velocity, acceleration = kinematics(nodes, dt)
+    np.testing.assert_allclose(velocity[:, [0, 2]], 2 * u_exact, atol=1e-12)
+    expected = (2 * u_exact - u_exact) / dt + (2 * u_exact) @ (2 * gradient).T
+    np.testing.assert_allclose(acceleration[:, [0, 2]], expected, atol=1e-9)
+
+
+def test_wave_theory_outside_the_mesh_and_rest_in_air():
+    """A node beyond the tank (x = 1.5 m) takes the wave's kinematics; one beyond the tank
+    above the wave's surface, and one inside the tank in the CFD's air, are at rest."""
+    solver = _solver()
+    solver.velocity.Set(CF((0.1, 0.0)))
+    wave = Airy(height=0.02, period=1.0, depth=0.3)
+    kinematics = CfdKinematics(solver, wave=wave)
+    t = 0.37
+    nodes = np.array([[1.5, 0.0, -0.1], [1.5, 0.0, 0.2], [0.5, 0.0, 0.05], [0.5, 0.0, -0.1]])
+    velocity, acceleration = kinematics(nodes, t)
+    np.testing.assert_array_equal(kinematics.sources, [SOURCE_WAVE, SOURCE_STILL, SOURCE_STILL, SOURCE_CFD])
+    u = np.asarray(wave.velocity(nodes[:1, 0], nodes[:1, 1], nodes[:1, 2], t)).reshape(-1, 3)
+    du = np.asarray(wave.acceleration(nodes[:1, 0], nodes[:1, 1], nodes[:1, 2], t)).reshape(-1, 3)
+    np.testing.assert_allclose(velocity[0], u[0], atol=1e-15)
+    np.testing.assert_allclose(acceleration[0], du[0], atol=1e-15)
+    assert np.abs(u[0]).max() > 1e-3
+    np.testing.assert_array_equal(velocity[1:3], 0.0)
+    np.testing.assert_allclose(velocity[3], [0.1, 0.0, 0.0], atol=1e-12)
