@@ -3,6 +3,7 @@ from benchmarks/: the scripts put this folder on sys.path)."""
 
 from __future__ import annotations
 
+import json
 import statistics
 import time
 
@@ -15,3 +16,11 @@ def time_it(function, repeats: int) -> float:
         function()
         times.append(time.perf_counter() - start)
     return statistics.median(times)
+
+
+def write_json(path, result: dict) -> None:
+    """Write a benchmark's result to ``path`` (indented JSON), if one is given, and say so."""
+    if path:
+        with open(path, "w") as handle:
+            json.dump(result, handle, indent=2)
+        print(f"wrote {path}")

@@ -14,7 +14,6 @@ lines where MoorPy is wrong; they are excluded from the accuracy figure, not the
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import platform
 import sys
@@ -24,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _timing import time_it  # noqa: E402
+from _timing import time_it, write_json  # noqa: E402
 
 os.environ.setdefault("PYTHONBREAKPOINT", "0")
 
@@ -139,10 +138,7 @@ def main() -> None:
           f"{acc['median_rel_tension_difference']:.2e}; MoorPy failures: "
           f"{acc['moorpy_failures_tol_1e-6']} (Tol 1e-6), {acc['moorpy_failures_tol_1e-12']} "
           "(Tol 1e-12)")
-    if args.json:
-        with open(args.json, "w") as handle:
-            json.dump(result, handle, indent=2)
-        print(f"wrote {args.json}")
+    write_json(args.json, result)
 
 
 if __name__ == "__main__":

@@ -26,9 +26,10 @@ fairleads surging 0.05 m at T = 1.71 s, dt = 0.01 s.
 from __future__ import annotations
 
 import argparse
-import json
 import statistics
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import ngsolve
@@ -36,6 +37,9 @@ from ngsolve.meshes import MakeStructured3DMesh
 from scipy.spatial import cKDTree
 
 from moorfsi.fluid.locate import TOLERANCE, PointLocator, barycentric_coordinates
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _timing import write_json  # noqa: E402
 
 LINES, NODES_PER_LINE = 3, 100
 #: the k-d tree peer tests this many nearest centroids' elements first (on this mesh the
@@ -147,10 +151,7 @@ def main() -> None:
               f"{result['contained_fraction'][name]:10.4f} {worst[name]:12.2e}")
     print(f"moorfsi's answers all contained: {all_contained}; element disagreements (nodes on shared faces): {disagreements}; "
           f"walk steps per node per step: mean {result['walk_steps_mean']:.2f}, max {result['walk_steps_max']}")
-    if args.json:
-        with open(args.json, "w") as handle:
-            json.dump(result, handle, indent=2)
-        print(f"wrote {args.json}")
+    write_json(args.json, result)
 
 
 if __name__ == "__main__":

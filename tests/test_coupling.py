@@ -77,10 +77,16 @@ def test_unstabilised_light_body_diverges_with_alternating_sign():
     assert abs(accelerations[-1]) > 100 * abs(accelerations[0])
 
 
-def test_resume_from_a_snapshot_is_bit_identical():
-    coupling = _coupled(1.0)
+@pytest.mark.parametrize("scheme", ["css", "iss"])
+def test_resume_from_a_snapshot_is_bit_identical(scheme):
+    """A snapshot restored continues bit for bit (ISS: with the predictor's t(n-1)
+    velocities and the walls' fluid-time poses); under ISS the first fluid step is dt/2 and
+    the later ones dt, so the fluid sits at t(n) - dt/2."""
+    coupling = _coupled(1.0, scheme)
     for _ in range(3):
         coupling.step(DT)
+    assert coupling.time == pytest.approx(3 * DT)
+    assert coupling.fluid.time == pytest.approx((2.5 if scheme == "iss" else 3) * DT)
     state = coupling.snapshot()
     first = [coupling.step(DT).bodies["box"]["position"][2] for _ in range(2)]
     coupling.restore(state)
@@ -140,22 +146,6 @@ def test_the_mass_correction_follows_the_moved_mesh():
 
 def _accelerations(coupling, steps: int) -> np.ndarray:
     return np.array([coupling.step(DT).bodies["box"]["acceleration"][2] for _ in range(steps)])
-
-
-def test_iss_fluid_is_half_a_step_behind_and_resumes_bit_identical():
-    """ISS (thesis Algorithm 5): the first fluid step is dt/2, the later ones dt, so the
-    fluid sits at t(n) - dt/2; a snapshot (with the predictor's t(n-1) velocities and the
-    walls' fluid-time poses) continues bit for bit."""
-    coupling = _coupled(1.0, "iss")
-    for _ in range(3):
-        coupling.step(DT)
-    assert coupling.time == pytest.approx(3 * DT)
-    assert coupling.fluid.time == pytest.approx(2.5 * DT)
-    state = coupling.snapshot()
-    first = [coupling.step(DT).bodies["box"]["position"][2] for _ in range(2)]
-    coupling.restore(state)
-    second = [coupling.step(DT).bodies["box"]["position"][2] for _ in range(2)]
-    assert first == second
 
 
 def test_iss_predictor_weakens_the_added_mass_stabilisation():
