@@ -8,7 +8,9 @@ Discretisation (METHODS.md sections 2-7; choices documented in docs/fluid.md):
 - incremental pressure-correction (Chorin-Temam-Goda) splitting, backward Euler:
   1. level set: SUPG transport with the corrected velocity, mass correction, redistancing;
   2. predictor: rho (u* - u~)/dt + rho (u~ . grad) u~ - div(2 mu eps(u*)) + relaxation
-     = -grad p_d^n + g rho (grad phi - e_z), with rho = rho(phi^{n+1}); by default
+     = -grad p_d^n + g rho (grad phi - e_z), with rho = rho(phi^{n+1}) (convection=
+     "explicit", the default; "skew": ((rho^{n+1} + rho^n)/2 u* - rho^n u~)/dt and the
+     implicit skew-symmetric convection, energy-stable, see _build_forms); by default
      (viscous_form="split") the stress form 2 mu eps(u*) : eps(v) is written
      2 mu grad u* : grad v - 2 mu skew(grad u) : grad v with the second part (zero for
      irrotational flow) taken at u~n, so one scalar matrix serves every velocity

@@ -65,8 +65,17 @@ class FluidRun:
         if fluid.elevation_gauges:
             elevation = ElevationGauge(solver.mesh, fluid.elevation_gauges, -tank.depth + 1e-9,
                                        tank.height - tank.depth - 1e-9, deformation=deformation)
+            # one evaluation per step for all the gauges' columns (a moving mesh's gauge
+            # locates its points again on every call)
+            last = {"step": None, "values": None}
+
+            def elevation_at(s, k):
+                if last["step"] != s.step_count:
+                    last["step"], last["values"] = s.step_count, elevation(s.phi)
+                return last["values"][k]
+
             for k, _ in enumerate(fluid.elevation_gauges):
-                self.gauges[f"elevation_{k}_m"] = lambda s, k=k: elevation(s.phi)[k]
+                self.gauges[f"elevation_{k}_m"] = lambda s, k=k: elevation_at(s, k)
         self.series = {"gauges.csv": ["t_s", "dt_s", "cfl", "water_volume_m3"] + list(self.gauges)}
         if self.coupling is not None:
             columns = ["t_s"]
