@@ -28,6 +28,7 @@ import math
 import numpy as np
 import ngsolve
 
+from moorfsi import rotations
 from moorfsi.coupling.css import PLANE, CoupledState, FluidStructureCoupling, wall_pose
 from moorfsi.fluid.ale import WallPose
 
@@ -38,16 +39,6 @@ DEFAULT_PREDICTOR = (1.0, 0.5)
 def _planar_angle(rotation: np.ndarray) -> float:
     """The pitch angle (rad) of a 2x2 x-z rotation [[c, s], [-s, c]] (WallPose.planar)."""
     return math.atan2(rotation[0, 1], rotation[0, 0])
-
-
-def _rotation_from_vector(vector: np.ndarray) -> np.ndarray:
-    """The rotation matrix exp(skew(vector)) (Rodrigues), vector in rad."""
-    angle = float(np.linalg.norm(vector))
-    if angle < 1e-300:
-        return np.eye(3)
-    k = np.asarray(vector) / angle
-    skew = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
-    return np.eye(3) + math.sin(angle) * skew + (1 - math.cos(angle)) * skew @ skew
 
 
 def _rotation_vector(rotation: np.ndarray) -> np.ndarray:
@@ -87,7 +78,7 @@ class ImprovedSerialStaggeredCoupling(FluidStructureCoupling):
         old_velocity, old_angular = self._previous_velocities.get(body.name, (velocity, angular))
         predicted_velocity = alpha_0 * velocity + alpha_1 * (velocity - old_velocity)
         predicted_angular = alpha_0 * angular + alpha_1 * (angular - old_angular)
-        rotation = _rotation_from_vector(predicted_angular * half_step) @ body.rotation()
+        rotation = rotations.to_matrix(rotations.from_rotation_vector(predicted_angular * half_step)) @ body.rotation()
         position = body.position + predicted_velocity * half_step
         if self.dim == 2:
             return WallPose(rotation[np.ix_(PLANE, PLANE)], position[list(PLANE)])
