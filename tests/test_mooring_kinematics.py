@@ -65,3 +65,19 @@ def test_wave_theory_outside_the_mesh_and_rest_in_air():
     assert np.abs(u[0]).max() > 1e-3
     np.testing.assert_array_equal(velocity[1:3], 0.0)
     np.testing.assert_allclose(velocity[3], [0.1, 0.0, 0.0], atol=1e-12)
+
+
+def test_a_node_resting_on_the_seabed_takes_the_cfd_velocity():
+    """A node 1e-5 m below the tank floor (a cable resting on the seabed penetrates it) is
+    looked up on the floor and takes the CFD's velocity; one 1 cm below is outside the
+    mesh and takes the wave theory's."""
+    solver = _solver()
+    solver.velocity.Set(CF((0.1 + 0.2 * x, -0.2 * y)))
+    wave = Airy(height=0.02, period=1.0, depth=0.3)
+    kinematics = CfdKinematics(solver, wave=wave)
+    nodes = np.array([[0.4, 0.0, -0.3 - 1e-5], [0.4, 0.0, -0.31]])
+    velocity, _ = kinematics(nodes, 0.2)
+    np.testing.assert_array_equal(kinematics.sources, [SOURCE_CFD, SOURCE_WAVE])
+    np.testing.assert_allclose(velocity[0], [0.1 + 0.2 * 0.4, 0.0, -0.2 * -0.3], atol=1e-12)
+    with pytest.raises(ValueError, match="floor_tolerance"):
+        CfdKinematics(solver, floor_tolerance=-1.0)

@@ -13,7 +13,10 @@ physical point (a copy of the previous field is kept by :meth:`CfdKinematics.flu
 Where a node is outside the mesh the wave theory of the case (the inlet's wave) gives
 them, where it is neither (no wave, or above the wave's surface, or in the CFD's air)
 the water is at rest.  2D fluid meshes are the x-z plane: the node's (x, z) is looked
-up and its y velocity is zero.
+up and its y velocity is zero.  A node resting on the seabed penetrates it by the contact's
+penetration (about 1e-5 m, ``moorfsi.mooring.seabed``): a node below the mesh's floor (its
+lowest vertex, which the mesh motion slides along and never lifts) by at most ``floor_tolerance`` is looked up on the floor, so it takes the
+CFD's near-bed velocity and not the wave theory's.
 
 The callable has the mooring's signature ``(points (n, 3), t) -> (velocity (n, 3),
 acceleration (n, 3))`` (``moorfsi.mooring.morison.FluidKinematics``), so a ``Cable`` takes
@@ -38,12 +41,19 @@ class CfdKinematics:
     Call :meth:`fluid_stepped` after every fluid step (it keeps the velocity field of the
     step before, for the time derivative); before the second step the acceleration is the
     convective part only.  ``deformation``: the ALE mesh displacement (None: a fixed mesh).
+    ``floor_tolerance`` (m): how far below the mesh's floor a node is still taken as on it.
     """
 
-    def __init__(self, fluid, wave=None, deformation: ngsolve.GridFunction | None = None):
+    def __init__(self, fluid, wave=None, deformation: ngsolve.GridFunction | None = None,
+                 floor_tolerance: float = 1e-3):
+        if not floor_tolerance >= 0:
+            raise ValueError(f"CfdKinematics: floor_tolerance must be >= 0 m, got {floor_tolerance!r}")
         self.fluid, self.wave = fluid, wave
         self.dim = fluid.mesh.dim
         self.locator = PointLocator(fluid.mesh, deformation)
+        self.floor_tolerance = float(floor_tolerance)
+        #: the tank floor (m): the lowest vertex of the undeformed mesh (its walls slide)
+        self._floor = float(self.locator.vertex_coordinates()[:, -1].min())
         self._previous = ngsolve.GridFunction(fluid.velocity.space)
         self._previous_time: float | None = None
         self._current = ngsolve.GridFunction(fluid.velocity.space)
@@ -65,7 +75,9 @@ class CfdKinematics:
         count = len(points)
         velocity, acceleration = np.zeros((count, 3)), np.zeros((count, 3))
         sources = np.full(count, SOURCE_STILL)
-        plane = points[:, [0, 2]] if self.dim == 2 else points
+        plane = (points[:, [0, 2]] if self.dim == 2 else points).copy()
+        resting = (plane[:, -1] < self._floor) & (plane[:, -1] >= self._floor - self.floor_tolerance)
+        plane[resting, -1] = self._floor
         start = self._elements if self._elements is not None and len(self._elements) == count else None
         location = self.locator.locate(plane, start=start)
         self._elements = location.elements
