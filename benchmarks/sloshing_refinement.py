@@ -21,7 +21,11 @@ the first ``--periods`` periods:
 
 A run is a comma-separated list of key=value among h, h_far, dt, eps, nu_art, mesh
 (netgen|layered), periods, redistance (s between redistancings), nu_speed (m/s: the
-air artificial viscosity nu_speed x h instead of nu_art).  Runs go one
+air artificial viscosity nu_speed x h instead of nu_art), convection (explicit|skew).
+Beside the three scores each run reports rms_error, the RMS difference (Pa) of the gauge
+pressure and the third-order signal, both with their window means removed: the signal
+error itself, whose slope against dt is the scheme's order (1 - r is quadratic in it).
+Runs go one
 after another in this process (one NGSolve thread each); the table is printed as they
 finish and the JSON rewritten after each.
 """
@@ -40,7 +44,7 @@ from moorfsi.validation.fluid import (GAUGE, SLOSHING_PERIOD_BAND, amplitude_los
                                       fixed_steps, sloshing_mode, validated)
 
 KEYS = {"h": float, "h_far": float, "dt": float, "eps": float, "nu_art": float, "mesh": str,
-        "periods": int, "redistance": float, "nu_speed": float}
+        "periods": int, "redistance": float, "nu_speed": float, "convection": str}
 
 
 def parse_run(text: str) -> dict:
@@ -73,6 +77,8 @@ def study_case(run: dict, periods: int):
         fluid["air_artificial_viscosity"] = run["nu_art"]
     if "nu_speed" in run:
         fluid["air_artificial_viscosity_speed"] = run["nu_speed"]
+    if "convection" in run:
+        fluid["convection"] = run["convection"]
     case = validated(data, "sloshing.toml")
     mode = sloshing_mode(case)
     fluid = case.fluid.model_copy(update={"duration": periods * mode.period})
@@ -108,7 +114,10 @@ def run_one(run: dict, default_periods: int) -> dict:
     period = mean_period(t[window], p[window], direction="up", band=SLOSHING_PERIOD_BAND, remove_mean=True)
     loss, ratios = amplitude_loss_per_period(t, p, mode.pressure(*GAUGE, t), mode.period, periods)
     eta_loss, eta_ratios = amplitude_loss_per_period(t, eta, mode.elevation(GAUGE[0], t), mode.period, periods)
-    result.update(correlation_error=correlation_error(p[window], mode.pressure(*GAUGE, t[window])),
+    reference = mode.pressure(*GAUGE, t[window])
+    deviation = (p[window] - p[window].mean()) - (reference - reference.mean())
+    result.update(correlation_error=correlation_error(p[window], reference),
+                  rms_error=float(np.sqrt(np.mean(deviation ** 2))),
                   period_s=period, period_rel_error=(period - mode.period) / mode.period,
                   amplitude_loss_per_period=loss, pressure_amplitude_ratios=ratios,
                   elevation_loss_per_period=eta_loss, elevation_amplitude_ratios=eta_ratios,
@@ -124,7 +133,7 @@ def main() -> int:
     args = parser.parse_args()
     runs = [parse_run(text) for text in args.runs]
     results = []
-    print(f"{'run':40s} {'tri':>6s} {'corr err %':>10s} {'T err %':>9s} {'loss/T %':>9s} {'wall s':>7s}")
+    print(f"{'run':40s} {'tri':>6s} {'corr err %':>10s} {'rms Pa':>8s} {'T err %':>9s} {'loss/T %':>9s} {'wall s':>7s}")
     for run in runs:
         try:
             result = run_one(run, args.periods)

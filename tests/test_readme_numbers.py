@@ -99,6 +99,16 @@ CHECKS = {
         (r"amplitude {N} % / {N} %", lambda m: [value(m, "amplitude_rel_diff_T20", 100),
                                               value(m, "amplitude_rel_diff_T10", 100)]),
     ],
+    "oc4-uncoupled": [
+        (r"tension amplitude {N} / {N} / {N} \(thesis's two models {N} / {N} / {N}\)",
+         lambda m: [value(m, f"quasi_static_over_dynamic_line{i}") for i in (1, 2, 3)]
+         + [m[f"quasi_static_over_dynamic_line{i}"]["reference"] for i in (1, 2, 3)]),
+        (r"quasi-static lag {N} / {N} / {N} deg \(thesis about {N}\)",
+         lambda m: [value(m, f"quasi_static_phase_lag_deg_line{i}") for i in (1, 2, 3)]
+         + [m["quasi_static_phase_lag_deg_line1"]["reference"]]),
+        (r"dynamic within {N} / {N} / {N} % of MoorDyn",
+         lambda m: [value(m, f"dynamic_vs_moordyn_line{i}", 100) for i in (1, 2, 3)]),
+    ],
     "stabilisation-1dof": [
         (r"{N} of the 6 thesis thresholds", lambda m: [value(m, "thresholds_met")]),
         (r"thesis/ours {N}, {N}, {N}, {N}, {N}, {N}\)", lambda m: [

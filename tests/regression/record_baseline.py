@@ -158,6 +158,7 @@ SLOW = {
     "validate/added-mass-square", "validate/heave-decay",
     "run/fluid_roll_decay-short", "run/fluid_box_in_waves-short", "validate/added-mass-cluster",
     "run/fluid_roll_rao-short", "run/fluid_focused_wave-short", "run/fluid_heave_decay_iss-short",
+    "validate/oc4-uncoupled",
 }
 
 
