@@ -5,7 +5,9 @@ import string
 import subprocess
 import sys
 import tomllib
+from pathlib import Path
 
+import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -270,3 +272,34 @@ def test_cli_runs_a_fluid_case(tmp_path):
     summary = json.loads((out / "fluid.json").read_text())
     assert 1 <= summary["threads_per_process"] <= os.cpu_count()
     assert "cores" in summary["threads_reason"]
+
+
+CASES = Path(__file__).resolve().parents[1] / "cases"
+
+
+def test_several_prescribed_motions_add_up_with_their_phases():
+    """``[[dynamics.motion]]`` (cases/mooring_uncoupled_oc4.toml): each DOF moves as
+    amplitude sin(2 pi t / period + phase) after its ramp, on top of the pose; a single
+    ``motion = {...}`` table still reads as before."""
+    import math
+
+    from moorfsi.build.mooring import body_pose_function
+    case = load_case(CASES / "mooring_uncoupled_oc4.toml")
+    pose = body_pose_function(case)
+    motions = {m.dof: m for m in case.dynamics.motion}
+    assert set(motions) == {"surge", "heave", "pitch"}
+    np.testing.assert_allclose(pose(0.0), [0.062, 0, 0, 0, 0, 0], atol=0)
+    t = 5.3                                              # after the 3.42 s ramp
+    expected = [0.062 + motions["surge"].amplitude * math.sin(2 * math.pi * t / 1.71 + motions["surge"].phase), 0.0,
+                motions["heave"].amplitude * math.sin(2 * math.pi * t / 1.71 + motions["heave"].phase), 0.0,
+                motions["pitch"].amplitude * math.sin(2 * math.pi * t / 1.71 + motions["pitch"].phase), 0.0]
+    np.testing.assert_allclose(pose(t), expected, atol=1e-15)
+    single = load_case(CASES / "mooring_dynamics_oc4.toml")
+    assert single.dynamics.motion.phase == 0.0
+    assert body_pose_function(single)(1.71 * 1.25)[0] == pytest.approx(0.1)
+
+
+def test_a_motion_with_a_bad_phase_names_the_key():
+    text = (CASES / "mooring_uncoupled_oc4.toml").read_text().replace("phase = -0.01902", 'phase = "late"')
+    with pytest.raises(CaseError, match="phase"):
+        load_case_text(text, source="case.toml")

@@ -49,18 +49,21 @@ def system_from_case(case) -> tuple[MooringSystem, LinearHydrostatics | None]:
 
 
 def body_pose_function(case):
-    """pose(t) (6,) of the body: the case's pose plus the ramped sinusoidal motion."""
+    """pose(t) (6,) of the body: the case's pose plus the ramped sinusoidal motions
+    (``[dynamics] motion``: one table or a list, added together)."""
     base = np.array(case.body.pose, dtype=float)
     motion = case.dynamics.motion
     if motion is None:
         return lambda t: base
-    index = DOF_NAMES.index(motion.dof)
-    ramp = motion.period if motion.ramp_time is None else motion.ramp_time
+    motions = motion if isinstance(motion, list) else [motion]
+    terms = [(DOF_NAMES.index(m.dof), m.amplitude, m.period, m.phase,
+              m.period if m.ramp_time is None else m.ramp_time) for m in motions]
 
     def pose(t):
-        factor = 1.0 if t >= ramp or ramp == 0 else 0.5 * (1 - math.cos(math.pi * t / ramp))
         p = base.copy()
-        p[index] += factor * motion.amplitude * math.sin(2 * math.pi * t / motion.period)
+        for index, amplitude, period, phase, ramp in terms:
+            factor = 1.0 if t >= ramp or ramp == 0 else 0.5 * (1 - math.cos(math.pi * t / ramp))
+            p[index] += factor * amplitude * math.sin(2 * math.pi * t / period + phase)
         return p
 
     return pose

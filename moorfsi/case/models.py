@@ -152,12 +152,16 @@ class Statics(Strict):
 
 
 class Motion(Strict):
-    """Prescribed sinusoidal body motion on one DOF: amplitude (m or rad), period (s),
-    switched on over ``ramp_time`` (s, default one period) by a half-cosine ramp."""
+    """Prescribed sinusoidal body motion on one DOF, amplitude sin(2 pi t / period + phase):
+    amplitude (m or rad), period (s), phase (rad, default 0), switched on over
+    ``ramp_time`` (s, default one period) by a half-cosine ramp.  ``[dynamics] motion`` is
+    one such table, or a list of them (``[[dynamics.motion]]``: several DOFs, or several
+    periods on one DOF, added together)."""
 
     dof: DOF = "surge"
     amplitude: FiniteFloat
     period: PositiveFloat
+    phase: FiniteFloat = 0.0
     ramp_time: NonNegativeFloat | None = None
 
 
@@ -165,13 +169,14 @@ class Dynamics(Strict):
     """ANCF mooring dynamics with the fairleads moved by the body motion.
 
     duration and time_step in s; element_length (m): each segment gets
-    ceil(length / element_length) elements; seabed contact stiffness (Pa/m) and damping
-    (Pa s/m); outputs every ``output_interval`` s."""
+    ceil(length / element_length) elements; ``motion``: one ``Motion`` or a list of them;
+    seabed contact stiffness (Pa/m) and damping (Pa s/m); outputs every
+    ``output_interval`` s."""
 
     duration: PositiveFloat
     time_step: PositiveFloat
     element_length: PositiveFloat
-    motion: Motion | None = None
+    motion: Motion | list[Motion] | None = None
     seabed_stiffness: PositiveFloat = 3.0e6
     seabed_damping: NonNegativeFloat = 0.0
     output_interval: PositiveFloat | None = None

@@ -120,6 +120,8 @@ MODIFY = {
     "mooring_dynamics_oc4": {"dynamics.duration": 1.0},
     # 30 s of 50 ms steps -> 3 s
     "moored_decay_oc4": {"dynamics.duration": 3.0},
+    # 41 s of 2 ms steps (about 1 minute) -> 1 s
+    "mooring_uncoupled_oc4": {"dynamics.duration": 1.0},
     # TMax 30 s of 0.1 s steps -> 3 s
     "oc4_moordyn": {"TMax": 3.0},
     # the short fluid examples (issue 13): a few dozen steps as well
@@ -158,7 +160,7 @@ SLOW = {
     "validate/added-mass-square", "validate/heave-decay",
     "run/fluid_roll_decay-short", "run/fluid_box_in_waves-short", "validate/added-mass-cluster",
     "run/fluid_roll_rao-short", "run/fluid_focused_wave-short", "run/fluid_heave_decay_iss-short",
-    "validate/oc4-uncoupled",
+    "validate/oc4-uncoupled", "run/mooring_uncoupled_oc4",
 }
 
 
