@@ -2,14 +2,18 @@
 velocity and acceleration at the cable nodes for their Morison loads.
 
 Where a node is inside the fluid mesh and in the water (phi < 0), the kinematics come from
-the CFD: the P2 velocity u* of the last fluid step at the node, located on the present
-(possibly deformed) mesh by the walk of :mod:`moorfsi.fluid.locate` from the node's
-element of the last call, and the material acceleration
+the CFD: the corrected (discretely divergence-free) velocity u~ = u* - dt grad(psi)/rho of
+the last fluid step, interpolated into the velocity's P2 space, at the node, located on
+the present (possibly deformed) mesh by the walk of :mod:`moorfsi.fluid.locate` from the
+node's element of the last call, and the material acceleration
 
     Du/Dt = (u(x, t_n) - u(x, t_{n-1})) / (t_n - t_{n-1}) + (grad u) u   at the node,
 
 the time derivative from the velocity field of the last two fluid steps at the same
 physical point (a copy of the previous field is kept by :meth:`CfdKinematics.fluid_stepped`).
+u~ and not the predictor's u*: in the quick wave tank the step-to-step noise of the
+difference quotient is 3-5 times smaller with u~ (0.006-0.03 against 0.02-0.075 m/s^2 on
+wave accelerations of 0.25-0.94 m/s^2), the first harmonics are the same.
 Where a node is outside the mesh the wave theory of the case (the inlet's wave) gives
 them, where it is neither (no wave, or above the wave's surface, or in the CFD's air)
 the water is at rest.  2D fluid meshes are the x-z plane: the node's (x, z) is looked
@@ -67,7 +71,7 @@ class CfdKinematics:
         if self._current_time is not None:
             self._previous.vec.data = self._current.vec
             self._previous_time = self._current_time
-        self._current.vec.data = self.fluid.velocity.vec
+        self._current.Set(self.fluid.corrected_velocity)
         self._current_time = float(self.fluid.time)
 
     def __call__(self, points, t: float) -> tuple[np.ndarray, np.ndarray]:

@@ -6,7 +6,7 @@ The tank is the wave-tank validation's (``moorfsi.validation.wave_tank``: Fenton
 H/lambda = 0.05, T = 0.8 s, depth 0.4 m, generation zone 1 lambda, working section 2 lambda,
 absorption zone 2 lambda), run for ``periods`` periods.  A light line lies in the working
 section, in the tank's plane: anchored on the seabed at x = 1.2 m, fixed at a fairlead
-(2.7 m, -0.08 m, below the troughs), 1.62 m long, so its lower part rests on the floor and
+(2.7 m, -0.08 m, below the troughs), 1.64 m long, so its lower part rests on the floor and
 the rest hangs in the orbital flow.  Two copies of the line are stepped beside the fluid,
 one cable step per fluid step (one way: the line does not act on the fluid):
 
@@ -54,15 +54,19 @@ TENSION_GOAL = 0.05     # ours: "the line's tension matches" read as the same 5 
 class MooringLineSetup:
     """The line in the tank's x-z plane (SI): anchor and fairlead points (m), unstretched
     length (m), ANCF elements, and its line type (diameter m, kg/m, N, Morison
-    coefficients).  Submerged weight 0.16 N/m; in still water 0.12 N at the fairlead and
-    16 of its 25 nodes on the seabed; in the wave the fairlead tension swings by about 7 %."""
+    coefficients).  Submerged weight 0.31 N/m; in still water 0.18 N at the fairlead and
+    17 of its 25 nodes on the seabed; in the Fenton wave the fairlead tension's first
+    harmonic is 3.7 % of its mean.  (A lighter line, 0.045-0.05 kg/m at 1.60-1.62 m, goes
+    nearly slack on the seabed side and its tension turns to irregular snaps between
+    0.01 and 0.4 N, which change with a 0.2 % change of the water density: no case to
+    compare kinematics with.)"""
 
     anchor: tuple = (1.2, 0.0, -0.4)
     fairlead: tuple = (2.7, 0.0, -0.08)
-    length: float = 1.62
+    length: float = 1.64
     n_elements: int = 24
     diameter: float = 0.006
-    mass_per_length: float = 0.045
+    mass_per_length: float = 0.06
     EA: float = 500.0
     cd_normal: float = 1.2
     cd_tangential: float = 0.01
@@ -149,8 +153,9 @@ def run_cfd_mooring_loads(tank: WaveTankSetup, line: MooringLineSetup, progress=
     def record(info):
         line_kinematics.fluid_stepped()
         probe_kinematics.fluid_stepped()
-        for simulation in lines.values():
-            simulation.advance(info.time)
+        for simulation in lines.values():      # one cable step of the fluid's dt: the same
+            simulation.step = info.dt           # sums, so no sliver steps from round-off
+            next(simulation.steps())
         state = lines["wave"].state
         positions = cable_wave.positions(state.q)
         cfd_velocity, cfd_acceleration = probe_kinematics(positions, info.time)
@@ -280,6 +285,10 @@ def cfd_mooring_loads(ctx: ValidationContext) -> dict[str, Metric]:
               + [f"eta_x{x:.3f}_m" for x in run["gauge_x"]],
               np.column_stack([t, run["tension_cfd"], run["tension_wave"], run["cfd_nodes"],
                                run["elevation"]]).tolist())
+    # every node's Morison load from both kinematics, for a closer look (float32, about 3 MB)
+    np.savez_compressed(ctx.out_dir / "cfd_mooring_node_series.npz", time=t,
+                        force_cfd=run["force_cfd"].astype(np.float32),
+                        force_wave=run["force_wave"].astype(np.float32), arc_length=run["arc_length"])
     if run["stopped_early"]:
         raise RuntimeError(f"cfd-mooring-loads: the fluid run stopped early: {run['stopped_early']}")
     result = analyse_cfd_mooring_loads(run, tank)
