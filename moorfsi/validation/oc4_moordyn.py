@@ -39,11 +39,11 @@ HARMONIC_SAMPLES = 4000   # resampling of the tension records for their first ha
 INTERNAL_DAMPING = 0.8 * (835.5 / 80) * float(np.sqrt(753.6e6 * 116.6))
 
 TEMPLATE = """--------------------- MoorDyn Input File ------------------------------------
-OC4-DeepCwind mooring (prototype, thesis Table V.10), written by moorfsi
+{title}
 ----------------------- LINE TYPES ------------------------------------------
 TypeName   Diam    Mass/m     EA     BA/-zeta    EI    Cd     Ca    CdAx   CaAx
 (name)     (m)     (kg/m)     (N)    (N-s/-)    (N-m^2) (-)   (-)   (-)    (-)
-chain     0.13376  116.6    753.6E6   {ba:.6g}       0     1.08   0.865  0.213  0.269
+{line_type}
 ---------------------- POINTS --------------------------------
 ID     Attachment  X        Y         Z       M      V      CdA   CA
 (-)    (-)         (m)      (m)       (m)     (kg)   (m^3)  (m^2) (-)
@@ -55,16 +55,28 @@ ID   LineType AttachA  AttachB  UnstrLen  NumSegs   Outputs
 ---------------------- OPTIONS -----------------------------------------
 {dtm}    dtM        - time step to use in mooring integration (s)
 3.0e6    kbot       - bottom stiffness (Pa/m)
-3.0e5    cbot       - bottom damping (Pa-s/m)
-1025     rho
+{cbot}    cbot       - bottom damping (Pa-s/m)
+{rho}     rho
 9.81     g
-200      WtrDpth
+{depth}      WtrDpth
 1.0      dtIC       - time interval for analyzing convergence during IC gen (s)
-200.0    TmaxIC     - max time for ic gen (s)
+{tmax_ic}    TmaxIC     - max time for ic gen (s)
 4.0      CdScaleIC  - factor by which to scale drag coefficients during dynamic relaxation (-)
 0.0001   threshIC   - threshold for IC convergence (-)
 ------------------------- need this line -------------------------------------
 """
+#: the prototype's line type row and options (thesis Table V.10; {ba}: internal damping, N s)
+PROTOTYPE = dict(title="OC4-DeepCwind mooring (prototype, thesis Table V.10), written by moorfsi",
+                 line_type="chain     0.13376  116.6    753.6E6   {ba:.6g}       0     1.08   0.865  0.213  0.269",
+                 cbot="3.0e5", rho="1025", depth="200", tmax_ic="200.0")
+
+
+def moordyn_text(points, lines, dtm, ba, **settings) -> str:
+    """A MoorDyn v2 input file: ``TEMPLATE`` with the POINTS and LINES rows, dtM (s), the
+    internal damping ``ba`` (N s) and the settings of ``PROTOTYPE`` (or others with its keys)."""
+    values = dict(PROTOTYPE, **settings)
+    values["line_type"] = values["line_type"].format(ba=ba)
+    return TEMPLATE.format(points="\n".join(points), lines="\n".join(lines), dtm=dtm, **values)
 
 
 def oc4_input(path, n_segments: int, dtm: float, n_lines: int = 1) -> Path:
@@ -79,7 +91,7 @@ def oc4_input(path, n_segments: int, dtm: float, n_lines: int = 1) -> Path:
                       f"{-FAIRLEAD_DEPTH}  0 0 0 0")
         lines.append(f"{i + 1}  chain  {2 * i + 1}  {2 * i + 2}  835.5  {n_segments}  -")
     path = Path(path)
-    path.write_text(TEMPLATE.format(points="\n".join(points), lines="\n".join(lines), dtm=dtm, ba=INTERNAL_DAMPING))
+    path.write_text(moordyn_text(points, lines, dtm, INTERNAL_DAMPING))
     return path
 
 

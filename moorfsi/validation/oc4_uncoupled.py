@@ -45,7 +45,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from moorfsi.io.results import pyplot, write_csv
-from moorfsi.validation.oc4_moordyn import quiet_stdout
+from moorfsi.validation.oc4_moordyn import moordyn_text, quiet_stdout
 from moorfsi.validation.registry import Metric, ValidationContext, validation_case
 
 #: thesis V.6.2 (CASES.md): quasi-statics below the measured tension response, dynamic above
@@ -159,33 +159,10 @@ def quasi_static_tensions(index: int, fairleads: np.ndarray) -> np.ndarray:
     return solution.fairlead_tension_magnitude
 
 
-MOORDYN_TEMPLATE = """--------------------- MoorDyn Input File ------------------------------------
-OC4-DeepCwind 1:50 mooring (thesis Table V.10, adjusted lengths), written by moorfsi
------------------------ LINE TYPES ------------------------------------------
-TypeName   Diam    Mass/m     EA     BA/-zeta    EI    Cd     Ca    CdAx   CaAx
-(name)     (m)     (kg/m)     (N)    (N-s/-)    (N-m^2) (-)   (-)   (-)    (-)
-chain     0.002675  0.0466   6029.0   {ba:.6g}       0     1.08   0.865  0.213  0.269
----------------------- POINTS --------------------------------
-ID     Attachment  X        Y         Z       M      V      CdA   CA
-(-)    (-)         (m)      (m)       (m)     (kg)   (m^3)  (m^2) (-)
-{points}
----------------------- LINES --------------------------------------
-ID   LineType AttachA  AttachB  UnstrLen  NumSegs   Outputs
-(-)  (-)       (-)       (-)      (m)        (-)      (-)
-{lines}
----------------------- OPTIONS -----------------------------------------
-{dtm}    dtM        - time step to use in mooring integration (s)
-3.0e6    kbot       - bottom stiffness (Pa/m)
-1.0      cbot       - bottom damping (Pa-s/m)
-998.2    rho
-9.81     g
-4.0      WtrDpth
-1.0      dtIC       - time interval for analyzing convergence during IC gen (s)
-60.0     TmaxIC     - max time for ic gen (s)
-4.0      CdScaleIC  - factor by which to scale drag coefficients during dynamic relaxation (-)
-0.0001   threshIC   - threshold for IC convergence (-)
-------------------------- need this line -------------------------------------
-"""
+#: the 1:50 model's line type row and options for ``oc4_moordyn.moordyn_text``
+MOORDYN_1TO50 = dict(title="OC4-DeepCwind 1:50 mooring (thesis Table V.10, adjusted lengths), written by moorfsi",
+                     line_type="chain     0.002675  0.0466   6029.0   {ba:.6g}       0     1.08   0.865  0.213  0.269",
+                     cbot="1.0", rho="998.2", depth="4.0", tmax_ic="60.0")
 
 
 def internal_damping(setup: UncoupledSetup) -> float:
@@ -205,8 +182,7 @@ def moordyn_file(path, setup: UncoupledSetup):
         points.append(f"{2 * i + 2}  Coupled  {fairlead[0]:.9f}  {fairlead[1]:.9f}  {fairlead[2]:.9f}  0 0 0 0")
         lines.append(f"{i + 1}  chain  {2 * i + 1}  {2 * i + 2}  {LENGTHS[i]}  {setup.elements}  -")
     path = Path(path)
-    path.write_text(MOORDYN_TEMPLATE.format(points="\n".join(points), lines="\n".join(lines),
-                                            dtm=setup.moordyn_step, ba=internal_damping(setup)))
+    path.write_text(moordyn_text(points, lines, setup.moordyn_step, internal_damping(setup), **MOORDYN_1TO50))
     return path
 
 
