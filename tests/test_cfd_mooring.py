@@ -56,6 +56,10 @@ def test_cfd_morison_loads_equal_the_wave_theorys_for_the_wave_field():
     assert scale > 1e-3                                  # the wave loads the line (N/m)
     np.testing.assert_allclose(cfd, theory, atol=0.01 * scale)
     np.testing.assert_allclose(cfd[:, 1], 0.0, atol=0)   # the tank's plane: no y load
+    wave_kinematics = as_kinematics(wave)(points, t)
+    parts = [node_morison_force(cable, state, *wave_kinematics, line, part) for part in ("drag", "inertia")]
+    np.testing.assert_allclose(parts[0] + parts[1], theory, atol=1e-15)   # the two parts add up
+    assert np.abs(parts[0]).max() > 0.1 * scale and np.abs(parts[1]).max() > 0.1 * scale
 
 
 def test_the_validation_line_rests_on_the_floor_and_hangs_below_the_troughs():

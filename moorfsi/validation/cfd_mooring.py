@@ -108,19 +108,25 @@ def build_line(line: MooringLineSetup, depth: float, kinematics, fluid_density: 
     return cable, q
 
 
-def node_morison_force(cable, state, velocity, acceleration, diameter_line: MooringLineSetup) -> np.ndarray:
+def node_morison_force(cable, state, velocity, acceleration, diameter_line: MooringLineSetup,
+                       part: str = "both") -> np.ndarray:
     """Drag + inertia per unit length (N/m, (n_nodes, 3)) at the nodes of ``state`` for the
     fluid ``velocity`` and ``acceleration`` there (``moorfsi.mooring.morison.morison_force``,
-    the cable kernel's formula)."""
+    the cable kernel's formula); ``part = "drag"`` or ``"inertia"`` (added mass and
+    Froude-Krylov) gives one of the two."""
     from moorfsi.mooring.morison import morison_force
 
+    if part not in ("both", "drag", "inertia"):
+        raise ValueError(f"part must be 'both', 'drag' or 'inertia', got {part!r}")
     nodes = state.q.reshape(-1, 6)
     rates = state.v.reshape(-1, 6)[:, :3]
     accelerations = state.acc.reshape(-1, 6)[:, :3]
     line = diameter_line
-    return morison_force(nodes[:, 3:], velocity - rates, acceleration - accelerations, acceleration,
-                         line.diameter, cable.fluid_density, line.cd_normal, line.cd_tangential,
-                         line.ca_normal, line.ca_tangential)
+    drag = 0.0 if part == "inertia" else 1.0
+    inertia = 0.0 if part == "drag" else 1.0
+    return morison_force(nodes[:, 3:], velocity - rates, inertia * (acceleration - accelerations),
+                         inertia * acceleration, line.diameter, cable.fluid_density, drag * line.cd_normal,
+                         drag * line.cd_tangential, line.ca_normal, line.ca_tangential)
 
 
 def run_cfd_mooring_loads(tank: WaveTankSetup, line: MooringLineSetup, progress=None) -> dict:
@@ -147,7 +153,8 @@ def run_cfd_mooring_loads(tank: WaveTankSetup, line: MooringLineSetup, progress=
     gauge_x = [line.anchor[0], 0.5 * (line.anchor[0] + line.fairlead[0]), line.fairlead[0]]
     gauges = VerticalLineGauge(solver.mesh, gauge_x)
     records = {"time": [], "tension_cfd": [], "tension_wave": [], "force_cfd": [], "force_wave": [],
-               "cfd_nodes": [], "elevation": []}
+               "drag_cfd": [], "drag_wave": [], "velocity_cfd": [], "velocity_wave": [],
+               "acceleration_cfd": [], "acceleration_wave": [], "cfd_nodes": [], "elevation": []}
     start = wallclock.perf_counter()
 
     def record(info):
@@ -165,6 +172,12 @@ def run_cfd_mooring_loads(tank: WaveTankSetup, line: MooringLineSetup, progress=
         records["tension_wave"].append(float(np.linalg.norm(lines["wave"].fairlead_force)))
         records["force_cfd"].append(node_morison_force(cable_wave, state, cfd_velocity, cfd_acceleration, line))
         records["force_wave"].append(node_morison_force(cable_wave, state, wave_velocity, wave_acceleration, line))
+        records["drag_cfd"].append(node_morison_force(cable_wave, state, cfd_velocity, cfd_acceleration, line, "drag"))
+        records["drag_wave"].append(node_morison_force(cable_wave, state, wave_velocity, wave_acceleration, line,
+                                                       "drag"))
+        for name, value in (("velocity_cfd", cfd_velocity), ("velocity_wave", wave_velocity),
+                            ("acceleration_cfd", cfd_acceleration), ("acceleration_wave", wave_acceleration)):
+            records[name].append(value.astype(np.float32))
         records["cfd_nodes"].append(int(np.sum(probe_kinematics.sources == 0)))
         records["elevation"].append(gauges(solver.phi))
         if progress is not None and solver.step_count % tank.steps_per_period == 0:
@@ -192,13 +205,18 @@ def analyse_cfd_mooring_loads(run: dict, tank: WaveTankSetup) -> dict:
     def harmonic(signal):
         return first_harmonic(t, signal, period, start, n)
 
-    force = {}
-    for kind in ("cfd", "wave"):
-        series = run[f"force_{kind}"]                      # (steps, nodes, 3)
-        force[kind] = np.array([[harmonic(series[:, node, axis]).complex_amplitude for axis in (0, 2)]
-                                for node in range(series.shape[1])])   # (nodes, 2)
+    def node_harmonics(series):                            # (steps, nodes, 3) -> (nodes, 2)
+        return np.array([[harmonic(series[:, node, axis]).complex_amplitude for axis in (0, 2)]
+                         for node in range(series.shape[1])])
+
+    def relative(ours, reference):
+        return float(np.sqrt(np.sum(np.abs(ours - reference) ** 2) / np.sum(np.abs(reference) ** 2)))
+
+    force = {kind: node_harmonics(run[f"force_{kind}"]) for kind in ("cfd", "wave")}
+    drag = {kind: node_harmonics(run[f"drag_{kind}"]) for kind in ("cfd", "wave")}
+    inertia = {kind: node_harmonics(run[f"force_{kind}"] - run[f"drag_{kind}"]) for kind in ("cfd", "wave")}
     difference = force["cfd"] - force["wave"]
-    morison_rel_diff = float(np.sqrt(np.sum(np.abs(difference) ** 2) / np.sum(np.abs(force["wave"]) ** 2)))
+    morison_rel_diff = relative(force["cfd"], force["wave"])
     amplitude_ratio = float(np.sqrt(np.sum(np.abs(force["cfd"]) ** 2) / np.sum(np.abs(force["wave"]) ** 2)))
     node_size = np.linalg.norm(force["wave"], axis=1)
     loaded = node_size >= 0.25 * node_size.max()
@@ -215,6 +233,8 @@ def analyse_cfd_mooring_loads(run: dict, tank: WaveTankSetup) -> dict:
     return {
         "window_start_s": float(start),
         "morison_rel_diff": morison_rel_diff,
+        "drag_rel_diff": relative(drag["cfd"], drag["wave"]),
+        "inertia_rel_diff": relative(inertia["cfd"], inertia["wave"]),
         "morison_amplitude_ratio": amplitude_ratio,
         "morison_phase_lag_rad": -phase,
         "morison_node_rel_diff_max_loaded": float(node_rel[loaded].max()),
@@ -285,10 +305,13 @@ def cfd_mooring_loads(ctx: ValidationContext) -> dict[str, Metric]:
               + [f"eta_x{x:.3f}_m" for x in run["gauge_x"]],
               np.column_stack([t, run["tension_cfd"], run["tension_wave"], run["cfd_nodes"],
                                run["elevation"]]).tolist())
-    # every node's Morison load from both kinematics, for a closer look (float32, about 3 MB)
+    # every node's loads and kinematics from both sources, for a closer look (float32, about 8 MB)
     np.savez_compressed(ctx.out_dir / "cfd_mooring_node_series.npz", time=t,
                         force_cfd=run["force_cfd"].astype(np.float32),
-                        force_wave=run["force_wave"].astype(np.float32), arc_length=run["arc_length"])
+                        force_wave=run["force_wave"].astype(np.float32), drag_cfd=run["drag_cfd"].astype(np.float32),
+                        drag_wave=run["drag_wave"].astype(np.float32), velocity_cfd=run["velocity_cfd"],
+                        velocity_wave=run["velocity_wave"], acceleration_cfd=run["acceleration_cfd"],
+                        acceleration_wave=run["acceleration_wave"], arc_length=run["arc_length"])
     if run["stopped_early"]:
         raise RuntimeError(f"cfd-mooring-loads: the fluid run stopped early: {run['stopped_early']}")
     result = analyse_cfd_mooring_loads(run, tank)
@@ -312,7 +335,8 @@ def cfd_mooring_loads(ctx: ValidationContext) -> dict[str, Metric]:
         f"{run['n_nodes']} nodes took the CFD's kinematics there. Morison loads (first harmonic, x and z, at "
         f"the wave-theory line's nodes): relative difference {result['morison_rel_diff']:.4f} (amplitude ratio "
         f"CFD/theory {result['morison_amplitude_ratio']:.4f}, phase lag {result['morison_phase_lag_rad']:.4f} "
-        f"rad); the largest node difference among the {result['loaded_nodes']} nodes carrying at least a "
+        f"rad; the drag part alone {result['drag_rel_diff']:.4f}, the inertia part (added mass and "
+        f"Froude-Krylov) alone {result['inertia_rel_diff']:.4f}); the largest node difference among the {result['loaded_nodes']} nodes carrying at least a "
         f"quarter of the peak load {result['morison_node_rel_diff_max_loaded']:.4f}. Fairlead tension: "
         f"first-harmonic amplitude {result['tension_amplitude_N']['cfd']:.5f} N (CFD line) against "
         f"{result['tension_amplitude_N']['wave']:.5f} N (wave-theory line), mean "
@@ -332,6 +356,10 @@ def cfd_mooring_loads(ctx: ValidationContext) -> dict[str, Metric]:
                                    met=result["tension_rel_diff"] < TENSION_GOAL),
         "morison_amplitude_ratio": Metric(result["morison_amplitude_ratio"], reference=1.0,
                                           source="the Fenton wave", goal="reported"),
+        "morison_drag_rel_diff": Metric(result["drag_rel_diff"], reference=0.0, source="the Fenton wave",
+                                        goal="reported"),
+        "morison_inertia_rel_diff": Metric(result["inertia_rel_diff"], reference=0.0, source="the Fenton wave",
+                                           goal="reported"),
         "tension_amplitude_ratio": Metric(result["tension_amplitude_N"]["cfd"] / result["tension_amplitude_N"]["wave"],
                                           reference=1.0, source="the line driven by the Fenton wave",
                                           goal="reported"),
