@@ -8,7 +8,7 @@ from __future__ import annotations
 import math
 from typing import Annotated, Literal
 
-from pydantic import Field, model_validator
+from pydantic import Discriminator, Field, Tag, model_validator
 
 from moorfsi.case.bodies import MultibodySections
 from moorfsi.case.fluid import Fluid
@@ -165,6 +165,14 @@ class Motion(Strict):
     ramp_time: NonNegativeFloat | None = None
 
 
+#: ``motion = {...}`` (one table) or ``[[dynamics.motion]]`` (a list), told apart by the
+#: input's type so that an error names only the form that was written; the tags carry "["
+#: so the error formatter leaves them out of the key path (moorfsi.case.loader)
+OneOrMoreMotions = Annotated[
+    Annotated[Motion, Tag("table[Motion]")] | Annotated[list[Motion], Tag("list[Motion]")],
+    Discriminator(lambda value: "list[Motion]" if isinstance(value, list) else "table[Motion]")]
+
+
 class Dynamics(Strict):
     """ANCF mooring dynamics with the fairleads moved by the body motion.
 
@@ -176,7 +184,7 @@ class Dynamics(Strict):
     duration: PositiveFloat
     time_step: PositiveFloat
     element_length: PositiveFloat
-    motion: Motion | list[Motion] | None = None
+    motion: OneOrMoreMotions | None = None
     seabed_stiffness: PositiveFloat = 3.0e6
     seabed_damping: NonNegativeFloat = 0.0
     output_interval: PositiveFloat | None = None
