@@ -11,7 +11,7 @@ README row itself and compared
   bound;
 * the thesis's values the rows quote in brackets against the metric's reference.
 
-The fluid validations (still-water, sloshing, wave-tank) take minutes even with ``--quick``
+The fluid validations (still-water, sloshing, wave-tank, cfd-mooring-loads) take minutes even with ``--quick``
 and are checked by their own ``slow`` tests.
 """
 
@@ -181,7 +181,7 @@ def test_lagged_added_mass_readme_row(tmp_path_factory):
 
 def test_every_non_fluid_validation_row_is_checked():
     """A new validation row in the README gets its numbers checked here too."""
-    fluid = {"still-water", "sloshing", "wave-tank"}
+    fluid = {"still-water", "sloshing", "wave-tank", "cfd-mooring-loads"}
     no_numbers = {"swmtf-statics"}                       # "plot + CSV"
     names = set(re.findall(r"^\| `([a-zA-Z0-9-]+)`", README, re.M))
     from moorfsi.validation.registry import available_cases
