@@ -7,7 +7,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-import ngsolve
 from ngsolve import CF, cos, exp, sin, x, y
 
 from moorfsi.coupling.mooring_kinematics import SOURCE_CFD, CfdKinematics
