@@ -143,7 +143,7 @@ def main() -> int:
         label = ",".join(f"{k}={v}" for k, v in run.items())
         if "correlation_error" in result:
             print(f"{label:40s} {result['triangles']:6d} {100 * result['correlation_error']:10.4f} "
-                  f"{100 * result['period_rel_error']:9.4f} {100 * result['amplitude_loss_per_period']:9.4f} "
+                  f"{result['rms_error']:8.4f} {100 * result['period_rel_error']:9.4f} {100 * result['amplitude_loss_per_period']:9.4f} "
                   f"{result['wall_s']:7.1f}", flush=True)
         else:
             print(f"{label:40s} stopped after {result['steps']} steps: {result['stopped']}", flush=True)

@@ -22,16 +22,18 @@ from moorfsi.validation.fluid import (GAUGE, SLOSHING_PERIOD_BAND, amplitude_los
                                       run_still_water, run_sloshing, sloshing_case, sloshing_mode,
                                       still_water_case)
 
-#: README "Validation": the short sloshing run (h = 5 mm, dt = 2.4 ms, 2 periods + 1 step),
-#: recorded 2026-12-17 on main (one thread)
-SLOSHING_SHORT = dict(correlation_error=0.002233, period_rel_error=0.006599, amplitude_loss_per_period=-0.01379)
+#: README "Validation": the short sloshing run (the quick validation's h = 2.5 mm and its
+#: largest dt, 2.4 ms, 2 periods + 1 step; about 1 minute), recorded 2026-12-18 on main (one
+#: thread), against the third-order wave with the air's frequency correction
+SLOSHING_SHORT = dict(correlation_error=0.0003975, period_rel_error=0.0009810, amplitude_loss_per_period=-0.003206)
+SHORT_MESH, SHORT_STEP = 2.5e-3, 2.4e-3     # m, s
 
 
 @pytest.fixture(scope="module")
 def sloshing_short():
-    case = sloshing_case(5e-3, 2.4e-3)
+    case = sloshing_case(SHORT_MESH, SHORT_STEP)
     mode = sloshing_mode(case)
-    t, p, volumes, eta, triangles = run_sloshing(5e-3, 2.4e-3, 2 * mode.period + 2.4e-3)
+    t, p, volumes, eta, triangles = run_sloshing(SHORT_MESH, SHORT_STEP, 2 * mode.period + SHORT_STEP)
     return mode, case, t, p, volumes, eta, triangles
 
 
@@ -48,28 +50,33 @@ def test_still_water_stays_still_in_ci():
 
 
 def test_sloshing_short_run_against_the_third_order_wave(sloshing_short):
-    """Two periods of V.2.1 on the 5 mm mesh: correlation error and period error against
-    the third-order standing wave as recorded (README), the third-order reference closer
-    than the linear one, the volume kept."""
+    """Two periods of V.2.1 on the 2.5 mm mesh: correlation error and period error against
+    the third-order standing wave with the air's frequency correction as recorded (README),
+    that reference closer than the single-fluid one (the air lengthens the period by 0.12 %)
+    and than the linear one, the volume kept."""
     mode, case, t, p, volumes, eta, triangles = sloshing_short
-    assert triangles == 914
+    assert triangles == 3704
     window = t <= 2 * mode.period + 1e-9
     error = correlation_error(p[window], mode.pressure(*GAUGE, t[window]))
+    single_phase = sloshing_mode(case, air=False)
+    assert error < correlation_error(p[window], single_phase.pressure(*GAUGE, t[window]))
     linear = LinearSloshingMode(tank_length=mode.tank_length, depth=mode.depth, amplitude=mode.amplitude,
                                 gravity=mode.gravity, rho_water=mode.rho_water)
     assert error < correlation_error(p[window], linear.pressure(*GAUGE, t[window]))
     period = mean_period(t[window], p[window], direction="up", band=SLOSHING_PERIOD_BAND, remove_mean=True)
     assert error == pytest.approx(SLOSHING_SHORT["correlation_error"], rel=0.02)
     assert (period - mode.period) / mode.period == pytest.approx(SLOSHING_SHORT["period_rel_error"], rel=0.02)
+    assert abs(period - mode.period) < abs(period - single_phase.period)
     assert np.abs(volumes / volumes[0] - 1).max() < 1e-10
 
 
 def test_sloshing_short_run_amplitude(sloshing_short):
     """The gauge pressure's first harmonic period by period against the third-order one
-    (the validation's amplitude_loss_per_period): on this coarse mesh a numerical gain,
-    recorded as SLOSHING_SHORT (docs/sloshing.md, refinement study: 1.8 % per period over 3
-    periods); asserted within 0.2 % per period of it."""
+    (the validation's amplitude_loss_per_period): at this largest step of the ladder a
+    small numerical gain, recorded as SLOSHING_SHORT (docs/sloshing.md); asserted within
+    0.1 % per period of it, and inside the issue's 0.5 % goal."""
     mode, case, t, p, volumes, eta, triangles = sloshing_short
     loss, ratios = amplitude_loss_per_period(t, p, mode.pressure(*GAUGE, t), mode.period, 2)
     assert len(ratios) == 2
-    assert loss == pytest.approx(SLOSHING_SHORT["amplitude_loss_per_period"], abs=0.002)
+    assert loss == pytest.approx(SLOSHING_SHORT["amplitude_loss_per_period"], abs=0.001)
+    assert abs(loss) <= 0.005

@@ -215,3 +215,56 @@ def test_sloshing_convergence_measures_on_synthetic_signals():
     runs[1e-3]["p"] = runs[1e-3]["eta"] = mode.pressure(*GAUGE, runs[1e-3]["t"])
     with pytest.raises(ValueError, match="divide"):
         sloshing_convergence(runs, [2.4e-3, 1e-3], mode, lin)
+
+
+def test_air_frequency_ratio_against_an_energy_quotient():
+    """two_layer_frequency_ratio against Rayleigh's quotient computed by quadrature: for
+    the interface eta = a cos(k x) sin(omega t), each layer's potential satisfies Laplace,
+    no flow through the bed or the lid and phi_z = eta_t on the interface; omega^2 is
+    the potential energy (rho_w - rho_a) g a^2 / 4 per unit length over the kinetic energy
+    per omega^2, here integrated numerically over the two layers' velocity fields."""
+    from scipy.integrate import dblquad
+
+    from moorfsi.fluid.sloshing import two_layer_frequency_ratio
+
+    k, depth, air_height, rho_w, rho_a = math.pi / L, DEPTH, 0.05, 998.2, 1.205
+
+    def kinetic_per_omega_squared(layer_depth, density):
+        # phi = a cosh(k s) / (k sinh(k layer_depth)) cos(k x), s the distance from the wall
+        # of that layer (bed or lid); velocity amplitude for unit omega
+        def integrand(s, x):
+            c = 1.0 / (k * math.sinh(k * layer_depth))
+            u = -k * c * math.cosh(k * s) * math.sin(k * x)
+            w = k * c * math.sinh(k * s) * math.cos(k * x)
+            return 0.5 * density * (u * u + w * w)
+        return dblquad(integrand, 0.0, L, 0.0, layer_depth)[0] / L
+
+    potential = (rho_w - rho_a) * G / 4          # per unit amplitude^2 and length
+    omega_two = math.sqrt(potential / (kinetic_per_omega_squared(depth, rho_w)
+                                       + kinetic_per_omega_squared(air_height, rho_a)))
+    omega_one = math.sqrt(G * k * math.tanh(k * depth))
+    ratio = two_layer_frequency_ratio(k, depth, air_height, rho_w, rho_a)
+    assert ratio == pytest.approx(omega_two / omega_one, rel=1e-9)
+    # the thesis tank: the air lengthens the period by 0.12 %
+    assert 1 / ratio - 1 == pytest.approx(1.208e-3, rel=1e-3)
+
+
+def test_air_frequency_ratio_limits_and_mode():
+    """No air: ratio 1; deep layers: the classical interfacial wave sqrt((1 - r)/(1 + r));
+    ThirdOrderSloshingMode with rho_air scales omega (and so the signals' time) only."""
+    from moorfsi.fluid.sloshing import two_layer_frequency_ratio
+
+    k = math.pi / L
+    assert two_layer_frequency_ratio(k, DEPTH, 0.05, 998.2, 0.0) == 1.0
+    r = 0.3
+    assert two_layer_frequency_ratio(k, 50.0, math.inf, 1.0, r) == pytest.approx(math.sqrt((1 - r) / (1 + r)))
+    single, air = _mode(), _mode(rho_air=1.205, air_height=0.05)
+    factor = air.angular_frequency / single.angular_frequency
+    assert factor == pytest.approx(two_layer_frequency_ratio(k, DEPTH, 0.05, single.rho_water, 1.205))
+    t = np.linspace(0, 2 * single.period, 50)
+    np.testing.assert_allclose(air.pressure(0.0, -0.025, t / factor), single.pressure(0.0, -0.025, t), atol=1e-9)
+    np.testing.assert_allclose(air.initial_elevation_terms(), single.initial_elevation_terms())
+    with pytest.raises(ValueError, match="rho_air"):
+        _mode(rho_air=2000.0)
+    with pytest.raises(ValueError, match="air_height"):
+        _mode(air_height=0.0)

@@ -90,15 +90,15 @@ def test_the_wave_tank_validation_sets_its_case_file_tank():
 
 
 def test_the_sloshing_validation_case_is_the_example_case():
-    from moorfsi.validation.fluid import GAUGE, QUICK_STEPS, REDISTANCE_INTERVAL, sloshing_case, sloshing_mode
+    from moorfsi.validation.fluid import GAUGE, REDISTANCE_INTERVAL, SLOSHING_MESH, SLOSHING_STEPS, sloshing_case, sloshing_mode
     validation = sloshing_case().model_dump()
     example = load_case(CASES / "fluid_sloshing.toml").model_dump()
     # the refinement ladder's keys (h, dt, duration, redistancing), here its first quick run
-    ladder = {"dt_max": QUICK_STEPS[0], "redistance_every": round(REDISTANCE_INTERVAL / QUICK_STEPS[0])}
+    ladder = {"dt_max": SLOSHING_STEPS[0], "redistance_every": round(REDISTANCE_INTERVAL / SLOSHING_STEPS[0])}
     for key, value in ladder.items():
         assert validation["fluid"].pop(key) == value, key
         example["fluid"].pop(key)
-    assert validation["fluid"]["tank"].pop("h_far") == 5e-3
+    assert validation["fluid"]["tank"].pop("h_far") == SLOSHING_MESH["quick"]
     example["fluid"]["tank"].pop("h_far")
     mode = sloshing_mode(sloshing_case())
     assert validation["fluid"].pop("duration") == pytest.approx(5 * mode.period, rel=1e-4)

@@ -70,6 +70,24 @@ class LinearSloshingMode:
                 * np.cos(k * np.asarray(x)) * np.cos(w * np.asarray(t)) - rho * g * np.asarray(z))
 
 
+def two_layer_frequency_ratio(wavenumber: float, depth: float, air_height: float, rho_water: float,
+                              rho_air: float) -> float:
+    """omega_two / omega_one: the linear frequency of a wave of ``wavenumber`` k (1/m) on
+    the interface between water of ``depth`` d (m) and a gas layer of ``air_height`` h_a
+    (m, up to a rigid lid; math.inf: unbounded), against the frequency with no gas.
+    Lamb (1932), Hydrodynamics, art. 231:
+    omega_two^2 = g k (rho_w - rho_a) / (rho_w coth(k d) + rho_a coth(k h_a)),
+    omega_one^2 = g k tanh(k d).  Densities in kg/m^3; 1 when rho_air = 0."""
+    if not (wavenumber > 0 and depth > 0 and air_height > 0 and 0 <= rho_air < rho_water):
+        raise ValueError("two_layer_frequency_ratio: needs wavenumber, depth, air_height > 0 and "
+                         f"0 <= rho_air < rho_water; got k = {wavenumber!r}, d = {depth!r}, "
+                         f"h_a = {air_height!r}, rho_w = {rho_water!r}, rho_a = {rho_air!r}")
+    coth_water = 1.0 / math.tanh(wavenumber * depth)
+    coth_air = 1.0 if math.isinf(air_height) else 1.0 / math.tanh(wavenumber * air_height)
+    ratio_squared = (rho_water - rho_air) * coth_water / (rho_water * coth_water + rho_air * coth_air)
+    return math.sqrt(ratio_squared)
+
+
 # --- third-order standing wave (Tadjbakhsh & Keller 1960) ---------------------------------
 
 NORMALISATIONS = ("tadjbakhsh_keller", "first_harmonic")
@@ -137,11 +155,21 @@ class ThirdOrderSloshingMode:
     gravity: float = GRAVITY
     rho_water: float = FRESH_WATER_DENSITY
     normalisation: str = "tadjbakhsh_keller"
+    #: the gas above the water (kg/m^3) and the lid's height above the still water (m):
+    #: rho_air > 0 scales the frequency by ``two_layer_frequency_ratio`` (the air's
+    #: inertia, absent from Tadjbakhsh & Keller's single-fluid problem; +0.12 % on the
+    #: period of the thesis tank).  The pressure keeps the single-fluid amplitude (its
+    #: O(rho_air / rho_water) change is not modelled).
+    rho_air: float = 0.0
+    air_height: float = math.inf
 
     def __post_init__(self):
-        for name in ("tank_length", "depth", "gravity", "rho_water"):
+        for name in ("tank_length", "depth", "gravity", "rho_water", "air_height"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"ThirdOrderSloshingMode.{name} must be > 0, got {getattr(self, name)!r}")
+        if not 0 <= self.rho_air < self.rho_water:
+            raise ValueError(f"ThirdOrderSloshingMode.rho_air must be in [0, rho_water = {self.rho_water}), "
+                             f"got {self.rho_air!r}")
         if not self.amplitude >= 0:
             raise ValueError(f"ThirdOrderSloshingMode.amplitude must be >= 0, got {self.amplitude!r}")
         if self.normalisation not in NORMALISATIONS:
@@ -169,10 +197,12 @@ class ThirdOrderSloshingMode:
 
     @property
     def angular_frequency(self) -> float:
-        """omega (rad/s) = sqrt(g k) (w + eps^2 omega_2)."""
+        """omega (rad/s) = sqrt(g k) (w + eps^2 omega_2), times the air's
+        ``two_layer_frequency_ratio`` when rho_air > 0."""
         k, eps = self.wavenumber, self.steepness
         w = math.sqrt(math.tanh(k * self.depth))
-        return math.sqrt(self.gravity * k) * (w + eps ** 2 * self.coefficients["omega2"])
+        air = two_layer_frequency_ratio(k, self.depth, self.air_height, self.rho_water, self.rho_air)
+        return math.sqrt(self.gravity * k) * (w + eps ** 2 * self.coefficients["omega2"]) * air
 
     @property
     def period(self) -> float:

@@ -124,8 +124,14 @@ def still_water(ctx: ValidationContext) -> dict[str, Metric]:
     }
 
 
-REDISTANCE_INTERVAL = 0.012  # s: the same physical interval for every dt
-QUICK_STEPS = [2.4e-3, 1.2e-3, 6e-4]   # s; h = 5 mm
+REDISTANCE_INTERVAL = 0.0192  # s: the same physical interval for every dt
+#: the dt ladder (s) of the quick (h = 2.5 mm) and full (h = 1.25 mm) validation: inside the
+#: range omega_max dt < 0.3 where the explicit surface's error is temporal
+#: (omega_max = sqrt(g pi / h), docs/sloshing.md)
+SLOSHING_STEPS = [2.4e-3, 1.2e-3, 6e-4]
+SLOSHING_MESH = {"quick": 2.5e-3, "full": 1.25e-3}   # m
+CORRELATION_GOAL = 4e-4      # issue 14: a third of the 0.12 % of the explicit predictor's full run
+PERIOD_GOAL = 1e-3           # issue 14
 # up-crossings of the gauge pressure counted between -/+ 0.5 of its amplitude (the
 # redistancing makes ~0.2 Pa step-to-step jumps)
 SLOSHING_PERIOD_BAND = 0.5
@@ -147,13 +153,18 @@ def sloshing_case(h: float | None = None, dt: float | None = None, duration: flo
     return validated(data, "sloshing.toml")
 
 
-def sloshing_mode(case):
-    """The third-order standing wave of the sloshing case's tank and initial amplitude."""
+def sloshing_mode(case, air: bool = True):
+    """The third-order standing wave of the sloshing case's tank and initial amplitude;
+    ``air``: with the linear frequency correction for the case's air above the water, up
+    to the tank's lid (``two_layer_frequency_ratio``: +0.12 % on the period here), the
+    two-phase system the solver solves; ``air = False``: Tadjbakhsh & Keller's single
+    fluid."""
     from moorfsi.fluid.sloshing import ThirdOrderSloshingMode
     fluid = case.fluid
+    gas = dict(rho_air=fluid.rho_air, air_height=fluid.tank.height - fluid.tank.depth) if air else {}
     return ThirdOrderSloshingMode(tank_length=fluid.tank.length, depth=fluid.tank.depth,
                                   amplitude=fluid.initial.amplitude, gravity=case.environment.gravity,
-                                  rho_water=fluid.rho_water)
+                                  rho_water=fluid.rho_water, **gas)
 
 
 def amplitude_loss_per_period(t, signal, reference, period: float, periods: int) -> tuple[float, list[float]]:
@@ -256,6 +267,7 @@ def sloshing_convergence(runs: dict, steps: list, mode, linear, periods: int = 5
         out["self_order_per_period"].append(
             float(math.log(dk[0] / dk[1]) / math.log(steps[0] / steps[1])) if len(dk) >= 2 else float("nan"))
     out["order_vs_reference"] = _order(steps, out["correlation_error"])
+    out["signal_order_vs_reference"] = _order(steps, out["rms_error"])
     # numerical damping: the gauge pressure's first harmonic period by period against the
     # third-order one (the wall elevation's, noisier on coarse meshes, beside it)
     out["amplitude_loss_per_period"], out["amplitude_ratios"], out["elevation_loss_per_period"] = [], [], []
@@ -280,22 +292,22 @@ def sloshing(ctx: ValidationContext) -> dict[str, Metric]:
     if tuple(case.fluid.pressure_gauges[0]) != GAUGE:
         raise ValueError(f"sloshing.toml: pressure_gauges[0] = {case.fluid.pressure_gauges[0]}, the "
                          f"validation's gauge is {GAUGE}")
-    mode = sloshing_mode(case)
+    mode = sloshing_mode(case)                      # with the air's frequency correction
+    single_phase = sloshing_mode(case, air=False)   # Tadjbakhsh & Keller's single fluid
     linear = LinearSloshingMode(tank_length=mode.tank_length, depth=mode.depth, amplitude=mode.amplitude,
                                 gravity=mode.gravity, rho_water=mode.rho_water)
     periods = 5
-    # dt halves, so every coarse time is also a fine time; the largest dt is near the
-    # gravity-wave limit of the splitting (docs/fluid.md)
-    if ctx.quick:
-        h, steps, duration = 5e-3, QUICK_STEPS, periods * mode.period
-    else:
-        h, steps, duration = 2.5e-3, [1.2e-3, 6e-4, 3e-4], 3.0     # thesis: T_sim = 3 s
+    # dt halves, so every coarse time is also a fine time; every dt is in the range where
+    # the explicit surface's error is temporal (omega_max dt < 0.3, docs/sloshing.md)
+    h, steps = SLOSHING_MESH["quick" if ctx.quick else "full"], SLOSHING_STEPS
+    duration = periods * mode.period
     runs = {}
     for dt in steps:
         start = time.perf_counter()
         t, p, vol, eta, ne = run_sloshing(h, dt, duration)
         runs[dt] = dict(t=t, p=p, vol=vol, eta=eta, wall=time.perf_counter() - start)
     c = sloshing_convergence(runs, steps, mode, linear, periods)
+    c_single = sloshing_convergence(runs, steps, single_phase, linear, periods)
     finest = runs[steps[-1]]
     write_csv(ctx.out_dir / "sloshing_errors.csv",
               ["dt_s", "correlation_error_vs_third_order", "correlation_error_vs_linear", "mean_period_s",
@@ -311,41 +323,52 @@ def sloshing(ctx: ValidationContext) -> dict[str, Metric]:
     ctx.note(
         f"h = {h} m ({ne} triangles), dt = {steps} s, {duration:.3f} s simulated (the case "
         "moorfsi/validation/cases/sloshing.toml with the ladder's h_far, dt_max, duration and "
-        "redistance_every, built by moorfsi.build.fluid); metrics over the first "
-        f"{periods} periods of the third-order (Tadjbakhsh & Keller 1960) standing wave, T = {mode.period:.5f} s "
-        f"(linear {linear.period:.5f} s). Initial state: third-order eta at t = 0, fluid at rest, pressure "
-        "from the solver's projection. Water inviscid; the air carries the artificial viscosity 1e-2 m^2/s "
-        "(docs/fluid.md). Gauge at the left wall, mid-depth. correlation_error and period_rel_error are for "
-        f"the finest dt. Per dt: correlation error vs third order {_fmt(c['correlation_error'])}, vs linear "
-        f"{_fmt(c['correlation_error_linear'])}; mean periods {_fmt(c['period'], 6)} s; RMS deviation from the "
-        f"third-order signal (mean removed) {_fmt(c['rms_error'])} Pa. "
+        "redistance_every, built by moorfsi.build.fluid; skew convection, air artificial viscosity 2 m/s x h, "
+        f"redistancing every {REDISTANCE_INTERVAL} s); metrics over the first {periods} periods. Reference: the "
+        "third-order (Tadjbakhsh & Keller 1960) standing wave with its frequency scaled by the linear two-layer "
+        "factor for the air above the water up to the lid (Lamb 1932, art. 231; the air's inertia lengthens "
+        f"the period by {100 * (single_phase.angular_frequency / mode.angular_frequency - 1):.3f} %): "
+        f"T = {mode.period:.5f} s (single fluid {single_phase.period:.5f} s, linear {linear.period:.5f} s). "
+        "Initial state: third-order eta at t = 0, fluid at rest, pressure from the solver's projection. Water "
+        "inviscid. Gauge at the left wall, mid-depth. correlation_error and period_rel_error are for the finest "
+        f"dt. Per dt: correlation error {_fmt(c['correlation_error'])} (against the single fluid "
+        f"{_fmt(c_single['correlation_error'])}, the linear wave {_fmt(c['correlation_error_linear'])}); mean "
+        f"periods {_fmt(c['period'], 6)} s; RMS deviation from the reference signal (means removed) "
+        f"{_fmt(c['rms_error'])} Pa (single fluid {_fmt(c_single['rms_error'])} Pa). "
         f"temporal_order = self-convergence of the gauge signal (RMS differences of successive dt "
         f"{_fmt(c['rms_differences'])} Pa; the same order period by period {_fmt(c['self_order_per_period'], 3)}); "
-        "temporal_order_vs_reference = slope of the correlation error against "
-        "the third-order signal over dt (the thesis's Fig. V.4 measure, which includes the spatial error). "
-        "amplitude_loss_per_period: 1 - exp(slope) of log(A_k / A_k^TK) over the whole periods k the "
+        "temporal_order_vs_reference = slope of the correlation error against the reference signal over dt "
+        "(the thesis's Fig. V.4 measure; 1 - r is quadratic in the signal error, so a first-order signal "
+        "error gives 2); signal_order_vs_reference = the slope of the RMS deviation. "
+        "amplitude_loss_per_period: 1 - exp(slope) of log(A_k / A_k^ref) over the whole periods k the "
         "record covers, A_k the first harmonic of the gauge pressure over period k (positive: numerical "
         "damping; negative: a numerical gain); per dt "
-        f"{_fmt(c['amplitude_loss_per_period'])}, ratios A_k / A_k^TK at the finest dt "
+        f"{_fmt(c['amplitude_loss_per_period'])}, ratios A_k / A_k^ref at the finest dt "
         f"{_fmt(c['amplitude_ratios'][-1])}; the same from the wall elevation (x = 0, the level set's zero "
         f"on the wall line) {_fmt(c['elevation_loss_per_period'])}. "
         f"Max water-volume change {volume_drift:.2e} (relative).")
+    order, loss = c["order_vs_reference"], c["amplitude_loss_per_period"][-1]
+    reference = "third-order standing wave with the air's frequency correction (Tadjbakhsh & Keller 1960; Lamb 1932)"
     return {
-        "correlation_error": Metric(error, reference=None, source="thesis V.2.1 (Fig. V.4, figure only)",
-                                    goal="reported", met=None),
+        "correlation_error": Metric(error, reference=CORRELATION_GOAL, source=reference + "; goal: issue 14",
+                                    goal=f"<= {CORRELATION_GOAL}", met=error <= CORRELATION_GOAL),
+        "correlation_error_single_phase": Metric(c_single["correlation_error"][-1],
+                                                 source="Tadjbakhsh & Keller 1960 (no air)", goal="reported"),
         "correlation_error_vs_linear": Metric(c["correlation_error_linear"][-1], goal="reported", met=None),
-        "period_rel_error": Metric(period_error, reference=0.0,
-                                   source="third-order period (Tadjbakhsh & Keller 1960)", goal="reported",
-                                   met=None),
+        "period_rel_error": Metric(period_error, reference=PERIOD_GOAL, source=reference + "; goal: issue 14",
+                                   goal=f"< {PERIOD_GOAL}", met=period_error < PERIOD_GOAL),
+        "period_rel_error_single_phase": Metric(c_single["period_rel_error"][-1],
+                                                source="Tadjbakhsh & Keller 1960 (no air)", goal="reported"),
         "period_rel_error_vs_linear": Metric(c["period_rel_error_linear"][-1], goal="reported", met=None),
         "temporal_order": Metric(self_order, reference=0.8, source="thesis V.2.1 (Fig. V.4)",
                                  goal=">= 0.8", met=self_order >= 0.8),
-        "temporal_order_vs_reference": Metric(c["order_vs_reference"], reference=0.8,
-                                              source="thesis V.2.1 (Fig. V.4)", goal="reported", met=None),
-        "amplitude_loss_per_period": Metric(c["amplitude_loss_per_period"][-1], reference=0.005,
+        "temporal_order_vs_reference": Metric(order, reference=0.8, source="thesis V.2.1 (Fig. V.4)",
+                                              goal=">= 0.8", met=order >= 0.8),
+        "signal_order_vs_reference": Metric(c["signal_order_vs_reference"], reference=1.0,
+                                            source="backward Euler", goal="reported"),
+        "amplitude_loss_per_period": Metric(loss, reference=0.005,
                                             source="issue 14 goal (inviscid sloshing does not decay)",
-                                            goal="|loss| <= 0.005",
-                                            met=abs(c["amplitude_loss_per_period"][-1]) <= 0.005),
+                                            goal="|loss| <= 0.005", met=abs(loss) <= 0.005),
         "temporal_order_first_period": Metric(c["self_order_per_period"][0], reference=1.0,
                                               source="backward Euler", goal="reported", met=None),
         "volume_change_rel": Metric(volume_drift, goal="< 1e-4", met=volume_drift < 1e-4),
