@@ -61,6 +61,47 @@ def test_cfd_morison_loads_equal_the_wave_theorys_for_the_wave_field():
     assert np.abs(parts[0]).max() > 0.1 * scale and np.abs(parts[1]).max() > 0.1 * scale
 
 
+def test_the_analysis_scores_known_amplitude_and_phase_errors():
+    """analyse_cfd_mooring_loads on synthetic records: every CFD series is the theory's
+    times (1 + 0.1) e^{0.2 i} (a 10 % amplitude error and a 0.2 rad phase lead), so every
+    relative difference is |1.1 e^{0.2 i} - 1|, the horizontal velocity's per-node ratio
+    is 1.1 and every phase lag is -0.2 rad."""
+    from types import SimpleNamespace
+
+    from moorfsi.validation.cfd_mooring import analyse_cfd_mooring_loads
+    from moorfsi.validation.wave_tank import WaveTankSetup
+
+    period, nodes, steps = 0.8, 5, 400
+    t = np.arange(0, 6 * period, period / steps)
+    omega, gain, lead = 2 * np.pi / period, 1.1, 0.2
+    x_phase = np.linspace(0.0, 2.0, nodes)[None, :, None]
+
+    def series(scale, shift):                    # (steps, nodes, 3)
+        base = np.cos(omega * t[:, None, None] - x_phase + shift + np.array([0.0, 0.0, 0.5]))
+        return scale * base * np.array([1.0, 0.0, 0.5])
+
+    run = {"time": t, "cfd_nodes": np.full(len(t), nodes),
+           "tension_cfd": 0.2 + series(gain, lead)[:, 0, 0], "tension_wave": 0.2 + series(1.0, 0.0)[:, 0, 0],
+           "elevation": np.zeros((len(t), 1)), "gauge_x": [0.0],
+           "theory": SimpleNamespace(elevation=lambda x, y, times: 0.01 * np.cos(omega * times)),
+           "wave": SimpleNamespace(period=period, height=0.02)}
+    run["elevation"][:, 0] = 0.01 * np.cos(omega * t)
+    for name in ("force", "velocity", "acceleration"):
+        run[f"{name}_cfd"], run[f"{name}_wave"] = series(gain, lead), series(1.0, 0.0)
+    run["drag_cfd"], run["drag_wave"] = 0.5 * run["force_cfd"], 0.5 * run["force_wave"]   # inertia: the other half
+    result = analyse_cfd_mooring_loads(run, WaveTankSetup(analysis_periods=4))
+    expected = abs(gain * np.exp(1j * lead) - 1)
+    for key in ("morison_rel_diff", "drag_rel_diff", "inertia_rel_diff", "velocity_rel_diff",
+                "acceleration_rel_diff", "tension_rel_diff"):
+        assert result[key] == pytest.approx(expected, rel=1e-6), key
+    np.testing.assert_allclose(result["velocity_x_ratio"], gain, rtol=1e-6)
+    # a lead is a negative lag
+    np.testing.assert_allclose(result["velocity_x_phase_lag_rad"], -lead, rtol=1e-6)
+    assert result["morison_phase_lag_rad"] == pytest.approx(-lead, rel=1e-6)
+    assert result["tension_phase_lag_rad"] == pytest.approx(-lead, rel=1e-6)
+    assert result["tension_amplitude_N"]["cfd"] / result["tension_amplitude_N"]["wave"] == pytest.approx(gain)
+
+
 def test_the_validation_line_rests_on_the_floor_and_hangs_below_the_troughs():
     """The still-water line of the validation: its lower part on the seabed (the tank
     floor), its fairlead below the quick wave's troughs, in the working section."""

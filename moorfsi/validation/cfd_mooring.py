@@ -215,6 +215,9 @@ def analyse_cfd_mooring_loads(run: dict, tank: WaveTankSetup) -> dict:
     force = {kind: node_harmonics(run[f"force_{kind}"]) for kind in ("cfd", "wave")}
     drag = {kind: node_harmonics(run[f"drag_{kind}"]) for kind in ("cfd", "wave")}
     inertia = {kind: node_harmonics(run[f"force_{kind}"] - run[f"drag_{kind}"]) for kind in ("cfd", "wave")}
+    # the kinematics behind the loads: the fluid velocity and acceleration at the nodes
+    velocity = {kind: node_harmonics(run[f"velocity_{kind}"]) for kind in ("cfd", "wave")}
+    acceleration = {kind: node_harmonics(run[f"acceleration_{kind}"]) for kind in ("cfd", "wave")}
     difference = force["cfd"] - force["wave"]
     morison_rel_diff = relative(force["cfd"], force["wave"])
     amplitude_ratio = float(np.sqrt(np.sum(np.abs(force["cfd"]) ** 2) / np.sum(np.abs(force["wave"]) ** 2)))
@@ -222,6 +225,7 @@ def analyse_cfd_mooring_loads(run: dict, tank: WaveTankSetup) -> dict:
     loaded = node_size >= 0.25 * node_size.max()
     node_rel = np.linalg.norm(difference, axis=1) / np.where(node_size > 0, node_size, np.inf)
     # the phase lag of the CFD loads: the weighted mean angle of F_cfd conj(F_wave)
+    # (first_harmonic: signal = mean + |A| cos(omega t - arg A), so a lag is a larger arg A)
     phase = float(np.angle(np.sum(force["cfd"] * np.conj(force["wave"]))))
     tension = {kind: harmonic(run[f"tension_{kind}"]) for kind in ("cfd", "wave")}
     tension_rel_diff = float(abs(tension["cfd"].complex_amplitude - tension["wave"].complex_amplitude)
@@ -235,8 +239,14 @@ def analyse_cfd_mooring_loads(run: dict, tank: WaveTankSetup) -> dict:
         "morison_rel_diff": morison_rel_diff,
         "drag_rel_diff": relative(drag["cfd"], drag["wave"]),
         "inertia_rel_diff": relative(inertia["cfd"], inertia["wave"]),
+        "velocity_rel_diff": relative(velocity["cfd"], velocity["wave"]),
+        "acceleration_rel_diff": relative(acceleration["cfd"], acceleration["wave"]),
+        # per node, the horizontal velocity's first harmonic: CFD / theory amplitude and
+        # the CFD's phase lag (rad)
+        "velocity_x_ratio": np.abs(velocity["cfd"][:, 0]) / np.abs(velocity["wave"][:, 0]),
+        "velocity_x_phase_lag_rad": np.angle(velocity["cfd"][:, 0] / velocity["wave"][:, 0]),
         "morison_amplitude_ratio": amplitude_ratio,
-        "morison_phase_lag_rad": -phase,
+        "morison_phase_lag_rad": phase,
         "morison_node_rel_diff_max_loaded": float(node_rel[loaded].max()),
         "loaded_nodes": int(loaded.sum()),
         "force_amplitude_cfd": np.abs(force["cfd"]), "force_amplitude_wave": np.abs(force["wave"]),
@@ -245,11 +255,11 @@ def analyse_cfd_mooring_loads(run: dict, tank: WaveTankSetup) -> dict:
         "tension_rel_diff": tension_rel_diff,
         "tension_amplitude_N": {k: float(h.amplitude) for k, h in tension.items()},
         "tension_mean_N": {k: float(h.mean) for k, h in tension.items()},
-        "tension_phase_lag_rad": float(-np.angle(tension["cfd"].complex_amplitude
-                                                 / tension["wave"].complex_amplitude)),
+        "tension_phase_lag_rad": float(np.angle(tension["cfd"].complex_amplitude
+                                                / tension["wave"].complex_amplitude)),
         "wave_height_m": {"cfd": [2 * h.amplitude for h in elevation["cfd"]],
                           "theory": [2 * h.amplitude for h in elevation["theory"]]},
-        "wave_phase_lag_rad": [float(-np.angle(c.complex_amplitude / w.complex_amplitude))
+        "wave_phase_lag_rad": [float(np.angle(c.complex_amplitude / w.complex_amplitude))
                                for c, w in zip(elevation["cfd"], elevation["theory"])],
         "target_height_m": float(wave.height),
     }
@@ -317,9 +327,11 @@ def cfd_mooring_loads(ctx: ValidationContext) -> dict[str, Metric]:
     result = analyse_cfd_mooring_loads(run, tank)
     write_csv(ctx.out_dir / "cfd_mooring_node_loads.csv",
               ["arc_length_m", "fx_amplitude_cfd_N_m", "fz_amplitude_cfd_N_m", "fx_amplitude_wave_N_m",
-               "fz_amplitude_wave_N_m", "rel_diff"],
+               "fz_amplitude_wave_N_m", "rel_diff", "velocity_x_ratio_cfd_over_theory",
+               "velocity_x_phase_lag_rad"],
               np.column_stack([run["arc_length"], result["force_amplitude_cfd"], result["force_amplitude_wave"],
-                               result["node_rel_diff"]]).tolist())
+                               result["node_rel_diff"], result["velocity_x_ratio"],
+                               result["velocity_x_phase_lag_rad"]]).tolist())
     _plot(run, result, ctx.out_dir / "cfd_mooring_loads.png")
     if result["cfd_nodes_min"] < run["n_nodes"]:
         raise RuntimeError(f"cfd-mooring-loads: only {result['cfd_nodes_min']} of {run['n_nodes']} nodes took "
@@ -336,7 +348,8 @@ def cfd_mooring_loads(ctx: ValidationContext) -> dict[str, Metric]:
         f"the wave-theory line's nodes): relative difference {result['morison_rel_diff']:.4f} (amplitude ratio "
         f"CFD/theory {result['morison_amplitude_ratio']:.4f}, phase lag {result['morison_phase_lag_rad']:.4f} "
         f"rad; the drag part alone {result['drag_rel_diff']:.4f}, the inertia part (added mass and "
-        f"Froude-Krylov) alone {result['inertia_rel_diff']:.4f}); the largest node difference among the {result['loaded_nodes']} nodes carrying at least a "
+        f"Froude-Krylov) alone {result['inertia_rel_diff']:.4f}; the fluid velocity alone "
+        f"{result['velocity_rel_diff']:.4f}, the acceleration {result['acceleration_rel_diff']:.4f}); the largest node difference among the {result['loaded_nodes']} nodes carrying at least a "
         f"quarter of the peak load {result['morison_node_rel_diff_max_loaded']:.4f}. Fairlead tension: "
         f"first-harmonic amplitude {result['tension_amplitude_N']['cfd']:.5f} N (CFD line) against "
         f"{result['tension_amplitude_N']['wave']:.5f} N (wave-theory line), mean "
@@ -360,6 +373,10 @@ def cfd_mooring_loads(ctx: ValidationContext) -> dict[str, Metric]:
                                         goal="reported"),
         "morison_inertia_rel_diff": Metric(result["inertia_rel_diff"], reference=0.0, source="the Fenton wave",
                                            goal="reported"),
+        "velocity_rel_diff": Metric(result["velocity_rel_diff"], reference=0.0,
+                                    source="the Fenton wave at the same nodes", goal="reported"),
+        "acceleration_rel_diff": Metric(result["acceleration_rel_diff"], reference=0.0,
+                                        source="the Fenton wave at the same nodes", goal="reported"),
         "tension_amplitude_ratio": Metric(result["tension_amplitude_N"]["cfd"] / result["tension_amplitude_N"]["wave"],
                                           reference=1.0, source="the line driven by the Fenton wave",
                                           goal="reported"),
