@@ -323,7 +323,7 @@ def sloshing(ctx: ValidationContext) -> dict[str, Metric]:
     ctx.note(
         f"h = {h} m ({ne} triangles), dt = {steps} s, {duration:.3f} s simulated (the case "
         "moorfsi/validation/cases/sloshing.toml with the ladder's h_far, dt_max, duration and "
-        "redistance_every, built by moorfsi.build.fluid; skew convection, air artificial viscosity 2 m/s x h, "
+        "redistance_every, built by moorfsi.build.fluid; explicit convection, air artificial viscosity 2 m/s x h, "
         f"redistancing every {REDISTANCE_INTERVAL} s); metrics over the first {periods} periods. Reference: the "
         "third-order (Tadjbakhsh & Keller 1960) standing wave with its frequency scaled by the linear two-layer "
         "factor for the air above the water up to the lid (Lamb 1932, art. 231; the air's inertia lengthens "
