@@ -22,7 +22,8 @@ def test_sloshing_quick(tmp_path):
     2026-12-18: correlation error 0.040 % (goal 0.04 %, met), period error 0.135 % (goal
     0.1 %, not met: the spatial error of h = 2.5 mm), order against the reference 0.67 (goal
     0.8, not met), amplitude loss 0.67 % per period (goal 0.5 %, not met), so this test fails
-    today (issue 14 items 1-2 open)."""
+    today (issue 14 items 1-2 open).  The full validation (h = 1.25 mm, 32 minutes) meets
+    these four and misses the self-convergence order (docs/sloshing.md)."""
     from moorfsi.validation.registry import run_validation
     run_validation("sloshing", tmp_path, quick=True)
     metrics = json.loads((tmp_path / "sloshing" / "metrics.json").read_text())["metrics"]
