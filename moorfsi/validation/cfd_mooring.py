@@ -74,18 +74,26 @@ class MooringLineSetup:
     ca_tangential: float = 0.0
 
 
+#: the rows' growth below the surface band.  The wave-tank validation's 1.3 grades to rows
+#: 0.17 m tall at the floor, where 17 of the line's 25 nodes rest; there the CFD velocity
+#: carries a two-column (2 dx) error whose phase alternates from node to node (+-0.2 rad
+#: on lambda/16 x growth 1.3, +-0.09 with growth 1.1, +-0.07 with lambda/24 and 1.1;
+#: docs/fluid.md, "A mooring line in the CFD wave tank")
+BOTTOM_GROWTH = 1.1
+
+
 def quick_tank() -> WaveTankSetup:
-    """--quick: the wave-tank validation's quick mesh (lambda/16 x H/6, 4,160 triangles),
+    """--quick: lambda/24 x H/6 with rows growing by 1.1 below the band (8,160 triangles),
     dt = T/400, 12 periods, the last 4 analysed (4,800 steps)."""
-    return WaveTankSetup(cells_per_wavelength=16, cells_per_height=6.0, steps_per_period=400,
-                         periods=12.0, analysis_periods=4)
+    return WaveTankSetup(cells_per_wavelength=24, cells_per_height=6.0, growth=BOTTOM_GROWTH,
+                         steps_per_period=400, periods=12.0, analysis_periods=4)
 
 
 def full_tank() -> WaveTankSetup:
-    """Full: the wave-tank validation's full mesh (lambda/32 x H/8), dt = T/800, 12 periods,
-    the last 4 analysed (about 8x the quick cost)."""
-    return WaveTankSetup(cells_per_wavelength=32, cells_per_height=8.0, steps_per_period=800,
-                         periods=12.0, analysis_periods=4)
+    """Full: the wave-tank validation's full mesh (lambda/32 x H/8) with rows growing by 1.1
+    below the band, dt = T/800, 12 periods, the last 4 analysed (about 4x the quick cost)."""
+    return WaveTankSetup(cells_per_wavelength=32, cells_per_height=8.0, growth=BOTTOM_GROWTH,
+                         steps_per_period=800, periods=12.0, analysis_periods=4)
 
 
 def build_line(line: MooringLineSetup, depth: float, kinematics, fluid_density: float, gravity: float):
