@@ -125,9 +125,9 @@ def still_water(ctx: ValidationContext) -> dict[str, Metric]:
 
 
 REDISTANCE_INTERVAL = 0.0192  # s: the same physical interval for every dt
-#: the dt ladder (s) of the quick (h = 2.5 mm) and full (h = 1.25 mm) validation: inside the
-#: range omega_max dt < 0.3 where the explicit surface's error is temporal
-#: (omega_max = sqrt(g pi / h), docs/sloshing.md)
+#: the dt ladder (s) of the quick (h = 2.5 mm) and full (h = 1.25 mm) validation; its largest
+#: step is at the edge of the range omega_max dt < ~0.3 where the explicit surface's error is
+#: temporal (omega_max = sqrt(g pi / h): 0.27 at 2.5 mm, 0.38 at 1.25 mm; docs/sloshing.md)
 SLOSHING_STEPS = [2.4e-3, 1.2e-3, 6e-4]
 SLOSHING_MESH = {"quick": 2.5e-3, "full": 1.25e-3}   # m
 CORRELATION_GOAL = 4e-4      # issue 14: a third of the 0.12 % of the explicit predictor's full run
@@ -297,8 +297,7 @@ def sloshing(ctx: ValidationContext) -> dict[str, Metric]:
     linear = LinearSloshingMode(tank_length=mode.tank_length, depth=mode.depth, amplitude=mode.amplitude,
                                 gravity=mode.gravity, rho_water=mode.rho_water)
     periods = 5
-    # dt halves, so every coarse time is also a fine time; every dt is in the range where
-    # the explicit surface's error is temporal (omega_max dt < 0.3, docs/sloshing.md)
+    # dt halves, so every coarse time is also a fine time (the ladder: SLOSHING_STEPS)
     h, steps = SLOSHING_MESH["quick" if ctx.quick else "full"], SLOSHING_STEPS
     duration = periods * mode.period
     runs = {}
