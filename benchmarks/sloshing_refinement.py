@@ -5,11 +5,13 @@ setting changed: the surface element size ``h`` (m; h_far = h, or ``--h-far``), 
 step ``dt`` (s), the smoothing width factor ``eps`` (eps = factor h), the air artificial
 viscosity ``nu_art`` (m^2/s) or ``nu_speed`` (m/s; nu = nu_speed h), the redistancing
 interval and the mesh kind.  Every run is scored
-against the third-order Tadjbakhsh & Keller (1960) gauge signal (docs/sloshing.md) over
-the first ``--periods`` periods:
+against the validation's reference, the third-order Tadjbakhsh & Keller (1960) gauge
+signal with the air's linear frequency correction (``sloshing_mode(case)``, +0.121 % on
+the period; runs before commit 95aedc1 (2026-12-18) were scored against the single fluid;
+docs/sloshing.md) over the first ``--periods`` periods:
 
 - correlation_error: 1 - Pearson of the left-wall mid-depth pressure (the thesis's Fig. V.4);
-- period_rel_error: |T - T_TK| / T_TK, T from the up-crossings of the gauge pressure;
+- period_rel_error: (T - T_ref) / T_ref (signed), T from the up-crossings of the gauge pressure;
 - amplitude_loss_per_period: 1 - exp(slope) of a least-squares line through
   log(A_k / A_k^TK), A_k the first-harmonic amplitude over period k of the gauge pressure,
   A_k^TK the same of the third-order pressure: the numerical damping (inviscid sloshing
