@@ -23,7 +23,8 @@ docs/sloshing.md) over the first ``--periods`` periods:
 
 A run is a comma-separated list of key=value among h, h_far, dt, eps, nu_art, mesh
 (netgen|layered), periods, redistance (s between redistancings), nu_speed (m/s: the
-air artificial viscosity nu_speed x h instead of nu_art), convection (explicit|skew).
+air artificial viscosity nu_speed x h instead of nu_art), convection (explicit|skew),
+scheme (the time scheme: euler|bdf2).
 Beside the three scores each run reports rms_error, the RMS difference (Pa) of the gauge
 pressure and the third-order signal, both with their window means removed: the signal
 error itself, whose slope against dt is the scheme's order (1 - r is quadratic in it).
@@ -46,7 +47,8 @@ from moorfsi.validation.fluid import (GAUGE, SLOSHING_PERIOD_BAND, amplitude_los
                                       fixed_steps, sloshing_mode, validated)
 
 KEYS = {"h": float, "h_far": float, "dt": float, "eps": float, "nu_art": float, "mesh": str,
-        "periods": int, "redistance": float, "nu_speed": float, "convection": str}
+        "periods": int, "redistance": float, "nu_speed": float, "convection": str,
+        "scheme": str}
 
 
 def parse_run(text: str) -> dict:
@@ -81,6 +83,8 @@ def study_case(run: dict, periods: int):
         fluid["air_artificial_viscosity_speed"] = run["nu_speed"]
     if "convection" in run:
         fluid["convection"] = run["convection"]
+    if "scheme" in run:
+        fluid["time_scheme"] = run["scheme"]
     case = validated(data, "sloshing.toml")
     mode = sloshing_mode(case)
     fluid = case.fluid.model_copy(update={"duration": periods * mode.period})

@@ -83,7 +83,7 @@ def build_solver(fluid: Fluid, waves=None, environment=None, base_dir=None, *,
                             wall_condition=wall_condition,
                             rotational_viscosity=fluid.rotational_viscosity,
                             rotational_smagorinsky=fluid.rotational_smagorinsky,
-                            convection=fluid.convection)
+                            convection=fluid.convection, time_scheme=fluid.time_scheme)
     if maker is not None:
         maker.attach(solver)
     _set_initial_state(solver, fluid)

@@ -216,6 +216,11 @@ class Fluid(Strict):
     #: derivative ((rho^{n+1} + rho^n)/2 u - rho^n u^n)/dt, energy-stable however the
     #: interface moves; non-symmetric matrix, GMRES)
     convection: Literal["explicit", "skew"] = "explicit"
+    #: the time scheme (TwoPhaseSolver.time_scheme): "euler" (backward Euler, the
+    #: thesis's first-order splitting) or "bdf2" (second order: BDF2 in the predictor,
+    #: the projection and the level-set transport, the convection extrapolated to
+    #: t^{n+1}; explicit convection only, no moving bodies yet)
+    time_scheme: Literal["euler", "bdf2"] = "euler"
     initial: FluidInitial = FluidInitial()
     pressure_gauges: list[list[FiniteFloat]] = []
     elevation_gauges: list[FiniteFloat] = []
@@ -260,6 +265,18 @@ class Fluid(Strict):
             raise ValueError(f"fluid.air_artificial_viscosity ({self.air_artificial_viscosity} m^2/s) and "
                              f"fluid.air_artificial_viscosity_speed ({self.air_artificial_viscosity_speed} m/s) "
                              "both given: give one (the speed sets the viscosity to speed x h_surface)")
+        return self
+
+    @model_validator(mode="after")
+    def _time_scheme_fits(self):
+        if self.time_scheme != "bdf2":
+            return self
+        if self.convection != "explicit":
+            raise ValueError(f"fluid.time_scheme = 'bdf2' needs fluid.convection = 'explicit', "
+                             f"got {self.convection!r}")
+        if self.bodies:
+            raise ValueError("fluid.time_scheme = 'bdf2' is not available with fluid.bodies yet "
+                             "(moving walls and the ALE mesh); use 'euler'")
         return self
 
     @model_validator(mode="after")

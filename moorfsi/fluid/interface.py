@@ -105,7 +105,7 @@ def _put_compiler_on_path() -> None:
 
 # --- level set transport ------------------------------------------------------------------
 class LevelSetTransport:
-    """Backward-Euler SUPG step of d(phi)/dt + u . grad(phi) = 0 (thesis III.25), in place.
+    """Backward-Euler (or BDF2) SUPG step of d(phi)/dt + u . grad(phi) = 0 (thesis III.25), in place.
 
     phi: P1 GridFunction; velocity: vector CoefficientFunction (m/s), read at every call
     (a GridFunction updated by the caller); dx_rule: the measure (quadrature rule).  The
@@ -125,8 +125,14 @@ class LevelSetTransport:
     """
 
     def __init__(self, phi: ngsolve.GridFunction, velocity, dx_rule, tol: float = 1e-12,
-                 maxiter: int = 200, realcompile: bool = False, element_tau: bool = False):
+                 maxiter: int = 200, realcompile: bool = False, element_tau: bool = False,
+                 older: ngsolve.GridFunction | None = None):
         self.phi = phi
+        #: BDF2 (``older`` given: phi^{n-1}, a P1 GridFunction set by the caller): the time
+        #: derivative (a0 phi^{n+1} + a1 phi^n + a2 phi^{n-1}) / dt with the coefficients
+        #: passed to each call; a0, a1, a2 = 1, -1, 0 is backward Euler
+        self.older = older
+        self.coefficients = [ngsolve.Parameter(value) for value in (1.0, -1.0, 0.0)]
         self.tol = tol
         self.maxiter = maxiter
         self.dt = ngsolve.Parameter(1.0)
@@ -143,12 +149,25 @@ class LevelSetTransport:
             tau = self.element_tau
         weight = test + tau * velocity * ngsolve.grad(test)
         self.matrix = ngsolve.BilinearForm(space)
-        self.matrix += compile_cf((trial / dt + velocity * ngsolve.grad(trial)) * weight, realcompile) * dx_rule
         self.rhs = ngsolve.LinearForm(space)
-        self.rhs += compile_cf(phi / dt * weight, realcompile) * dx_rule
+        if older is None:
+            self.matrix += compile_cf((trial / dt + velocity * ngsolve.grad(trial)) * weight, realcompile) * dx_rule
+            self.rhs += compile_cf(phi / dt * weight, realcompile) * dx_rule
+        else:
+            a0, a1, a2 = self.coefficients
+            self.matrix += compile_cf((a0 * trial / dt + velocity * ngsolve.grad(trial)) * weight,
+                                      realcompile) * dx_rule
+            self.rhs += compile_cf(-(a1 * phi + a2 * older) / dt * weight, realcompile) * dx_rule
         self.free = space.FreeDofs()
 
-    def __call__(self, dt: float) -> None:
+    def __call__(self, dt: float, coefficients: tuple[float, float, float] | None = None) -> None:
+        """One step of dt (s); ``coefficients``: the BDF weights (a0, a1, a2) of a
+        transport built with ``older`` (default: those of the last call)."""
+        if coefficients is not None:
+            if self.older is None and tuple(coefficients) != (1.0, -1.0, 0.0):
+                raise ValueError("LevelSetTransport: BDF coefficients need the `older` level set")
+            for parameter, value in zip(self.coefficients, coefficients):
+                parameter.Set(float(value))
         self.dt.Set(dt)
         if self.element_tau is not None:
             self.element_tau.Set(self._tau_pointwise)

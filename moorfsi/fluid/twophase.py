@@ -18,6 +18,14 @@ Discretisation (METHODS.md sections 2-7; choices documented in docs/fluid.md):
   3. pressure increment: (1/rho grad psi, grad q) = (u*/dt, grad q), psi = 0 at the
      atmosphere; p_d^{n+1} = p_d^n + psi; u~^{n+1} = u* - dt grad(psi)/rho (kept as a
      CoefficientFunction, not projected).
+  time_scheme="bdf2" (second order, beyond the thesis): the same three steps with the
+  BDF2 derivative (a0 f^{n+1} + a1 f^n + a2 f^{n-1})/dt (variable-step weights; backward
+  Euler at the first step) in the level-set transport and the predictor, a0/dt in the
+  projection (u~ = u* - (dt/a0) grad(psi)/rho), and the convecting velocity extrapolated
+  to t^{n+1}, u_e = (1 + w) u~n - w u~{n-1}, w = dt^{n+1}/dt^n, in the transport, the
+  convection and the lagged viscous part; u~{n-1} enters the time derivative exactly
+  (u*^{n-1}, psi^{n-1} and rho^{n-1} kept), and at a redistancing phi^n is redistanced
+  with phi^{n+1}.  Explicit convection only, no moving walls yet.
   All rho-weighted forms use ONE quadrature rule: then the discrete pressure operator
   dominates B^T M_rho^{-1} B (Cauchy-Schwarz per quadrature point) and the splitting is
   stable; with the default rules (one point for the P1 Laplacian, several for the P2
@@ -148,6 +156,14 @@ class TwoPhaseSolver:
 
     VISCOUS_FORMS = ("split", "full")
     CONVECTIONS = ("explicit", "skew")
+    TIME_SCHEMES = ("euler", "bdf2")
+    #: BDF2's explicit convection: streamline diffusion of rho delta (c.grad u*, c.grad v)
+    #: with delta = dt min(1, BDF2_STREAMLINE_COURANT C^2), C = |c| dt / h.  Extrapolated
+    #: explicit convection under BDF2 grows a Fourier mode of |c| k dt = y by about
+    #: 0.75 y^4 per step; the smallest delta / dt that keeps every mode up to k h = 2 pi
+    #: stable is 30 C^2 at C = 0.01, 42 C^2 at C = 0.1 and 0.88 above C = 0.3 (a root scan
+    #: of the one-mode recurrence), so delta is O(dt^3 / h^2): second order at a fixed mesh
+    BDF2_STREAMLINE_COURANT = 45.0
     WALL_CONDITIONS = ("no-slip", "slip")
     #: slip walls: the penalty on (u - w).n is SLIP_PENALTY rho h / dt per unit area
     SLIP_PENALTY = 100.0
@@ -167,7 +183,7 @@ class TwoPhaseSolver:
                  moving_walls: Sequence[str] = (), mesh_velocity: GridFunction | None = None,
                  wall_condition: str = "no-slip",
                  rotational_viscosity: float = 0.0, rotational_smagorinsky: float = 0.0,
-                 convection: str = "explicit"):
+                 convection: str = "explicit", time_scheme: str = "euler"):
         if not h_surface > 0:
             raise ValueError(f"h_surface must be > 0, got {h_surface!r}")
         if viscous_form not in self.VISCOUS_FORMS:
@@ -176,6 +192,14 @@ class TwoPhaseSolver:
         if convection not in self.CONVECTIONS:
             raise ValueError(f"convection must be one of {self.CONVECTIONS}, got {convection!r}")
         self.convection = convection
+        if time_scheme not in self.TIME_SCHEMES:
+            raise ValueError(f"time_scheme must be one of {self.TIME_SCHEMES}, got {time_scheme!r}")
+        if time_scheme == "bdf2" and convection != "explicit":
+            raise ValueError(f"time_scheme = 'bdf2' needs convection = 'explicit', got {convection!r}")
+        if time_scheme == "bdf2" and (moving_walls or mesh_velocity is not None):
+            raise ValueError("time_scheme = 'bdf2' is not available with moving bodies or an ALE mesh "
+                             "yet (the history fields would have to move with the mesh); use 'euler'")
+        self.time_scheme = time_scheme
         self.mesh = mesh
         self.dim = mesh.dim
         self.props = properties or FluidProperties()
@@ -235,6 +259,11 @@ class TwoPhaseSolver:
         self.step_count = 0
         self._velocity_history: list = []     # (time s, u* vector), newest last
         self._dt = ngsolve.Parameter(1e-3)
+        #: the projection's step dt / a0 of the last step (a0 the BDF weight of u^{n+1}: 1
+        #: for backward Euler, 3/2 for BDF2 at a constant step): u~ = u* - it grad(psi) / rho
+        self._projection_step = ngsolve.Parameter(1e-3)
+        #: BDF2: a restart (backward Euler) is due at the next step (no history yet)
+        self._bdf_restart = True
         self.redistancer = interface.GeometricRedistancer(mesh)
         self.target_volume = None
         #: water volume flux in through the wave inlet (m^3/s; m^2/s in 2D), from the last
@@ -263,7 +292,7 @@ class TwoPhaseSolver:
     @property
     def corrected_velocity(self):
         """u~ = u* - dt grad(psi)/rho (the discretely divergence-free velocity), m/s."""
-        return self.velocity - self._dt * grad(self.increment) / self.rho
+        return self.velocity - self._projection_step * grad(self.increment) / self.rho
 
     @property
     def pressure(self):
@@ -289,6 +318,7 @@ class TwoPhaseSolver:
         self.velocity.Set(velocity if velocity is not None else CF((0,) * self.dim))
         self.increment.vec[:] = 0.0
         self._velocity_history = []
+        self._bdf_restart = True
         self.target_volume = self.water_volume()
         p, q = self.Q.TnT()
         a = ngsolve.BilinearForm(self.Q, symmetric=True)
@@ -325,6 +355,26 @@ class TwoPhaseSolver:
         # component blocks (x0 x1 ... y0 y1 ...) in VectorH1
         self._advecting_interleaved = GridFunction(ngsolve.H1(self.mesh, order=2, dim=self.dim))
         self._previous_dt = ngsolve.Parameter(1e-3)
+        bdf2 = self.time_scheme == "bdf2"
+        if bdf2:
+            # BDF2 (a0 u^{n+1} + a1 u~n + a2 u~{n-1}) / dt, the weights set per step (backward
+            # Euler 1, -1, 0 at a restart); u~{n-1} is the last step's advecting field, and the
+            # convection and level-set transport use the extrapolation to t^{n+1},
+            # u_e = e0 u~n + e1 u~{n-1}
+            self._bdf_weights = [ngsolve.Parameter(value) for value in (1.0, -1.0, 0.0)]
+            self._previous_projection_step = ngsolve.Parameter(1e-3)
+            self._older_projection_step = ngsolve.Parameter(1e-3)
+            self._corrected_previous = GridFunction(self.V)      # u~{n-1} interpolated (P2)
+            self._extrapolated = GridFunction(self.V)            # u_e
+            self._phi_older = GridFunction(self.L)               # phi^{n-1} for the transport
+            # u~{n-1} = u*^{n-1} - s grad(psi^{n-1}) / rho(phi^{n-1}) exactly, as u~n: its P2
+            # interpolation differs by s x the interpolation error of grad(psi) / rho, O(dt^2)
+            # but O(1) in space across the interface, and an O(dt) error once divided by dt
+            self._velocity_older = GridFunction(self.V)
+            self._increment_older = GridFunction(self.Q)
+            self._phi_density_older = GridFunction(self.L)
+            self._stash = {"velocity": self.velocity.vec.CreateVector(),
+                           "increment": self.increment.vec.CreateVector()}
         self._time_new = ngsolve.Parameter(0.0)
         compiled = lambda cf: interface.compile_cf(cf, self.realcompile)   # noqa: E731
         # relaxation zones (III.64): -rho alpha_b alpha_0 (u - u_target), summed over zones
@@ -347,7 +397,17 @@ class TwoPhaseSolver:
         # by 1 + (|u| k dt)^2 per step: sloshing grew x2 per 0.25 s without it) and the
         # matrix symmetric
         skew = self.convection == "skew"
-        if skew:
+        if bdf2:
+            a0, a1, a2 = self._bdf_weights
+            corrected_now = self.velocity - self._previous_projection_step * grad(self.increment) / rho_old
+            p_ = self.props
+            rho_older = p_.rho_water + (p_.rho_air - p_.rho_water) * interface.heaviside(self._phi_density_older,
+                                                                                       self.eps)
+            corrected_older = self._velocity_older - self._older_projection_step * grad(self._increment_older) / rho_older
+            force = (-rho / dt * (a1 * corrected_now + a2 * corrected_older)
+                     - rho * (grad(self._extrapolated) * self._extrapolated)
+                     - grad(self.pressure_d) + self.gravity_force)
+        elif skew:
             # rho^n u~n = rho^n u*n - dt^n grad psi^n: the 1/rho of the correction cancels
             force = (rho_old / dt * self.velocity - self._previous_dt / dt * grad(self.increment)
                      - grad(self.pressure_d) + self.gravity_force)
@@ -365,7 +425,7 @@ class TwoPhaseSolver:
             u, v_component = self._component_space.TnT()
             viscous = 2 * self.mu * grad(u) * grad(v_component)
             # 2 mu eps(u):eps(v) - 2 mu grad u : grad v = -2 mu skew(grad u) : grad v, at u~n
-            gradient = grad(self._advected)
+            gradient = grad(self._extrapolated if bdf2 else self._advected)
             rhs = rhs + self.mu * InnerProduct(gradient - gradient.trans, grad(v))
             nu_r = self._rotational_nu(gradient)
             if nu_r is not None:
@@ -377,7 +437,7 @@ class TwoPhaseSolver:
         else:
             v_component = v
             viscous = 2 * self.mu * InnerProduct(Sym(grad(u)), Sym(grad(v)))
-            nu_r = self._rotational_nu(grad(self._advected))
+            nu_r = self._rotational_nu(grad(self._extrapolated if bdf2 else self._advected))
             if nu_r is not None:
                 viscous = viscous + rho * nu_r * InnerProduct(grad(u) - grad(u).trans, grad(v))
             self._m = ngsolve.BilinearForm(self.V, symmetric=not skew)
@@ -390,6 +450,13 @@ class TwoPhaseSolver:
             c = self._advecting
             convective = (grad(u) * c) * v_component - (grad(v_component) * c) * u
             matrix = (rho + rho_old) / (2 * dt) * u * v_component + viscous + rho_old / 2 * convective
+        elif bdf2:
+            c = self._extrapolated
+            courant_squared = (ngsolve.Norm(c) * dt / ngsolve.specialcf.mesh_size) ** 2
+            delta = dt * ngsolve.IfPos(1 - self.BDF2_STREAMLINE_COURANT * courant_squared,
+                                       self.BDF2_STREAMLINE_COURANT * courant_squared, 1.0)
+            matrix = (a0 * rho / dt * u * v_component + viscous
+                      + rho * delta * (grad(u) * c) * (grad(v_component) * c))
         else:
             matrix = (rho / dt * u * v_component + viscous
                       + rho * dt / 2 * (grad(u) * self._advecting) * (grad(v_component) * self._advecting))
@@ -401,7 +468,9 @@ class TwoPhaseSolver:
         self._a = ngsolve.BilinearForm(self.Q, symmetric=True)
         self._a += compiled(1 / rho * grad(p) * grad(q)) * self.dx
         self._g = ngsolve.LinearForm(self.Q)
-        self._g += compiled(self.velocity / dt * grad(q)) * self.dx
+        # the projection's rate a0 / dt (1 / dt for backward Euler)
+        projection_rate = self._bdf_weights[0] / dt if bdf2 else 1 / dt
+        self._g += compiled((self.velocity * projection_rate if bdf2 else self.velocity / dt) * grad(q)) * self.dx
         # u~n for the Set of the advecting velocity, compiled (~25 % cheaper Set, same values)
         advecting = self.corrected_velocity
         if self.mesh_velocity is not None:
@@ -423,7 +492,7 @@ class TwoPhaseSolver:
             # the projection keeps the wall's normal flux: int_wall q u~.n_out, n_out = -n_body
             n_body = wall_normal_sign(self.mesh, wall) * ngsolve.specialcf.normal(self.dim)
             on_wall = ngsolve.ds(definedon=self.mesh.Boundaries(wall))
-            self._g += 1 / dt * (self._wall_velocity * n_body) * q * on_wall
+            self._g += projection_rate * (self._wall_velocity * n_body) * q * on_wall
             if self.wall_condition == "slip":
                 penalty = self.SLIP_PENALTY * rho * ngsolve.specialcf.mesh_size / dt
                 self._m += penalty * (u * n_body) * (v * n_body) * on_wall
@@ -432,7 +501,7 @@ class TwoPhaseSolver:
             # the projection keeps the inlet's normal flux: (u~, grad q) = int_left q u~.n ds
             # with u~.n = -u_inlet_x; without this term (u~, grad q) = 0 makes the left wall
             # impermeable for u~ and the level set never receives the inflowing water
-            self._g += 1 / dt * self._inlet_lift[0] * q * ngsolve.ds(definedon=self.mesh.Boundaries("left"))
+            self._g += projection_rate * self._inlet_lift[0] * q * ngsolve.ds(definedon=self.mesh.Boundaries("left"))
             # the water part of the inlet's flux (m^2/s in 2D), integrated over `left`
             self._inlet_flux_integrand = (1 - interface.heaviside(self.phi, self.eps)) * self._inlet_lift[0]
         self._scaled_rhs = self.velocity.vec.CreateVector()
@@ -450,8 +519,9 @@ class TwoPhaseSolver:
             self._component_work = {name: component.CreateVector() for name in ("scaled", "solution", "lift")}
         self._pressure_inverse = None
         self._mass_correction = interface.MassCorrection(self.phi, self.eps)
-        self._transport = interface.LevelSetTransport(self.phi, self._advecting, self.dx,
-                                                      realcompile=self.realcompile, element_tau=True)
+        self._transport = interface.LevelSetTransport(self.phi, self._extrapolated if bdf2 else self._advecting,
+                                                      self.dx, realcompile=self.realcompile, element_tau=True,
+                                                      older=self._phi_older if bdf2 else None)
 
     def _rotational_nu(self, gradient):
         """The rotational viscosity nu_r + (C h)^2 |curl u~n| (m^2/s; h NGSolve's element
@@ -489,18 +559,29 @@ class TwoPhaseSolver:
                                                  "the free surface") from None
 
     def _step(self, dt: float) -> StepInfo:        # 1. free surface at t + dt, moved by the corrected velocity u~n
+        bdf2 = self.time_scheme == "bdf2"
+        if bdf2:
+            self._corrected_previous.vec.data = self._advecting.vec       # u~{n-1}
         self._advecting_interleaved.Set(self._corrected_velocity_compiled)
         interleaved = self._advecting_interleaved.vec.FV().NumPy()
         self._advecting.vec.FV().NumPy()[:] = interleaved.reshape(-1, self.dim).T.ravel()
         if self.mesh_velocity is not None:
             self._advecting_interleaved.Set(self._plain_corrected_compiled)
             self._advected.vec.FV().NumPy()[:] = interleaved.reshape(-1, self.dim).T.ravel()
+        if bdf2:     # u_e = e0 u~n + e1 u~{n-1}: the convecting velocity at t^{n+1}
+            weights, (e0, e1) = self._bdf_coefficients(dt)
+            self._extrapolated.vec.data = e0 * self._advecting.vec + e1 * self._corrected_previous.vec
+            for parameter, value in zip(self._bdf_weights, weights):
+                parameter.Set(value)
+            self._stash["velocity"].data = self.velocity.vec         # u*^n, psi^n: the next
+            self._stash["increment"].data = self.increment.vec       # step's older fields
         self._phi_previous.vec.data = self.phi.vec
-        self._transport(dt)
+        self._transport(dt, weights if bdf2 else None)
         for hook in self.level_set_hooks:
             hook(self, self.time + dt, dt)
         self.step_count += 1
-        if self.redistance_every and self.step_count % self.redistance_every == 0:
+        redistanced = bool(self.redistance_every and self.step_count % self.redistance_every == 0)
+        if redistanced:
             self.redistancer(self.phi)
         # the water that came in through the wave inlet (u~n's boundary values) during dt
         self.target_volume += dt * self.inlet_water_flux
@@ -509,6 +590,12 @@ class TwoPhaseSolver:
         # 2. velocity predictor with rho^{n+1}
         self._previous_dt.Set(self._dt.Get())
         self._dt.Set(dt)
+        if bdf2:
+            self._older_projection_step.Set(self._previous_projection_step.Get())
+            self._previous_projection_step.Set(self._projection_step.Get())
+            self._projection_step.Set(dt / weights[0])
+        else:
+            self._projection_step.Set(dt)
         t_new = self.time + dt
         for zone in self.relaxation_zones:
             if zone.target_velocity is not None:
@@ -554,15 +641,38 @@ class TwoPhaseSolver:
         self.increment.vec.data = self._pressure_inverse * self._g.vec
         self.pressure_d.vec.data += self.increment.vec
         self.time = t_new
+        if bdf2:
+            # phi^n for the next step's BDF2; redistanced with phi^{n+1}, so that both are
+            # distance functions and the time difference sees only the motion
+            self._phi_older.vec.data = self._phi_previous.vec
+            self._phi_density_older.vec.data = self._phi_previous.vec   # the rho of u~n
+            if redistanced:
+                self.redistancer(self._phi_older)
+            self._velocity_older.vec.data = self._stash["velocity"]
+            self._increment_older.vec.data = self._stash["increment"]
+            self._bdf_restart = False
         umax = parallel.max_abs(self.velocity.vec, self.mesh)   # all ranks (collective)
         if not np.isfinite(umax):
             raise FloatingPointError(f"TwoPhaseSolver.step: non-finite velocity at t = {t_new:.6g} s")
         return StepInfo(time=self.time, dt=dt, cfl=umax * dt / self.h_min, max_velocity=umax,
                         water_volume=volume, mass_shift=shift)
 
+    def _bdf_coefficients(self, dt: float):
+        """BDF2 weights (a0, a1, a2) of u^{n+1}, u^n, u^{n-1} (times 1/dt) and the
+        extrapolation weights (e0, e1) of u^n, u^{n-1} to t^{n+1}, for the step dt (s) after
+        one of self._dt (variable-step BDF2, omega = dt / dt_previous); backward Euler and
+        a constant extrapolation at a restart."""
+        if self._bdf_restart:
+            return (1.0, -1.0, 0.0), (1.0, 0.0)
+        omega = dt / self._dt.Get()
+        return ((1 + 2 * omega) / (1 + omega), -(1 + omega), omega ** 2 / (1 + omega)), (1 + omega, -omega)
+
     # --- the state as a value -------------------------------------------------------
     #: the GridFunctions that make the state (phi^n, u*^n, p_d^n, psi^n)
     STATE_FIELDS = ("velocity", "pressure_d", "increment", "phi")
+    #: and with time_scheme = "bdf2" the history (u~n's P2 field, which becomes u~{n-1};
+    #: phi^{n-1}; u*^{n-1}, psi^{n-1} and the phi of rho^{n-1})
+    BDF_FIELDS = ("advecting", "phi_older", "velocity_older", "increment_older", "phi_density_older")
 
     def snapshot(self) -> dict:
         """The whole state (copies of this process's vector entries, and scalars): a
@@ -574,6 +684,12 @@ class TwoPhaseSolver:
         state["velocity_history"] = np.array([vec.FV().NumPy().copy() for _, vec in history]) \
             if history else np.zeros((0, self.velocity.vec.size))
         previous_dt = self._previous_dt.Get() if hasattr(self, "_previous_dt") else self._dt.Get()
+        if self.time_scheme == "bdf2" and hasattr(self, "_bdf_weights") and not self._bdf_restart:
+            state.update({"bdf_" + name: getattr(self, "_" + name).vec.FV().NumPy().copy()
+                          for name in self.BDF_FIELDS})
+            state.update(projection_step=float(self._projection_step.Get()),
+                         previous_projection_step=float(self._previous_projection_step.Get()),
+                         older_projection_step=float(self._older_projection_step.Get()))
         state.update(time=float(self.time), step_count=int(self.step_count), dt=float(self._dt.Get()),
                      previous_dt=float(previous_dt),
                      target_volume=float(np.nan if self.target_volume is None else self.target_volume),
@@ -599,6 +715,14 @@ class TwoPhaseSolver:
         if not hasattr(self, "_m"):
             self._build_forms()
         self._previous_dt.Set(float(state["previous_dt"]))
+        self._projection_step.Set(float(state.get("projection_step", state["dt"])))
+        if self.time_scheme == "bdf2":
+            self._bdf_restart = "bdf_advecting" not in state
+            if not self._bdf_restart:
+                for name in self.BDF_FIELDS:
+                    getattr(self, "_" + name).vec.FV().NumPy()[:] = np.asarray(state["bdf_" + name])
+                self._previous_projection_step.Set(float(state["previous_projection_step"]))
+                self._older_projection_step.Set(float(state["older_projection_step"]))
         target = float(state["target_volume"])
         self.target_volume = None if np.isnan(target) else target
         self.inlet_water_flux = float(state["inlet_water_flux"])

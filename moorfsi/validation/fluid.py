@@ -138,16 +138,20 @@ SLOSHING_PERIOD_BAND = 0.5
 GAUGE = (0.0, -0.025)         # left wall, mid-depth (thesis V.2.1: x3 = 0.5 h_mwl above the bed)
 
 
-def sloshing_case(h: float | None = None, dt: float | None = None, duration: float | None = None):
+def sloshing_case(h: float | None = None, dt: float | None = None, duration: float | None = None,
+                  time_scheme: str | None = None, redistance_interval: float = REDISTANCE_INTERVAL):
     """sloshing.toml with the ladder's mesh size ``h`` (m), fixed ``dt`` (s; the redistancing
-    every REDISTANCE_INTERVAL) and ``duration`` (s)."""
+    every ``redistance_interval`` s, 0: never), ``duration`` (s) and ``time_scheme``
+    ("euler", "bdf2")."""
     data = case_data("sloshing.toml")
     fluid = data["fluid"]
+    if time_scheme is not None:
+        fluid["time_scheme"] = time_scheme
     if h is not None:
         fluid["tank"]["h_far"] = h
     if dt is not None:
         fluid["dt_max"] = dt
-        fluid["redistance_every"] = max(1, round(REDISTANCE_INTERVAL / dt))
+        fluid["redistance_every"] = max(1, round(redistance_interval / dt)) if redistance_interval else 0
     if duration is not None:
         fluid["duration"] = duration
     return validated(data, "sloshing.toml")
@@ -189,7 +193,8 @@ def amplitude_loss_per_period(t, signal, reference, period: float, periods: int)
     return 1.0 - math.exp(slope), ratios
 
 
-def run_sloshing(h, dt, duration):
+def run_sloshing(h, dt, duration, time_scheme: str | None = None,
+                 redistance_interval: float = REDISTANCE_INTERVAL):
     """Left-wall gauge pressure and wall elevation of a two-phase run from the third-order
     initial state: times (s), pressures (Pa), water volumes, elevations at x = 0 (m; the
     exact P1 zero of the level set on the wall line) and the triangle count."""
@@ -197,7 +202,7 @@ def run_sloshing(h, dt, duration):
 
     from moorfsi.fluid.probes import VerticalLineGauge
     ngsolve.SetNumThreads(1)
-    case = sloshing_case(h, dt, duration)
+    case = sloshing_case(h, dt, duration, time_scheme, redistance_interval)
     solver = build(case)
     gauge = solver.mesh(*GAUGE)
     wall = VerticalLineGauge(solver.mesh, [GAUGE[0]])
