@@ -103,7 +103,7 @@ FLUID = {"run/fluid_sloshing-short", "run/fluid_wave_tank-short", "validate/stil
          "validate/sloshing", "validate/wave-tank", "run/fluid_heave_decay-short",
          "validate/added-mass-effect", "validate/heave-decay", "run/fluid_roll_decay-short",
          "run/fluid_box_in_waves-short", "validate/added-mass-cluster", "run/fluid_roll_rao-short",
-         "run/fluid_focused_wave-short", "run/fluid_heave_decay_iss-short"}
+         "run/fluid_focused_wave-short", "run/fluid_heave_decay_iss-short", "run/fluid_sloshing_bdf2-short"}
 
 
 def rtol_for(name: str) -> float:
@@ -127,6 +127,9 @@ MODIFY = {
     # the short fluid examples (issue 13): a few dozen steps as well
     "fluid_sloshing_short": {"fluid.duration": 0.04, "fluid.threads": 1},
     "fluid_wave_tank_short": {"fluid.duration": 0.08, "fluid.threads": 1},
+    # the second-order time scheme (issue 14): 2 periods -> 16 steps of 2.4 ms, across
+    # two redistancings (every 8 steps)
+    "fluid_sloshing_bdf2": {"fluid.duration": 0.0384, "fluid.threads": 1},
     # 5 s of 20 ms steps -> 1 s
     "two_bodies_hinged": {"dynamics.duration": 1.0},
     # the coupled heave decay (issue 15): 4 s -> 10 steps of 2 ms
@@ -160,6 +163,7 @@ SLOW = {
     "validate/added-mass-square", "validate/heave-decay",
     "run/fluid_roll_decay-short", "run/fluid_box_in_waves-short", "validate/added-mass-cluster",
     "run/fluid_roll_rao-short", "run/fluid_focused_wave-short", "run/fluid_heave_decay_iss-short",
+    "run/fluid_sloshing_bdf2-short",
     "validate/oc4-uncoupled", "run/mooring_uncoupled_oc4",
 }
 
