@@ -164,6 +164,28 @@ def test_wave_maker_relaxes_the_level_set_in_the_zones_only():
         maker.attach(TwoPhaseSolver(maker.mesh, 0.004))
 
 
+def test_wave_maker_targets_follow_a_moved_mesh():
+    """On an ALE mesh (solver.mesh_moved) the zones relax phi towards the still level and
+    the wave at the vertices' present positions: phi = z there is left alone.  Taken at
+    the vertices' first positions, a mesh moved 2 mm down pulled the still water 2 mm up
+    (and made the V.4.1 heave decay's absorption zones a wave maker, docs/fsi.md)."""
+    wave, maker, solver = _small_tank()
+    shift = -0.002 * np.sin(np.pi * maker.x / maker.x.max())        # m, vertical, smooth in x
+    points = np.column_stack([maker.x, maker.z + shift])
+    solver.mesh_moved(points)
+    phi = solver.phi.vec.FV().NumPy()
+    phi[:] = points[:, 1]                        # still water on the moved mesh
+    before = phi.copy()
+    maker.relax_level_set(solver, 0.0, 0.01)     # the ramp at 0: the generation target is still
+    np.testing.assert_allclose(phi, before, atol=1e-12)
+    x, z = maker.vertex_positions()
+    np.testing.assert_array_equal(z, points[:, 1])
+    velocity = maker.relaxation_zones[0].target_velocity(0.9)
+    inside = maker._inside[0]
+    expected = wave_velocity_2d(wave, points[inside, 0], points[inside, 1], 0.9, "zero", maker.smoothing)
+    np.testing.assert_allclose(velocity.components[0].vec.FV().NumPy()[inside], expected[:, 0], atol=1e-14)
+
+
 def test_wave_tank_steps_with_inlet_and_zones():
     wave, maker, solver = _small_tank()
     for _ in range(5):

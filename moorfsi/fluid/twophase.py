@@ -265,6 +265,9 @@ class TwoPhaseSolver:
         #: BDF2: a restart (backward Euler) is due at the next step (no history yet)
         self._bdf_restart = True
         self.redistancer = interface.GeometricRedistancer(mesh)
+        #: the present vertex positions (n_vertices, dim), m, on an ALE mesh (mesh_moved);
+        #: None while the mesh has not moved
+        self.vertex_coordinates: np.ndarray | None = None
         self.target_volume = None
         #: water volume flux in through the wave inlet (m^3/s; m^2/s in 2D), from the last
         #: step: the mass correction's target grows by dt times it (a wavemaker's inflow is
@@ -302,8 +305,10 @@ class TwoPhaseSolver:
     def mesh_moved(self, vertex_coordinates) -> None:
         """Tell the solver its mesh was deformed (ALE): the redistancing geometry follows
         the new vertex positions (n_vertices, dim), m, and the mass correction the new
-        element areas."""
+        element areas; ``vertex_coordinates`` keeps them for the level-set hooks (the wave
+        maker's zones relax phi towards targets at the vertices' present positions)."""
         self.redistancer.points = np.asarray(vertex_coordinates, dtype=float).reshape(-1, self.dim)
+        self.vertex_coordinates = self.redistancer.points
         if hasattr(self, "_mass_correction"):
             self._mass_correction.mesh_moved()
 

@@ -161,6 +161,7 @@ class WaveMaker:
         self.wave = wave
         self.air = air
         self.smoothing = 0.0    # the solver's eps, set by attach
+        self._solver = None     # set by attach
         self.zones = list(zones)
         # this process's vertices (none on rank 0 of a distributed mesh)
         points = np.array([v.point for v in mesh.vertices]).reshape(-1, 2)
@@ -197,13 +198,20 @@ class WaveMaker:
 
         def target_velocity(t: float):
             if last[0] != t:   # the zone source and the inlet ask for the same time
-                velocity = wave_velocity_2d(self.wave, self.x[inside], self.z[inside], t,
-                                            air, self.smoothing)
+                x, z = self.vertex_positions()
+                velocity = wave_velocity_2d(self.wave, x[inside], z[inside], t, air, self.smoothing)
                 ux[inside] = velocity[:, 0]
                 uz[inside] = velocity[:, 1]
                 last[0] = t
             return field
         return target_velocity
+
+    def vertex_positions(self, solver=None) -> tuple[np.ndarray, np.ndarray]:
+        """x, z (m) of this process's vertices where they are now: those of ``solver``'s
+        (or the attached solver's) moved mesh, else where the mesh was made."""
+        solver = solver if solver is not None else self._solver
+        points = getattr(solver, "vertex_coordinates", None)
+        return (self.x, self.z) if points is None else (points[:, 0], points[:, 1])
 
     def attach(self, solver) -> None:
         """Relax the solver's level set after each transport step (for zones with
@@ -212,17 +220,28 @@ class WaveMaker:
                 list(solver.relaxation_zones) != self.relaxation_zones:
             raise ValueError("WaveMaker.attach: build the solver with relaxation_zones=maker.relaxation_zones")
         self.smoothing = solver.eps
+        self._solver = solver
         if any(zone.relax_level_set for zone in self.zones):
             solver.level_set_hooks.append(self.relax_level_set)
         if self.inlet:
             solver.inlet_velocity = self._inlet_target
 
     def relax_level_set(self, solver, time: float, dt: float) -> None:
-        """phi <- phi + w (phi_target - phi) at the zone vertices (P1 DOFs = vertices)."""
+        """phi <- phi + w (phi_target - phi) at the zone vertices (P1 DOFs = vertices).
+
+        On an ALE mesh the target and the blending are taken at the vertices' present
+        positions (``solver.vertex_coordinates``): the mesh motion moves the zone's vertices
+        too (1.5 mm at 1.5 m from a cylinder heaving 25 mm, docs/fsi.md),
+        and the still level taken at their first positions made the zones a wave maker
+        driven by the body's motion (the V.4.1 heave decay did not decay, docs/fsi.md)."""
         phi = solver.phi.vec.FV().NumPy()
+        moved = getattr(solver, "vertex_coordinates", None) is not None
+        x, z = self.vertex_positions(solver)
         for zone, inside, alpha_b in zip(self.zones, self._inside, self._alpha_b):
             if not zone.relax_level_set:
                 continue
+            if moved:
+                alpha_b = zone.blending(x[inside])
             wave = self.wave if zone.kind == "generation" else None
-            target = surface_signed_distance(wave, self.x[inside], self.z[inside], time)
+            target = surface_signed_distance(wave, x[inside], z[inside], time)
             phi[inside] = blend(phi[inside], target, level_set_weight(alpha_b, zone.alpha_0, dt))
