@@ -22,6 +22,7 @@ from __future__ import annotations
 import argparse
 import json
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -87,9 +88,8 @@ def main() -> int:
               + ", ".join(f"{o:.2f}" for o in np.log(elevation[:-1] / elevation[1:]) / np.log(2)))
         print(f"self-convergence orders (successive): {', '.join(f'{o:.2f}' for o in orders)}; "
               f"order vs reference (rms): {result['signal_order_vs_reference']:.2f}", flush=True)
-        if args.json:
-            with open(args.json, "w") as handle:
-                json.dump(results, handle, indent=1)
+        if args.json:      # rewritten after each scheme, so a stopped study keeps its results
+            Path(args.json).write_text(json.dumps(results, indent=1))
     return 0
 
 
