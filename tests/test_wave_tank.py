@@ -167,8 +167,7 @@ def test_wave_maker_relaxes_the_level_set_in_the_zones_only():
 def test_wave_maker_targets_follow_a_moved_mesh():
     """On an ALE mesh (solver.mesh_moved) the zones relax phi towards the still level and
     the wave at the vertices' present positions: phi = z there is left alone.  Taken at
-    the vertices' first positions, a mesh moved 2 mm down pulled the still water 2 mm up
-    (and made the V.4.1 heave decay's absorption zones a wave maker, docs/fsi.md)."""
+    the vertices' first positions, a mesh moved 2 mm down pulled the still water 2 mm up."""
     wave, maker, solver = _small_tank()
     shift = -0.002 * np.sin(np.pi * maker.x / maker.x.max())        # m, vertical, smooth in x
     points = np.column_stack([maker.x, maker.z + shift])

@@ -231,9 +231,9 @@ class WaveMaker:
 
         On an ALE mesh the target and the blending are taken at the vertices' present
         positions (``solver.vertex_coordinates``): the mesh motion moves the zone's vertices
-        too (1.5 mm at 1.5 m from a cylinder heaving 25 mm, docs/fsi.md),
-        and the still level taken at their first positions made the zones a wave maker
-        driven by the body's motion (the V.4.1 heave decay did not decay, docs/fsi.md)."""
+        too (up to 1.5 mm in the zones of the V.4.1 heave decay, its cylinder 25 mm down;
+        docs/fsi.md), and the still level taken at their first positions was offset by that
+        much, following the body."""
         phi = solver.phi.vec.FV().NumPy()
         moved = getattr(solver, "vertex_coordinates", None) is not None
         x, z = self.vertex_positions(solver)
