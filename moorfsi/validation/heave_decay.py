@@ -40,6 +40,8 @@ DEPTH = 1.22
 DENSITY = 998.2
 GRAVITY = 9.81
 RELEASE = -0.0254
+#: s: the first two periods, the quick run's whole record
+EARLY_WINDOW = 1.25
 
 
 def decay_measures(t, z) -> dict:
@@ -111,7 +113,7 @@ def heave_decay(ctx: ValidationContext) -> dict[str, Metric]:
 
     case_path = ctx.case_path("fluid_heave_decay.toml")
     text = case_path.read_text()
-    duration = 1.25 if ctx.quick else 4.0      # quick: two periods (two crests)
+    duration = EARLY_WINDOW if ctx.quick else 4.0      # quick: two periods (two crests)
     if ctx.quick:      # a coarser mesh and a shorter record; the physics and case are the same
         text = replace_keys(text, {"duration": str(duration), "h_surface": "0.02", "h_wall": "0.01",
                                    "h_far": "0.2", "added_mass_every": "5", "dt_max": "4e-3"})
@@ -143,6 +145,13 @@ def heave_decay(ctx: ValidationContext) -> dict[str, Metric]:
 
     period_error = ours["period"] / theirs["period"] - 1
     decrement_error = ours["decrement"] / theirs["decrement"] - 1
+    # the same analysis over the first two periods only (the quick run's whole record),
+    # beside: in the 4 s record the motion after about 1.2 s is below the waves that
+    # gather at the absorption zones' entrances (docs/fsi.md), and it sets most of the
+    # whole-record period and decrement
+    early_ours = decay_measures(data["t_s"][data["t_s"] <= EARLY_WINDOW], data["cylinder_heave_m"][data["t_s"] <= EARLY_WINDOW])
+    early_theirs = decay_measures(linear["time"][linear["time"] <= EARLY_WINDOW],
+                                  linear["heave"][linear["time"] <= EARLY_WINDOW])
     ctx.note(f"Coupled run: {run_wall:.0f} s wall for {duration} s simulated (thesis: 96 cores x "
              "9.4 h for 4 s).  Cummins root: period "
              f"{linear['root']['period']:.4f} s, decrement {linear['root']['decrement']:.4f} (the series: "
@@ -159,4 +168,10 @@ def heave_decay(ctx: ValidationContext) -> dict[str, Metric]:
                                       met=abs(decrement_error) <= 0.10),
         "cummins_root_period_s": Metric(linear["root"]["period"], source="complex root of the Cummins "
                                         "equation (beside the series)", unit="s"),
+        "period_rel_error_first_two_periods": Metric(
+            early_ours["period"] / early_theirs["period"] - 1, reference=0.0,
+            source=f"the same analysis over t <= {EARLY_WINDOW} s of both series (reported beside)"),
+        "decrement_rel_error_first_two_periods": Metric(
+            early_ours["decrement"] / early_theirs["decrement"] - 1, reference=0.0,
+            source=f"the same analysis over t <= {EARLY_WINDOW} s of both series (reported beside)"),
     }
