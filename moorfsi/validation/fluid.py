@@ -364,8 +364,10 @@ def sloshing(ctx: ValidationContext) -> dict[str, Metric]:
         "period_rel_error_single_phase": Metric(c_single["period_rel_error"][-1],
                                                 source="Tadjbakhsh & Keller 1960 (no air)", goal="reported"),
         "period_rel_error_vs_linear": Metric(c["period_rel_error_linear"][-1], goal="reported", met=None),
-        "temporal_order": Metric(self_order, reference=0.8, source="thesis V.2.1 (Fig. V.4)",
-                                 goal=">= 0.8", met=self_order >= 0.8),
+        # the self-convergence has no thesis number beside it: the thesis's 0.8 (Fig. V.4) is
+        # the slope against the analytical signal, temporal_order_vs_reference (issue 14)
+        "temporal_order": Metric(self_order, reference=1.0, source="backward Euler (self-convergence)",
+                                 goal="reported", met=None),
         "temporal_order_vs_reference": Metric(order, reference=0.8, source="thesis V.2.1 (Fig. V.4)",
                                               goal=">= 0.8", met=order >= 0.8),
         "signal_order_vs_reference": Metric(c["signal_order_vs_reference"], reference=1.0,
