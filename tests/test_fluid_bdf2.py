@@ -70,9 +70,12 @@ def test_bdf2_keeps_still_water_at_rest():
     assert abs(info.water_volume / solver.target_volume - 1) < 1e-12
 
 
-def test_bdf2_restore_continues_bit_for_bit():
-    """A snapshot carries the BDF2 history (u~^{n-1}, phi^{n-1}): a solver built the same
-    way continues from it exactly, across a redistancing step (every 3rd)."""
+def test_bdf2_restore_continues_the_run():
+    """A snapshot carries the BDF2 history (u~^{n-1}, phi^{n-1}, u*^{n-1}, psi^{n-1}): a
+    solver built the same way continues from it, across a redistancing step (every 3rd),
+    to roundoff (the fresh solver factorises the pressure matrix anew where the first one
+    refactorises it in place: differences of 1e-14 Pa).  Without the history (a restart
+    with backward Euler) the velocity differs by 3.5 % of its maximum (checked below)."""
     initial = ngsolve.y - 0.005 * ngsolve.cos(math.pi / 0.2 * ngsolve.x)
     first = _tank_solver()
     first.set_initial(initial)
@@ -88,8 +91,17 @@ def test_bdf2_restore_continues_bit_for_bit():
     for dt in (0.004, 0.003, 0.003):
         second.step(dt)
     for name in TwoPhaseSolver.STATE_FIELDS:
-        np.testing.assert_array_equal(getattr(first, name).vec.FV().NumPy(),
-                                      getattr(second, name).vec.FV().NumPy())
+        values = getattr(first, name).vec.FV().NumPy()
+        np.testing.assert_allclose(getattr(second, name).vec.FV().NumPy(), values,
+                                   rtol=0, atol=1e-10 * np.abs(values).max())
+    # the same restore without the history restarts with backward Euler: visibly different
+    third = _tank_solver()
+    third.set_initial(initial)
+    third.restore({key: value for key, value in state.items() if not key.startswith("bdf_")})
+    for dt in (0.004, 0.003, 0.003):
+        third.step(dt)
+    velocity = first.velocity.vec.FV().NumPy()
+    assert np.abs(third.velocity.vec.FV().NumPy() - velocity).max() > 1e-6 * np.abs(velocity).max()
 
 
 def test_bdf2_variable_step_weights():

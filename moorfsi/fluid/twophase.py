@@ -152,6 +152,8 @@ class TwoPhaseSolver:
     part lagged (D = A + B, -A <= B <= A) would be only marginally stable (factors down
     to -1 for pure-strain modes), which is why it is not used (docs/fluid.md).  "full": the coupled implicit form (vector matrix, one CG), for
     viscosity-dominated rotational flows, where the lag costs accuracy.
+    time_scheme: "euler" (default, the thesis's backward-Euler splitting) or "bdf2" (second
+    order; the module docstring; explicit convection and fixed walls only).
     """
 
     VISCOUS_FORMS = ("split", "full")
@@ -405,9 +407,9 @@ class TwoPhaseSolver:
         if bdf2:
             a0, a1, a2 = self._bdf_weights
             corrected_now = self.velocity - self._previous_projection_step * grad(self.increment) / rho_old
-            p_ = self.props
-            rho_older = p_.rho_water + (p_.rho_air - p_.rho_water) * interface.heaviside(self._phi_density_older,
-                                                                                       self.eps)
+            props = self.props
+            rho_older = props.rho_water + (props.rho_air - props.rho_water) * interface.heaviside(
+                self._phi_density_older, self.eps)
             corrected_older = self._velocity_older - self._older_projection_step * grad(self._increment_older) / rho_older
             force = (-rho / dt * (a1 * corrected_now + a2 * corrected_older)
                      - rho * (grad(self._extrapolated) * self._extrapolated)
