@@ -279,7 +279,7 @@ class TwoPhaseSolver:
         H = interface.heaviside(self.phi, self.eps)
         self.rho = p.rho_water + (p.rho_air - p.rho_water) * H
         # rho^n at the quadrature points, as in the pressure increment of the last step
-        self.rho_previous = p.rho_water + (p.rho_air - p.rho_water) * interface.heaviside(self._phi_previous, self.eps)
+        self.rho_previous = self._density(self._phi_previous)
         if air_artificial_viscosity < 0:
             raise ValueError(f"air_artificial_viscosity must be >= 0, got {air_artificial_viscosity!r}")
         nu_air = p.nu_air + air_artificial_viscosity
@@ -294,6 +294,11 @@ class TwoPhaseSolver:
         self.gravity_force = p.gravity * self.rho * (grad(self.phi) - self.e_z)
 
     # --- fields -------------------------------------------------------------------------
+    def _density(self, level_set):
+        """rho_w + (rho_a - rho_w) H_eps(level_set) (kg/m^3), a CoefficientFunction."""
+        p = self.props
+        return p.rho_water + (p.rho_air - p.rho_water) * interface.heaviside(level_set, self.eps)
+
     @property
     def corrected_velocity(self):
         """u~ = u* - dt grad(psi)/rho (the discretely divergence-free velocity), m/s."""
@@ -407,9 +412,7 @@ class TwoPhaseSolver:
         if bdf2:
             a0, a1, a2 = self._bdf_weights
             corrected_now = self.velocity - self._previous_projection_step * grad(self.increment) / rho_old
-            props = self.props
-            rho_older = props.rho_water + (props.rho_air - props.rho_water) * interface.heaviside(
-                self._phi_density_older, self.eps)
+            rho_older = self._density(self._phi_density_older)
             corrected_older = self._velocity_older - self._older_projection_step * grad(self._increment_older) / rho_older
             force = (-rho / dt * (a1 * corrected_now + a2 * corrected_older)
                      - rho * (grad(self._extrapolated) * self._extrapolated)
@@ -683,7 +686,9 @@ class TwoPhaseSolver:
 
     def snapshot(self) -> dict:
         """The whole state (copies of this process's vector entries, and scalars): a
-        solver built the same way continues bit for bit from :meth:`restore` of it.
+        solver built the same way continues from :meth:`restore` of it, to roundoff (its
+        pressure matrix is factorised anew, where the running solver refactorises in place:
+        1e-14 Pa after three BDF2 steps, tests/test_fluid_bdf2.py).
         Under MPI each rank holds (and saves) its own part."""
         state = {name: getattr(self, name).vec.FV().NumPy().copy() for name in self.STATE_FIELDS}
         history = getattr(self, "_velocity_history", [])

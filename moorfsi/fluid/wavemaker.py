@@ -235,8 +235,8 @@ class WaveMaker:
         docs/fsi.md), and the still level taken at their first positions was offset by that
         much, following the body."""
         phi = solver.phi.vec.FV().NumPy()
-        moved = getattr(solver, "vertex_coordinates", None) is not None
         x, z = self.vertex_positions(solver)
+        moved = x is not self.x
         for zone, inside, alpha_b in zip(self.zones, self._inside, self._alpha_b):
             if not zone.relax_level_set:
                 continue

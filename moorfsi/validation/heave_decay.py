@@ -149,9 +149,9 @@ def heave_decay(ctx: ValidationContext) -> dict[str, Metric]:
     # beside: in the 4 s record the motion after about 1.2 s is below the waves that
     # gather at the absorption zones' entrances (docs/fsi.md), and it sets most of the
     # whole-record period and decrement
-    early_ours = decay_measures(data["t_s"][data["t_s"] <= EARLY_WINDOW], data["cylinder_heave_m"][data["t_s"] <= EARLY_WINDOW])
-    early_theirs = decay_measures(linear["time"][linear["time"] <= EARLY_WINDOW],
-                                  linear["heave"][linear["time"] <= EARLY_WINDOW])
+    ours_early, theirs_early = data["t_s"] <= EARLY_WINDOW, linear["time"] <= EARLY_WINDOW
+    early_ours = decay_measures(data["t_s"][ours_early], data["cylinder_heave_m"][ours_early])
+    early_theirs = decay_measures(linear["time"][theirs_early], linear["heave"][theirs_early])
     ctx.note(f"Coupled run: {run_wall:.0f} s wall for {duration} s simulated (thesis: 96 cores x "
              "9.4 h for 4 s).  Cummins root: period "
              f"{linear['root']['period']:.4f} s, decrement {linear['root']['decrement']:.4f} (the series: "
