@@ -84,16 +84,20 @@ def fluid_estimate(fluid) -> SizeEstimate:
         elements = 2.0 * columns * rows
         keys = "fluid.tank.dx, fluid.tank.h_surface, fluid.tank.h_far"
         return SizeEstimate("fluid mesh", elements, BASE_BYTES + elements * BYTES_PER_TRIANGLE, keys)
-    band_height = min(2.0 * band, t.height)
     keys = "fluid.tank.h_far" + (", fluid.tank.h_surface" if t.h_surface is not None else "")
+    # (height of the slabs, element size): band, transition, the rest
+    band_height = min(2.0 * band, t.height)
+    layers = [(band_height, h_surface)]
+    if t.h_transition is not None:
+        transition_height = min(2.0 * t.transition_half_width, t.height) - band_height
+        layers.append((max(transition_height, 0.0), t.h_transition))
+        keys += ", fluid.tank.h_transition"
+    layers.append((t.height - sum(height for height, _ in layers), t.h_far))
     if t.width is None:
-        area_band, area_far = t.length * band_height, t.length * (t.height - band_height)
-        elements = 2.31 * (area_band / h_surface**2 + area_far / t.h_far**2)
+        elements = 2.31 * sum(t.length * height / size**2 for height, size in layers)
         per = BYTES_PER_TRIANGLE
     else:
-        volume_band = t.length * t.width * band_height
-        volume_far = t.length * t.width * (t.height - band_height)
-        elements = 8.5 * (volume_band / h_surface**3 + volume_far / t.h_far**3)
+        elements = 8.5 * sum(t.length * t.width * height / size**3 for height, size in layers)
         per = BYTES_PER_TETRAHEDRON
     return SizeEstimate("fluid mesh", elements, BASE_BYTES + elements * per, keys)
 

@@ -44,6 +44,7 @@ def build_solver(fluid: Fluid, waves=None, environment=None, base_dir=None, *,
         raise ValueError("; ".join(problems))
     tank = Tank(length=t.length, height=t.height, depth=t.depth, width=t.width, h_far=t.h_far,
                 h_surface=t.h_surface, band_half_width=t.band_half_width,
+                h_transition=t.h_transition, transition_half_width=t.transition_half_width,
                 zones=[(z.name, z.x_start, z.x_end) for z in fluid.zones])
     if mesh is not None:
         pass
@@ -108,7 +109,8 @@ def _set_initial_state(solver, fluid: Fluid) -> None:
                                       gravity=solver.props.gravity, rho_water=fluid.rho_water)
         solver.set_initial(*third_order_initial_state(mode, dim=solver.dim))
     else:
-        solver.set_initial(vertical - fluid.initial.amplitude * ngsolve.cos(math.pi / t.length * ngsolve.x))
+        solver.set_initial(vertical - fluid.initial.amplitude
+                           * ngsolve.cos(fluid.initial.mode * math.pi / t.length * ngsolve.x))
 
 
 def body_shape(body):
@@ -148,7 +150,9 @@ def build_coupling(fluid: Fluid, waves=None, environment=None, base_dir=None):
 
     t = fluid.tank
     tank = Tank(length=t.length, height=t.height, depth=t.depth, h_far=t.h_far, h_surface=t.h_surface,
-                band_half_width=t.band_half_width, zones=[(z.name, z.x_start, z.x_end) for z in fluid.zones])
+                band_half_width=t.band_half_width, h_transition=t.h_transition,
+                transition_half_width=t.transition_half_width,
+                zones=[(z.name, z.x_start, z.x_end) for z in fluid.zones])
     walls = [BodyWall(body_shape(body), name=body.name, h_wall=body.h_wall) for body in fluid.bodies]
     mesh = tank_mesh_with_bodies(tank, walls, grading=fluid.coupling.grading)
     centres = {body.name: tuple(body.centre_of_gravity or body.centre) for body in fluid.bodies}

@@ -17,7 +17,10 @@ class FluidTank(Strict):
     """Tank box: x in [0, length], z in [-depth, height - depth], y in [0, width] (3D).
 
     ``mesh = "netgen"`` (default): isotropic Netgen triangles/tetrahedra, ``h_surface`` in
-    the band |z| <= band_half_width, ``h_far`` elsewhere.  ``mesh = "layered"`` (2D only,
+    the band |z| <= band_half_width, ``h_far`` elsewhere; with ``h_transition`` and
+    ``transition_half_width``, elements ``h_transition`` in band_half_width < |z| <=
+    transition_half_width (resolve the velocity of short waves, which decays over 1/k
+    below the surface, without the band's cost).  ``mesh = "layered"`` (2D only,
     for wave tanks): a structured mesh of columns ``dx`` wide and rows ``h_surface`` high in
     the band, growing by ``growth`` per row up to ``h_far`` outside it
     (``moorfsi.fluid.layered_mesh``)."""
@@ -29,6 +32,8 @@ class FluidTank(Strict):
     h_far: PositiveFloat
     h_surface: PositiveFloat | None = None
     band_half_width: PositiveFloat | None = None
+    h_transition: PositiveFloat | None = None
+    transition_half_width: PositiveFloat | None = None
     mesh: Literal["netgen", "layered"] = "netgen"
     dx: PositiveFloat | None = None
     growth: Number(1.0, 3.0) = 1.3
@@ -37,6 +42,22 @@ class FluidTank(Strict):
     def _depth_inside(self):
         if self.depth >= self.height:
             raise ValueError(f"fluid.tank.depth ({self.depth} m) must be below fluid.tank.height ({self.height} m)")
+        if (self.h_transition is None) != (self.transition_half_width is None):
+            raise ValueError("fluid.tank.h_transition and fluid.tank.transition_half_width go together "
+                             f"(got h_transition = {self.h_transition}, transition_half_width = "
+                             f"{self.transition_half_width})")
+        if self.h_transition is not None:
+            if self.mesh != "netgen":
+                raise ValueError("fluid.tank.h_transition applies to mesh = 'netgen' only (the layered "
+                                 f"mesh grows its rows by fluid.tank.growth; mesh is {self.mesh!r})")
+            h_surface = self.h_surface if self.h_surface is not None else self.h_far
+            band = self.band_half_width if self.band_half_width is not None else 3 * h_surface
+            if not self.transition_half_width > band:
+                raise ValueError(f"fluid.tank.transition_half_width ({self.transition_half_width} m) must "
+                                 f"exceed the band half width ({band} m)")
+            if not h_surface <= self.h_transition <= self.h_far:
+                raise ValueError(f"fluid.tank.h_transition ({self.h_transition} m) must lie between "
+                                 f"h_surface ({h_surface} m) and h_far ({self.h_far} m)")
         if self.mesh == "layered":
             if self.width is not None:
                 raise ValueError(f"fluid.tank.mesh = 'layered' is 2D only: remove fluid.tank.width ({self.width} m)")
@@ -75,10 +96,21 @@ class FluidZone(Strict):
 
 class FluidInitial(Strict):
     """Initial state: still water, or the first sloshing mode of amplitude ``amplitude`` (m),
-    linear or third order (Tadjbakhsh & Keller 1960, fluid at rest at t = 0)."""
+    linear or third order (Tadjbakhsh & Keller 1960, fluid at rest at t = 0).  With
+    ``kind = "sloshing_linear"``, ``mode`` n picks the standing wave of n half wavelengths
+    across the tank, eta = amplitude cos(n pi x / length) (a short standing wave measures
+    the fluid's own damping at a chosen wavelength: docs/fsi.md, V.4.1)."""
 
     kind: Literal["still", "sloshing_linear", "sloshing_third_order"] = "still"
     amplitude: NonNegativeFloat = 0.0
+    mode: Count(1) = 1
+
+    @model_validator(mode="after")
+    def _mode_is_linear(self):
+        if self.mode != 1 and self.kind != "sloshing_linear":
+            raise ValueError(f"fluid.initial.mode = {self.mode} applies to kind = 'sloshing_linear' only "
+                             f"(kind is {self.kind!r})")
+        return self
 
 
 PLANAR_DOFS = ("surge", "heave", "pitch")

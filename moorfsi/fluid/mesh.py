@@ -30,8 +30,11 @@ class Tank:
     length, height: extent in x and in z (bottom to top); depth: still-water depth;
     width: extent in y (3D only, None for 2D); h_far, h_surface: element sizes away from
     and around the free surface; band_half_width: half-height of the refined band
-    (default 3 h_surface); zones: list of (name, x_start, x_end) regions, the rest of the
-    tank is the region ``tank``.
+    (default 3 h_surface); h_transition, transition_half_width: an optional slab of elements
+    h_transition on each side of the band, out to |z| = transition_half_width, between the
+    band and h_far (the short waves' velocity decays over 1/k below the surface: a band
+    thinner than that with h_far beneath it gains energy, docs/fsi.md, V.4.1); zones: list
+    of (name, x_start, x_end) regions, the rest of the tank is the region ``tank``.
     """
 
     length: float
@@ -42,6 +45,8 @@ class Tank:
     h_surface: float | None = None
     band_half_width: float | None = None
     zones: list[tuple[str, float, float]] = field(default_factory=list)
+    h_transition: float | None = None
+    transition_half_width: float | None = None
 
     def __post_init__(self):
         for name in ("length", "height", "depth", "h_far"):
@@ -56,6 +61,15 @@ class Tank:
             self.h_surface = self.h_far
         if self.band_half_width is None:
             self.band_half_width = 3.0 * self.h_surface
+        if (self.h_transition is None) != (self.transition_half_width is None):
+            raise ValueError("Tank.h_transition and Tank.transition_half_width go together, got "
+                             f"{self.h_transition!r} and {self.transition_half_width!r}")
+        if self.h_transition is not None:
+            if not self.h_transition > 0:
+                raise ValueError(f"Tank.h_transition must be > 0, got {self.h_transition!r}")
+            if not self.transition_half_width > self.band_half_width:
+                raise ValueError(f"Tank.transition_half_width ({self.transition_half_width}) must exceed "
+                                 f"band_half_width ({self.band_half_width})")
         for name, x0, x1 in self.zones:
             if not (0 <= x0 < x1 <= self.length):
                 raise ValueError(f"zone {name!r}: need 0 <= x_start < x_end <= length, got ({x0}, {x1})")
@@ -81,15 +95,20 @@ class Tank:
         return slabs
 
     def z_slabs(self) -> list[tuple[float, float, float]]:
-        """(z_start, z_end, maxh) of the horizontal slabs: water, refined band, air."""
-        b = self.band_half_width
-        lo, hi = max(-self.depth, -b), min(self.z_top, b)
+        """(z_start, z_end, maxh) of the horizontal slabs, bottom to top: water, the
+        transition slab (if any), the refined band, the transition slab, air."""
+        # (half width, size) from the surface outwards; h_far beyond the last
+        layers = [(self.band_half_width, self.h_surface)]
+        if self.h_transition is not None:
+            layers.append((self.transition_half_width, self.h_transition))
+        sizes = [size for _, size in layers] + [self.h_far]
+        levels = sorted({-self.depth, self.z_top}
+                        | {z for half, _ in layers for z in (-half, half) if -self.depth < z < self.z_top})
         slabs = []
-        if lo > -self.depth + _TOL:
-            slabs.append((-self.depth, lo, self.h_far))
-        slabs.append((lo, hi, self.h_surface))
-        if hi < self.z_top - _TOL:
-            slabs.append((hi, self.z_top, self.h_far))
+        for z0, z1 in zip(levels[:-1], levels[1:]):
+            middle = abs(0.5 * (z0 + z1))
+            size = next((sizes[i] for i, (half, _) in enumerate(layers) if middle < half), self.h_far)
+            slabs.append((z0, z1, size))
         return slabs
 
 
