@@ -90,3 +90,25 @@ def test_a_linear_standing_wave_of_any_mode():
     with pytest.raises(CaseError) as info:
         load_case_text(text.replace('kind = "sloshing_linear"', 'kind = "sloshing_third_order"', 1))
     assert "fluid.initial.mode" in str(info.value) and "sloshing_linear" in str(info.value)
+
+
+def test_the_fluid_own_damping_run_is_a_standing_wave_at_the_heave_period():
+    """`heave-decay`'s item-8 run (``fluid_own_damping``): a closed tank of three
+    wavelengths of the given period, no body, the case's vertical mesh.  On the quick
+    validation's mesh (h_surface 2 cm) over one period: the amplitude at the antinodes starts at 5 mm and crosses zero at a
+    quarter of the linear period (within 5 %: the standing wave is the intended mode)."""
+    from moorfsi.validation._side_by_side import replace_keys
+    from moorfsi.validation.heave_decay import STANDING_AMPLITUDE, fluid_own_damping
+
+    text = replace_keys(HEAVE_CASE, {"h_surface": "0.02", "h_far": "0.2",
+                                     "dt_max": "5e-3"})
+    fluid = load_case_text(text).fluid
+    own = fluid_own_damping(fluid, heave_period=0.6, periods=1)
+    assert own["length"] == pytest.approx(3 * 0.56207, rel=1e-4)    # 2 pi / k(0.6 s, 1.22 m) = 0.56207 m
+    assert own["amplitude"][0] == STANDING_AMPLITUDE
+    time, amplitude = own["time"], own["amplitude"]
+    first = np.nonzero(amplitude < 0)[0][0]
+    crossing = time[first - 1] - amplitude[first - 1] * (time[first] - time[first - 1]) / (
+        amplitude[first] - amplitude[first - 1])
+    assert crossing == pytest.approx(own["period"] / 4, rel=0.05)
+    assert len(own["decrements"]) == 1 and np.isfinite(own["decrements"][0])

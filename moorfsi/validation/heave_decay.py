@@ -103,6 +103,50 @@ def linear_reference(quick: bool, duration: float, dt: float = 1e-3) -> dict:
             "heave": x, "root": root, "mass": mass, "stiffness": stiffness}
 
 
+#: the fluid's own damping (issue 15 item 8): a standing wave of this many half
+#: wavelengths in a closed tank of three wavelengths, the wavelength that of the heave period
+STANDING_MODE = 6
+STANDING_AMPLITUDE = 0.005
+
+
+def fluid_own_damping(fluid, heave_period: float, periods: int) -> dict:
+    """The numerical damping of the case's fluid at the radiated wave: a linear standing
+    wave (amplitude 5 mm, the wavelength of ``heave_period``, s) released from rest in a
+    closed tank of three wavelengths with the case's vertical mesh (h_surface, band,
+    transition, h_far), no body and no zones.  Returns the crest log decrement per period
+    (its physical viscous value, 2 nu k^2 T, is about 1e-4) and the crests (m)."""
+    from moorfsi.build.fluid import build_solver
+    from moorfsi.fluid.probes import ElevationGauge
+    from moorfsi.fluid.run import stable_time_step
+    from moorfsi.waves.dispersion import wavenumber
+
+    k = wavenumber(2 * math.pi / heave_period, fluid.tank.depth, GRAVITY)
+    length = 3 * 2 * math.pi / k
+    k = STANDING_MODE * math.pi / length
+    omega = math.sqrt(GRAVITY * k * math.tanh(k * fluid.tank.depth))
+    period = 2 * math.pi / omega
+    tank = fluid.tank.model_copy(update={"length": length})
+    standing = fluid.model_copy(update={
+        "tank": tank, "bodies": [], "zones": [], "elevation_gauges": [], "pressure_gauges": [],
+        "duration": (periods + 0.25) * period,
+        "initial": fluid.initial.model_copy(update={"kind": "sloshing_linear", "amplitude": STANDING_AMPLITUDE,
+                                                    "mode": STANDING_MODE})})
+    solver = build_solver(standing)
+    antinodes = [j * length / STANDING_MODE for j in range(1, STANDING_MODE)]
+    signs = np.array([(-1) ** j for j in range(1, STANDING_MODE)])
+    gauge = ElevationGauge(solver.mesh, antinodes, -4 * STANDING_AMPLITUDE, 4 * STANDING_AMPLITUDE, samples=401)
+    times, amplitude = [0.0], [STANDING_AMPLITUDE]
+    for _ in solver.steps(lambda s: stable_time_step(s, standing.dt_max, standing.cfl_max), standing.duration):
+        times.append(solver.time)
+        amplitude.append(float(np.mean(signs * gauge(solver.phi))))
+    times, amplitude = np.array(times), np.array(amplitude)
+    crests = [float(amplitude[(times > (j - 0.25) * period) & (times < (j + 0.25) * period)].max())
+              for j in range(1, periods + 1)]
+    decrements = [math.log(a / b) for a, b in zip([STANDING_AMPLITUDE] + crests[:-1], crests)]
+    return {"length": length, "period": period, "elements": solver.mesh.ne, "crests": crests,
+            "decrements": decrements, "time": times, "amplitude": amplitude}
+
+
 @validation_case("heave-decay", "Thesis V.4.1: heave free decay of a half-immersed cylinder by the "
                  "coupled Navier-Stokes run, against linear potential theory (Cummins)")
 def heave_decay(ctx: ValidationContext) -> dict[str, Metric]:
@@ -143,6 +187,21 @@ def heave_decay(ctx: ValidationContext) -> dict[str, Metric]:
     axis.set_title("Heave decay of a half-immersed cylinder (thesis V.4.1)")
     finish_figure(figure, axis, ctx.out_dir / "heave_decay.png")
 
+    # item 8: the fluid's own damping at the radiated wave, beside the body's decrement
+    start = time.perf_counter()
+    own = fluid_own_damping(case.fluid, theirs["period"], periods=3 if ctx.quick else 5)
+    own_wall = time.perf_counter() - start
+    with open(ctx.out_dir / "fluid_own_damping.csv", "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(["t_s", "standing_wave_amplitude_m"])
+        writer.writerows(zip(own["time"], own["amplitude"]))
+    figure, axis = plt.subplots(figsize=(7, 3.5))
+    axis.plot(own["time"] / own["period"], own["amplitude"] / STANDING_AMPLITUDE)
+    axis.set_xlabel("t / T")
+    axis.set_ylabel("amplitude / initial")
+    axis.set_title(f"The fluid's own damping: standing wave, T = {own['period']:.3f} s, no body")
+    finish_figure(figure, axis, ctx.out_dir / "fluid_own_damping.png")
+
     period_error = ours["period"] / theirs["period"] - 1
     decrement_error = ours["decrement"] / theirs["decrement"] - 1
     # the same analysis over the first two periods only (the quick run's whole record),
@@ -156,7 +215,10 @@ def heave_decay(ctx: ValidationContext) -> dict[str, Metric]:
              "9.4 h for 4 s).  Cummins root: period "
              f"{linear['root']['period']:.4f} s, decrement {linear['root']['decrement']:.4f} (the series: "
              f"{theirs['period']:.4f} s, {theirs['decrement']:.4f}).  Our equilibrium level "
-             f"{ours['level'] * 1000:.2f} mm.")
+             f"{ours['level'] * 1000:.2f} mm.  The fluid's own damping (item 8): a standing wave "
+             f"of T = {own['period']:.3f} s in a closed {own['length']:.3f} m tank with the case's vertical "
+             f"mesh ({own['elements']} triangles, {own_wall:.0f} s): crest log decrements per period "
+             + ", ".join(f"{d:+.3f}" for d in own["decrements"]) + " (negative: a gain).")
     return {
         "period_s": Metric(ours["period"], reference=theirs["period"],
                            source="linear potential theory: Cummins series from FE A(w), B(w)", unit="s"),
@@ -166,6 +228,11 @@ def heave_decay(ctx: ValidationContext) -> dict[str, Metric]:
                                    met=abs(period_error) <= 0.02),
         "decrement_rel_error": Metric(decrement_error, reference=0.0, goal="|e| <= 10 % (issue 15)",
                                       met=abs(decrement_error) <= 0.10),
+        "fluid_log_decrement_per_period": Metric(
+            float(np.mean(own["decrements"])),
+            source="the fluid alone (no body): a standing wave at the heave period in a closed tank with "
+                   "the case's vertical mesh, mean crest log decrement per period (physical viscous value "
+                   f"~1e-4; beside it, the body's decrement of linear theory, {theirs['decrement']:.3f})"),
         "cummins_root_period_s": Metric(linear["root"]["period"], source="complex root of the Cummins "
                                         "equation (beside the series)", unit="s"),
         "period_rel_error_first_two_periods": Metric(
