@@ -75,7 +75,7 @@ def test_the_layered_mesh_refuses_a_transition():
 
 def test_a_linear_standing_wave_of_any_mode():
     """``[fluid.initial] mode = n``: eta = a cos(n pi x / L) at t = 0 (phi = z - eta at the
-    vertices of the P2 level set), fluid at rest; a mode with another kind is refused."""
+    vertices of the P1 level set), fluid at rest; a mode with another kind is refused."""
     from moorfsi.build.fluid import build_solver
 
     text = (Path(__file__).resolve().parents[1] / "cases" / "fluid_sloshing_short.toml").read_text()
@@ -85,7 +85,7 @@ def test_a_linear_standing_wave_of_any_mode():
     solver = build_solver(case.fluid)
     for x in (0.01, 0.03, 0.05, 0.08):
         expected = -0.005 * np.cos(3 * np.pi * x / 0.1)         # phi(x, 0) = 0 - eta(x)
-        assert solver.phi(solver.mesh(x, 0.0)) == pytest.approx(expected, abs=1e-4)   # P2 interpolation
+        assert solver.phi(solver.mesh(x, 0.0)) == pytest.approx(expected, abs=1e-4)   # P1 interpolation
     assert np.max(np.abs(solver.velocity.vec.FV().NumPy())) == 0.0
     with pytest.raises(CaseError) as info:
         load_case_text(text.replace('kind = "sloshing_linear"', 'kind = "sloshing_third_order"', 1))

@@ -103,7 +103,8 @@ FLUID = {"run/fluid_sloshing-short", "run/fluid_wave_tank-short", "validate/stil
          "validate/sloshing", "validate/wave-tank", "run/fluid_heave_decay-short",
          "validate/added-mass-effect", "validate/heave-decay", "run/fluid_roll_decay-short",
          "run/fluid_box_in_waves-short", "validate/added-mass-cluster", "run/fluid_roll_rao-short",
-         "run/fluid_focused_wave-short", "run/fluid_heave_decay_iss-short", "run/fluid_sloshing_bdf2-short"}
+         "run/fluid_focused_wave-short", "run/fluid_heave_decay_iss-short", "run/fluid_sloshing_bdf2-short",
+         "run/fluid_standing_wave-short"}
 
 
 def rtol_for(name: str) -> float:
@@ -132,6 +133,8 @@ MODIFY = {
     "fluid_sloshing_bdf2": {"fluid.duration": 0.0384, "fluid.threads": 1},
     # 5 s of 20 ms steps -> 1 s
     "two_bodies_hinged": {"dynamics.duration": 1.0},
+    # the standing wave at the heave period (issue 15 item 8): 5 periods -> 10 steps of 2 ms
+    "fluid_standing_wave": {"fluid.duration": 0.02, "fluid.threads": 1},
     # the coupled heave decay (issue 15): 4 s -> 10 steps of 2 ms
     "fluid_heave_decay": {"fluid.duration": 0.02, "fluid.threads": 1},
     # the same stepped by ISS (issue 15): 10 body steps of 2 ms
@@ -163,7 +166,7 @@ SLOW = {
     "validate/added-mass-square", "validate/heave-decay",
     "run/fluid_roll_decay-short", "run/fluid_box_in_waves-short", "validate/added-mass-cluster",
     "run/fluid_roll_rao-short", "run/fluid_focused_wave-short", "run/fluid_heave_decay_iss-short",
-    "run/fluid_sloshing_bdf2-short",
+    "run/fluid_sloshing_bdf2-short", "run/fluid_standing_wave-short",
     "validate/oc4-uncoupled", "run/mooring_uncoupled_oc4",
 }
 
