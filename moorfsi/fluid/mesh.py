@@ -32,8 +32,8 @@ class Tank:
     and around the free surface; band_half_width: half-height of the refined band
     (default 3 h_surface); h_transition, transition_half_width: an optional slab of elements
     h_transition on each side of the band, out to |z| = transition_half_width, between the
-    band and h_far (the short waves' velocity decays over 1/k below the surface: a band
-    thinner than that with h_far beneath it gains energy, docs/fsi.md, V.4.1); zones: list
+    band and h_far (a short wave's velocity decays over 1/k below the surface: the slab
+    resolves it without the band's cost, docs/fsi.md, V.4.1); zones: list
     of (name, x_start, x_end) regions, the rest of the tank is the region ``tank``.
     """
 

@@ -120,11 +120,8 @@ def fluid_own_damping(fluid, heave_period: float, periods: int) -> dict:
     from moorfsi.fluid.run import stable_time_step
     from moorfsi.waves.dispersion import wavenumber
 
-    k = wavenumber(2 * math.pi / heave_period, fluid.tank.depth, GRAVITY)
-    length = 3 * 2 * math.pi / k
-    k = STANDING_MODE * math.pi / length
-    omega = math.sqrt(GRAVITY * k * math.tanh(k * fluid.tank.depth))
-    period = 2 * math.pi / omega
+    period = heave_period
+    length = 3 * 2 * math.pi / wavenumber(2 * math.pi / period, fluid.tank.depth, GRAVITY)
     tank = fluid.tank.model_copy(update={"length": length})
     standing = fluid.model_copy(update={
         "tank": tank, "bodies": [], "zones": [], "elevation_gauges": [], "pressure_gauges": [],
