@@ -47,3 +47,69 @@ def test_the_surge_spring_pulls_the_body_back_horizontally():
     force_on_body = -force_on_anchor
     assert force_on_body[0] == pytest.approx(-80.0 * 0.02, rel=1e-5)
     assert abs(force_on_body[2]) < 1e-5 * abs(force_on_body[0])
+
+
+# --- 3D bodies (issue 16) ----------------------------------------------------------------
+
+def _box_3d(**replacements):
+    text = (CASES / "fluid_box_heave_3d.toml").read_text()
+    for old, new in replacements.items():
+        assert old in text, old
+        text = text.replace(old, new)
+    return text
+
+
+@pytest.mark.parametrize("replacements, message", [
+    ({"width = 0.5\n": ""}, r"shape = 'box': a 3D shape in a 2D tank"),
+    ({'shape = "box"': 'shape = "circle"', "size = [0.2, 0.2, 0.1]": "radius = 0.1"},
+     r"a circle is a 2D shape and needs \(x, z\) coordinates \(2D tanks take rectangle, circle, polygon; "
+     r"3D tanks box, cylinder\)"),
+    ({"centre = [0.5, 0.25, 0.0]": "centre = [0.5, 0.0]"}, r"centre = \[0.5, 0.0\]: a box is a 3D shape and needs \(x, y, z\)"),
+    ({"centre = [0.5, 0.25, 0.0]": "centre = [0.5, 0.6, 0.0]"}, r"outside the tank \(x in \(0, 1.0\), y in \(0, 0.5\)"),
+    ({"inertia = [0.0083, 0.0083, 0.0133]": "pitch_inertia = 0.0083"}, r"needs inertia \[I_xx, I_yy, I_zz\]"),
+    ({'free_dofs = ["heave"]': 'free_dofs = ["heave", "spin"]'}, r"free_dofs"),
+    ({"size = [0.2, 0.2, 0.1]": "size = [0.2, 0.2, 0.1]\nwidth = 0.3"}, r"width does not apply to shape 'box'"),
+])
+def test_3d_body_keys_give_clear_errors(replacements, message):
+    with pytest.raises(Exception, match=message):
+        load_case_text(_box_3d(**replacements), source="box3d")
+
+
+def test_2d_bodies_keep_to_the_plane_dofs():
+    text = _box_case(**{'free_dofs = ["surge", "heave", "pitch"]': 'free_dofs = ["surge", "heave", "pitch", "sway"]'})
+    with pytest.raises(Exception, match=r"\['sway'\] not a DOF of a 2D body"):
+        load_case_text(text, source="box")
+
+
+def test_a_3d_cylinder_needs_its_axis_and_length():
+    text = _box_3d(**{'shape = "box"': 'shape = "cylinder"', "size = [0.2, 0.2, 0.1]": "radius = 0.1\nlength = 0.2"})
+    with pytest.raises(Exception, match="shape 'cylinder' needs axis"):
+        load_case_text(text, source="box3d")
+
+
+def test_the_3d_box_first_load_is_the_buoyancy_of_its_displaced_volume(tmp_path):
+    """The coupled run in a 3D tank (issue 16): after the first step, with the box still at
+    rest 1 cm below its rest position and the water still, the fluid's vertical load is the
+    hydrostatic buoyancy rho g V of the submerged 0.2 x 0.2 x 0.06 m (an analytic value
+    the run could miss: a wrong wall normal, density or pressure datum).  Measured
+    2026-12-18: 23.520 N against 23.502 N (+0.08 %); tolerance 0.5 %.  The moved mesh and
+    the 3D columns are checked on the way."""
+    from moorfsi.runs import run_case
+
+    path = tmp_path / "box.toml"
+    path.write_text(_box_3d(**{"duration = 2.0": "duration = 0.007", "cfl_max = 0.3": "cfl_max = 0.3\nthreads = 1"}))
+    assert run_case(load_case_text(path.read_text(), source="box3d"), path, tmp_path / "out") == 0
+    lines = (tmp_path / "out" / "motions.csv").read_text().splitlines()
+    header, rows = lines[0].split(","), np.array([line.split(",") for line in lines[1:]], dtype=float)
+    column = {name: k for k, name in enumerate(header)}
+    assert len(rows) >= 2   # two steps of 3.4 ms and the last piece to 7 ms
+    for key in ("box_sway_m", "box_roll_deg", "box_force_y_N", "box_added_mass_sway_kg"):
+        assert key in column, key
+    buoyancy = 998.2 * 9.81 * 0.2 * 0.2 * (0.05 + 0.01)
+    assert rows[0, column["box_force_z_N"]] == pytest.approx(buoyancy, rel=5e-3)
+    # the box moved the mesh to its offset at the start: the elements near it changed size
+    assert rows[0, column["min_volume_ratio"]] < 0.99 and rows[0, column["inverted_elements"]] == 0
+    # locked DOFs stay put; the added mass in use is the PDE's (positive, heave largest)
+    assert abs(rows[-1, column["box_sway_m"]]) < 1e-12 and abs(rows[-1, column["box_surge_m"]]) < 1e-12
+    added = [rows[0, column[f"box_added_mass_{dof}_kg"]] for dof in ("surge", "sway", "heave")]
+    assert min(added) > 0 and added[2] == max(added)

@@ -231,3 +231,28 @@ def test_wave_tank_gauges_same_on_1_and_3_processes(tmp_path):
     # tolerances as for the sloshing case: the iterative solvers' 1e-12 and the CSV digits
     np.testing.assert_allclose(parallel[:, pressures], serial[:, pressures], rtol=0, atol=1e-6)
     np.testing.assert_allclose(parallel[:, elevations], serial[:, elevations], rtol=0, atol=1e-9)
+
+
+@pytest.mark.skipif(shutil.which("mpirun") is None or importlib.util.find_spec("mpi4py") is None,
+                    reason="needs mpirun and mpi4py")
+def test_coupled_heave_decay_same_on_1_and_3_processes(tmp_path):
+    # issue 16 item 5 on the coupled 2D step: the V.4.1 case, coarse, 20 steps (ALE by
+    # total elastostatics, wall loads, the added-mass PDE at steps 0 and 10, gauges on the
+    # moved mesh), the mesh in two pieces.  Before the wall integrals were summed over the
+    # ranks this run stopped at the added-mass solver ("wall encloses no volume" on rank 0).
+    from moorfsi.validation.mpi_consistency import CASES, relative_differences, run_on
+
+    build_text, columns = CASES["coupled-2d"]
+    case = tmp_path / "case.toml"
+    case.write_text(build_text())
+    run_on(1, case, tmp_path / "one", timeout=600)
+    run_on(3, case, tmp_path / "three", timeout=600)
+    differences = relative_differences(tmp_path / "one", tmp_path / "three", columns)
+    motions = np.loadtxt(tmp_path / "one" / "motions.csv", delimiter=",", skiprows=1)
+    assert motions.shape[0] == 20
+    # the body moved (released 2.54 cm down): a comparison of something that changes
+    heave = np.loadtxt(tmp_path / "one" / "motions.csv", delimiter=",", skiprows=1, usecols=2)
+    assert np.ptp(heave) > 1e-4
+    # measured 2026-12-18: 0 for the motions, loads and added mass (10 written digits),
+    # <= 9.4e-10 relative for elevations of 2e-6 m (2e-15 m absolute)
+    assert max(differences.values()) <= 1e-8, differences

@@ -120,3 +120,28 @@ def test_locate_benchmark_writes_its_contract(tmp_path, monkeypatch):
     assert result["ratio_ngsolve_over_moorfsi"] > 0
     assert result["all_contained"] is True
     assert result["tetrahedra"] == 6 ** 3 * 6 and result["points"] == 300
+
+
+def test_a_locator_on_a_mesh_piece_without_elements_finds_nothing():
+    # rank 0 of a distributed mesh holds no element: its locator answers "not here"
+    from moorfsi.fluid.locate import PointLocator
+
+    class EmptyPiece:
+        dim = 2
+
+        class ngmesh:
+            @staticmethod
+            def Coordinates():
+                return np.zeros((0, 2))
+
+            @staticmethod
+            def Elements2D():
+                class Table:
+                    @staticmethod
+                    def NumPy():
+                        return {"nodes": np.zeros((0, 3), dtype=int)}
+                return Table()
+
+    locator = PointLocator(EmptyPiece())
+    location = locator.locate(np.array([[0.1, 0.2], [0.3, 0.4]]))
+    assert not location.found.any() and location.elements.tolist() == [-1, -1]

@@ -115,9 +115,13 @@ def _set_initial_state(solver, fluid: Fluid) -> None:
 
 def body_shape(body):
     """The moorfsi.fluid.body_mesh shape of a ``[[fluid.bodies]]`` entry."""
-    from moorfsi.fluid.body_mesh import Circle, Polygon, Rectangle
+    from moorfsi.fluid.body_mesh import Box, Circle, Cylinder, Polygon, Rectangle
 
     centre = tuple(body.centre)
+    if body.shape == "box":
+        return Box(centre, tuple(body.size))
+    if body.shape == "cylinder":
+        return Cylinder(centre, body.radius, body.length, axis=body.axis)
     if body.shape == "rectangle":
         return Rectangle(centre, body.width, body.height)
     if body.shape == "circle":
@@ -130,10 +134,15 @@ def body_shape(body):
 SURGE_SPRING_LENGTH = 1000.0
 
 
+def body_position(fluid_point) -> tuple[float, float, float]:
+    """A point of the fluid's coordinates as a 3D position (m): 2D (x, z) at y = 0."""
+    return (fluid_point[0], 0.0, fluid_point[1]) if len(fluid_point) == 2 else tuple(fluid_point)
+
+
 def build_coupling(fluid: Fluid, waves=None, environment=None, base_dir=None):
     """The coupled run of a ``[fluid]`` table with ``[[fluid.bodies]]``: the tank meshed
     with the bodies cut out, its ALE mesh motion, the solver with the bodies' walls, the
-    bodies (2D: per metre of span, at y = 0) in a multibody system, the added-mass PDE
+    bodies (2D: per metre of span, at y = 0; 3D: in the tank's axes) in a multibody system, the added-mass PDE
     and the CSS coupling (moorfsi.coupling)."""
     import math
 
@@ -149,26 +158,30 @@ def build_coupling(fluid: Fluid, waves=None, environment=None, base_dir=None):
     from moorfsi.fluid.mesh import Tank
 
     t = fluid.tank
-    tank = Tank(length=t.length, height=t.height, depth=t.depth, h_far=t.h_far, h_surface=t.h_surface,
-                band_half_width=t.band_half_width, h_transition=t.h_transition,
+    tank = Tank(length=t.length, height=t.height, depth=t.depth, width=t.width, h_far=t.h_far,
+                h_surface=t.h_surface, band_half_width=t.band_half_width, h_transition=t.h_transition,
                 transition_half_width=t.transition_half_width,
                 zones=[(z.name, z.x_start, z.x_end) for z in fluid.zones])
     walls = [BodyWall(body_shape(body), name=body.name, h_wall=body.h_wall) for body in fluid.bodies]
     mesh = tank_mesh_with_bodies(tank, walls, grading=fluid.coupling.grading)
     centres = {body.name: tuple(body.centre_of_gravity or body.centre) for body in fluid.bodies}
-    motion = MeshMotion(mesh, centres, sliding={0: "left|right", 1: "bottom|top"},
-                        mode=fluid.coupling.mesh_motion)
+    # tank walls slide along themselves (their normal component held)
+    sliding = ({0: "left|right", 1: "bottom|top"} if mesh.dim == 2 else
+               {0: "left|right", 1: "front|back", 2: "bottom|top"})
+    motion = MeshMotion(mesh, centres, sliding=sliding, mode=fluid.coupling.mesh_motion)
     solver = build_solver(fluid, waves, environment, base_dir, mesh=mesh,
                           moving_walls=[body.name for body in fluid.bodies],
                           mesh_velocity=motion.mesh_velocity,
                           wall_condition=fluid.coupling.wall_condition)
     bodies, dampers = [], []
     for entry in fluid.bodies:
-        x, z = centres[entry.name]
+        # 2D: the x-z plane at y = 0, per metre of span; 3D: the tank's coordinates
+        position = body_position(centres[entry.name])
         pivot = None if entry.pivot is None else (entry.pivot[0], 0.0, entry.pivot[1])
         pitch = math.radians(entry.initial_pitch_deg)
-        body = RigidBody(entry.name, mass=entry.mass, inertia=(entry.pitch_inertia,) * 3,
-                         position=(x, 0.0, z), free_dofs=entry.free_dofs, pivot=pivot)
+        inertia = (entry.pitch_inertia,) * 3 if entry.dim == 2 else tuple(entry.inertia)
+        body = RigidBody(entry.name, mass=entry.mass, inertia=inertia,
+                         position=position, free_dofs=entry.free_dofs, pivot=pivot)
         if pitch:   # a rotation about the pivot (or the CoG): the CoG moves with it
             about = np.array(pivot if pivot is not None else body.position)
             rotation = rotations.to_matrix(rotations.from_rotation_vector((0.0, pitch, 0.0)))

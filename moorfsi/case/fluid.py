@@ -116,33 +116,53 @@ class FluidInitial(Strict):
 PLANAR_DOFS = ("surge", "heave", "pitch")
 
 
-class FluidBody(Strict):
-    """A rigid body in a 2D tank (the x-z plane; masses and inertias per metre of span).
+#: the DOFs a body may have free: 2D (the x-z plane) and 3D
+PLANAR_DOF_NAMES = ("surge", "heave", "pitch")
+DOF_NAMES_3D = ("surge", "sway", "heave", "roll", "pitch", "yaw")
+#: shapes of a 2D tank and of a 3D one
+PLANAR_SHAPES = ("rectangle", "circle", "polygon")
+SOLID_SHAPES = ("box", "cylinder")
 
-    The shape is cut out of the fluid mesh at rest (``centre`` = (x, z), m): ``shape =
+
+class FluidBody(Strict):
+    """A rigid body in the tank.
+
+    2D tanks (the x-z plane; masses and inertias per metre of span): ``shape =
     "rectangle"`` with ``width`` and ``height``, ``"circle"`` with ``radius``, ``"polygon"``
-    with ``vertices`` [[x, z], ...]; its wall is meshed with ``h_wall`` (m).  ``mass`` (kg/m)
-    and ``pitch_inertia`` (kg m^2/m, about the centre of gravity) with the centre of
-    gravity ``centre_of_gravity`` (default the shape's centre).  ``free_dofs``: a subset of
-    surge, heave, pitch.  ``pivot`` (x, z): locked translations act there (a hinge with
-    only pitch free).  ``pitch_damping``: a linear damper on the pitch rate (N m s/rad per
-    metre).  ``surge_stiffness``: a horizontal spring on the centre of gravity (N/m per
-    metre; a soft mooring that keeps a free body from drifting off).  The run starts
-    displaced by ``initial_surge``, ``initial_heave`` (m) and ``initial_pitch_deg``
-    (degrees, about +y) from where the body was meshed."""
+    with ``vertices`` [[x, z], ...], cut out of the fluid mesh at rest about ``centre`` =
+    (x, z), m; ``mass`` (kg/m) and ``pitch_inertia`` (kg m^2/m).  3D tanks
+    (``fluid.tank.width`` given): ``shape = "box"`` with ``size`` [x, y, z] or
+    ``"cylinder"`` with ``radius``, ``length`` and ``axis`` ("z" vertical, "y" across the
+    tank), about ``centre`` = (x, y, z); ``mass`` (kg) and ``inertia`` [I_xx, I_yy, I_zz]
+    (kg m^2, principal axes along x, y, z).
+
+    Its wall is meshed with ``h_wall`` (m).  The inertias are about the centre of gravity
+    ``centre_of_gravity`` (default the shape's centre).  ``free_dofs``: a subset of surge,
+    heave, pitch (2D) or of surge, sway, heave, roll, pitch, yaw (3D).  ``pivot`` (x, z;
+    2D): locked translations act there (a hinge with only pitch free).  ``pitch_damping``:
+    a linear damper on the pitch rate (N m s/rad, per metre in 2D).  ``surge_stiffness``:
+    a horizontal spring on the centre of gravity (N/m, per metre in 2D; a soft mooring that
+    keeps a free body from drifting off).  The run starts displaced by ``initial_surge``,
+    ``initial_heave`` (m) and ``initial_pitch_deg`` (degrees, about +y) from where the body
+    was meshed."""
 
     name: Annotated[str, Field(min_length=1, pattern=r"^[A-Za-z][A-Za-z0-9_]*$")]
-    shape: Literal["rectangle", "circle", "polygon"]
-    centre: Annotated[list[FiniteFloat], Field(min_length=2, max_length=2)]
+    shape: Literal["rectangle", "circle", "polygon", "box", "cylinder"]
+    centre: Annotated[list[FiniteFloat], Field(min_length=2, max_length=3)]
     width: PositiveFloat | None = None
     height: PositiveFloat | None = None
     radius: PositiveFloat | None = None
     vertices: list[Annotated[list[FiniteFloat], Field(min_length=2, max_length=2)]] | None = None
+    size: Annotated[list[PositiveFloat], Field(min_length=3, max_length=3)] | None = None
+    length: PositiveFloat | None = None
+    axis: Literal["y", "z"] | None = None
     h_wall: PositiveFloat
     mass: PositiveFloat
-    pitch_inertia: PositiveFloat
-    centre_of_gravity: Annotated[list[FiniteFloat], Field(min_length=2, max_length=2)] | None = None
-    free_dofs: Annotated[list[Literal["surge", "heave", "pitch"]], Field(min_length=1)] = ["heave"]
+    pitch_inertia: PositiveFloat | None = None
+    inertia: Annotated[list[PositiveFloat], Field(min_length=3, max_length=3)] | None = None
+    centre_of_gravity: Annotated[list[FiniteFloat], Field(min_length=2, max_length=3)] | None = None
+    free_dofs: Annotated[list[Literal["surge", "sway", "heave", "roll", "pitch", "yaw"]],
+                         Field(min_length=1)] = ["heave"]
     pivot: Annotated[list[FiniteFloat], Field(min_length=2, max_length=2)] | None = None
     pitch_damping: NonNegativeFloat = 0.0
     surge_stiffness: NonNegativeFloat = 0.0
@@ -150,25 +170,54 @@ class FluidBody(Strict):
     initial_heave: FiniteFloat = 0.0
     initial_pitch_deg: Number(-90.0, 90.0) = 0.0
 
+    @property
+    def dim(self) -> int:
+        """2 for the shapes of a 2D tank, 3 for solids."""
+        return 3 if self.shape in SOLID_SHAPES else 2
+
     @model_validator(mode="after")
     def _shape_keys(self):
-        needs = {"rectangle": ("width", "height"), "circle": ("radius",), "polygon": ("vertices",)}
+        needs = {"rectangle": ("width", "height"), "circle": ("radius",), "polygon": ("vertices",),
+                 "box": ("size",), "cylinder": ("radius", "length", "axis")}
+        where = f"fluid.bodies[{self.name!r}]"
         for key in needs[self.shape]:
             if getattr(self, key) is None:
-                raise ValueError(f"fluid.bodies[{self.name!r}]: shape {self.shape!r} needs {key}")
-        for key in ("width", "height", "radius", "vertices"):
+                raise ValueError(f"{where}: shape {self.shape!r} needs {key}")
+        for key in ("width", "height", "radius", "vertices", "size", "length", "axis"):
             if key not in needs[self.shape] and getattr(self, key) is not None:
-                raise ValueError(f"fluid.bodies[{self.name!r}].{key} does not apply to shape "
+                raise ValueError(f"{where}.{key} does not apply to shape "
                                  f"{self.shape!r} (it takes {', '.join(needs[self.shape])})")
         if self.shape == "polygon" and len(self.vertices) < 3:
-            raise ValueError(f"fluid.bodies[{self.name!r}].vertices: a polygon needs >= 3 vertices, "
+            raise ValueError(f"{where}.vertices: a polygon needs >= 3 vertices, "
                              f"got {len(self.vertices)}")
+        dim = self.dim
+        for key in ("centre", "centre_of_gravity"):
+            value = getattr(self, key)
+            if value is not None and len(value) != dim:
+                raise ValueError(f"{where}.{key} = {value}: a {self.shape} is a {dim}D shape and needs "
+                                 f"{'(x, z)' if dim == 2 else '(x, y, z)'} coordinates (2D tanks take "
+                                 f"{', '.join(PLANAR_SHAPES)}; 3D tanks {', '.join(SOLID_SHAPES)})")
+        inertia_key, other = ("pitch_inertia", "inertia") if dim == 2 else ("inertia", "pitch_inertia")
+        if getattr(self, inertia_key) is None:
+            raise ValueError(f"{where}: a {self.shape} ({dim}D) needs {inertia_key}"
+                             + (" (kg m^2 per metre)" if dim == 2 else " [I_xx, I_yy, I_zz] (kg m^2)"))
+        if getattr(self, other) is not None:
+            raise ValueError(f"{where}.{other} does not apply to a {self.shape} ({dim}D): give "
+                             f"{inertia_key}")
+        allowed = PLANAR_DOF_NAMES if dim == 2 else DOF_NAMES_3D
+        outside = [dof for dof in self.free_dofs if dof not in allowed]
+        if outside:
+            raise ValueError(f"{where}.free_dofs = {self.free_dofs}: {outside} not a DOF of a {dim}D "
+                             f"body (allowed: {', '.join(allowed)})")
+        if dim == 3 and self.pivot is not None:
+            raise ValueError(f"{where}.pivot: hinges are 2D only for now (a 3D body's locked DOFs "
+                             "act at its centre of gravity)")
         if len(set(self.free_dofs)) != len(self.free_dofs):
-            raise ValueError(f"fluid.bodies[{self.name!r}].free_dofs repeats a DOF: {self.free_dofs}")
+            raise ValueError(f"{where}.free_dofs repeats a DOF: {self.free_dofs}")
         for key, dof in (("initial_surge", "surge"), ("initial_heave", "heave"), ("initial_pitch_deg", "pitch"),
                          ("surge_stiffness", "surge"), ("pitch_damping", "pitch")):
             if getattr(self, key) != 0 and dof not in self.free_dofs:
-                raise ValueError(f"fluid.bodies[{self.name!r}].{key} = {getattr(self, key)}: {dof} is "
+                raise ValueError(f"{where}.{key} = {getattr(self, key)}: {dof} is "
                                  f"not in free_dofs {self.free_dofs}")
         return self
 
@@ -255,8 +304,9 @@ class Fluid(Strict):
     time_scheme: Literal["euler", "bdf2"] = "euler"
     initial: FluidInitial = FluidInitial()
     pressure_gauges: list[list[FiniteFloat]] = []
+    #: x (m) of the free-surface gauges; in a 3D tank on its centre line y = width / 2
     elevation_gauges: list[FiniteFloat] = []
-    #: rigid bodies in the fluid (2D, netgen mesh); with them the run is coupled
+    #: rigid bodies in the fluid (2D or 3D, netgen mesh); with them the run is coupled
     bodies: list[FluidBody] = []
     coupling: FluidCoupling = FluidCoupling()
 
@@ -264,8 +314,13 @@ class Fluid(Strict):
     def _bodies_fit(self):
         if not self.bodies:
             return self
-        if self.tank.width is not None:
-            raise ValueError("fluid.bodies: 2D tanks only for now (remove fluid.tank.width)")
+        dim = 2 if self.tank.width is None else 3
+        for body in self.bodies:
+            if body.dim != dim:
+                allowed = PLANAR_SHAPES if dim == 2 else SOLID_SHAPES
+                raise ValueError(f"fluid.bodies[{body.name!r}].shape = {body.shape!r}: a {body.dim}D shape in "
+                                 f"a {dim}D tank (fluid.tank.width {'not ' if dim == 2 else ''}given); "
+                                 f"allowed: {', '.join(allowed)}")
         if self.tank.mesh != "netgen":
             raise ValueError("fluid.bodies need fluid.tank.mesh = 'netgen' (the body is cut out of "
                              f"the Netgen mesh), got {self.tank.mesh!r}")
@@ -277,10 +332,14 @@ class Fluid(Strict):
                              f"(the slip condition couples the velocity components), got {self.viscous_form!r}")
         z_low, z_high = -self.tank.depth, self.tank.height - self.tank.depth
         for body in self.bodies:
-            x, z = body.centre
-            if not (0 < x < self.tank.length and z_low < z < z_high):
+            x, z = body.centre[0], body.centre[-1]
+            inside = 0 < x < self.tank.length and z_low < z < z_high
+            if dim == 3:
+                inside = inside and 0 < body.centre[1] < self.tank.width
+            if not inside:
+                ranges = f"x in (0, {self.tank.length}), " + (f"y in (0, {self.tank.width}), " if dim == 3 else "")
                 raise ValueError(f"fluid.bodies[{body.name!r}].centre = {body.centre}: outside the "
-                                 f"tank (x in (0, {self.tank.length}), z in ({z_low}, {z_high}) m)")
+                                 f"tank ({ranges}z in ({z_low}, {z_high}) m)")
         return self
 
     @property

@@ -195,11 +195,18 @@ class FluidStructureCoupling:
 
     def steps(self, time_step: Callable[["FluidStructureCoupling"], float], t_end: float | None = None):
         """Step until ``t_end`` (s; forever when None), yielding each :class:`CoupledState`;
-        ``time_step(coupling) -> dt`` (s) is cut to land on ``t_end``."""
+        ``time_step(coupling) -> dt`` (s) is cut to land on ``t_end``.
+
+        The last two steps share what is left when it is less than two steps, so no step
+        is below half the one before: the wall's velocity change of the previous step is
+        imposed on the fluid within the new step, so a step of a small fraction of the last
+        one multiplies the wall pressure by about that ratio (measured on the 3D box: a
+        last step of 0.14 ms after 3.4 ms turned the 23.5 N heave load into -35 N)."""
         while t_end is None or self.time < t_end - 1e-12:
             dt = time_step(self)
             if t_end is not None:
-                dt = min(dt, t_end - self.time)
+                remaining = t_end - self.time
+                dt = remaining if dt >= remaining else (remaining / 2 if dt > remaining / 2 else dt)
             yield self.step(dt)
 
     def snapshot(self) -> dict:

@@ -36,7 +36,7 @@ from typing import Sequence
 
 import numpy as np
 import ngsolve
-from ngsolve import CF, dx, ds, grad
+from ngsolve import dx, ds, grad
 
 from moorfsi.fluid import parallel
 from moorfsi.fluid.rigid_fields import DOF_NAMES, PLANAR_DOFS, unit_fields, wall_normal_sign  # noqa: F401
@@ -80,13 +80,13 @@ class AddedMassSolver:
         self.body_normals = [wall_normal_sign(mesh, body.wall) * ngsolve.specialcf.normal(mesh.dim)
                              for body in self.bodies]
         pressure_space = ngsolve.H1(mesh, order=order, dirichlet=zero_pressure_boundaries or "")
-        if zero_pressure_boundaries:
+        # pure Neumann: serial, the constant fixed by a Lagrange multiplier; under MPI the
+        # singular system is solved as it is by CG (its right-hand side is consistent, the
+        # flux of a rigid field through a closed wall being zero, and the constant the
+        # iteration leaves in p~ does not change A)
+        if zero_pressure_boundaries or parallel.is_distributed(mesh):
             self.space = pressure_space
         else:
-            if parallel.is_distributed(mesh):
-                raise NotImplementedError(
-                    "the pure-Neumann added-mass solve is serial only; give "
-                    "zero_pressure_boundaries (for example 'top') to run it under MPI")
             self.space = pressure_space * ngsolve.NumberSpace(mesh)
         self.pressure_fields: dict[tuple[int, int], ngsolve.GridFunction] = {}
 
@@ -132,8 +132,8 @@ class AddedMassSolver:
                 self.pressure_fields[(l, j)] = pressure
                 for k, other in enumerate(self.bodies):
                     for i in self.dofs:
-                        load = ngsolve.Integrate(pressure * (fields[k][i] * normals[k]) * ds(other.wall),
-                                                 self.mesh)
+                        load = parallel.boundary_integral(pressure * (fields[k][i] * normals[k]),
+                                                          self.mesh, other.wall)
                         added_mass[6 * k + i, 6 * l + j] = load
         return added_mass
 

@@ -37,7 +37,7 @@ import numpy as np
 import ngsolve
 from ngsolve import BND, CF, InnerProduct, Sym, div, dx, grad
 
-from moorfsi.fluid import mesh_quality
+from moorfsi.fluid import mesh_quality, parallel
 
 MODES = ("total", "updated")
 
@@ -120,9 +120,12 @@ class MeshMotion:
         the largest inverse mean ratio q_IMR (1 = undistorted), inverted elements."""
         present, initial = self.element_vertices()
         ratios = mesh_quality.jacobian_determinants(present) / mesh_quality.jacobian_determinants(initial)
-        return {"min_volume_ratio": float(ratios.min()),
-                "max_inverse_mean_ratio": float(np.max(mesh_quality.inverse_mean_ratio(present, initial))),
-                "inverted_elements": mesh_quality.count_inverted(present, initial)}
+        # under MPI over all ranks' elements (rank 0 holds none)
+        return {"min_volume_ratio": parallel.global_min(ratios.min(initial=np.inf), self.mesh),
+                "max_inverse_mean_ratio": parallel.global_max(
+                    np.max(mesh_quality.inverse_mean_ratio(present, initial), initial=-np.inf), self.mesh),
+                "inverted_elements": int(parallel.global_sum(mesh_quality.count_inverted(present, initial),
+                                                             self.mesh))}
 
     # --- the solve ------------------------------------------------------------------
     def _stiffness_form(self):
@@ -173,7 +176,9 @@ class MeshMotion:
         # total ALE solves on the initial mesh every step: one assembly and factorisation
         if self.mode == "updated" or self._total_solver is None:
             form = self._stiffness_form()
-            inverse = form.mat.Inverse(self.space.FreeDofs(), inverse="sparsecholesky")
+            # under MPI, total ALE factorises once (on rank 0) and reuses it every step
+            inverse = parallel.inverse(form, self.space, serial="sparsecholesky",
+                                       parallel="masterinverse" if self.mode == "total" else None)
             if self.mode == "total":
                 self._total_solver = (form, inverse)
         else:

@@ -24,8 +24,9 @@ from typing import Sequence
 
 import numpy as np
 import ngsolve
-from ngsolve import BoundaryFromVolumeCF, Id, ds, grad
+from ngsolve import BoundaryFromVolumeCF, Id, grad
 
+from moorfsi.fluid import parallel
 from moorfsi.fluid.rigid_fields import PLANAR_DOFS, unit_fields, wall_normal_sign
 
 
@@ -58,5 +59,5 @@ def wall_load(mesh: ngsolve.Mesh, wall: str, reference_point: Sequence[float], p
     dofs = PLANAR_DOFS if mesh.dim == 2 else range(6)
     load = np.zeros(6)
     for i in dofs:
-        load[i] = ngsolve.Integrate(fields[i] * traction * ds(wall), mesh)
+        load[i] = parallel.boundary_integral(fields[i] * traction, mesh, wall)
     return load

@@ -15,7 +15,9 @@ CoefficientFunction on that mesh (:meth:`PointLocator.evaluate`).
 
 A walk ends on the mesh boundary when the point is outside the mesh, or when a hole (a
 body) lies between the start and the point; such points are looked for among all elements
-(vectorised), so the answer does not depend on the start.  Serial meshes only.
+(vectorised), so the answer does not depend on the start.  On a distributed mesh (MPI)
+each process locates in its own piece (rank 0's holds no element: nothing found there);
+``moorfsi.fluid.probes`` reduces the values over the processes.
 """
 
 from __future__ import annotations
@@ -97,16 +99,14 @@ class PointLocator:
     """
 
     def __init__(self, mesh: ngsolve.Mesh, deformation: ngsolve.GridFunction | None = None):
-        from moorfsi.fluid import parallel
-
-        if parallel.is_distributed(mesh):
-            raise ValueError("PointLocator: serial meshes only (this mesh is distributed over MPI processes)")
         self.mesh, self.dim, self.deformation = mesh, mesh.dim, deformation
         self._initial_points, self.elements = mesh_quality.mesh_points_and_elements(mesh)
-        self.neighbours = face_neighbours(self.elements)
+        self.empty = len(self.elements) == 0     # rank 0 of a distributed mesh holds no element
+        self.neighbours = face_neighbours(self.elements) if not self.empty else self.elements
         self._centroid_tree = None
         # the NGSolve MeshPoint record of this mesh, to build located points from
-        self._template = mesh(*[np.array([c]) for c in self._initial_points[self.elements[0]].mean(axis=0)])
+        self._template = None if self.empty else \
+            mesh(*[np.array([c]) for c in self._initial_points[self.elements[0]].mean(axis=0)])
 
     def vertex_coordinates(self) -> np.ndarray:
         """Present vertex positions (n_vertices, dim), m."""
@@ -119,6 +119,9 @@ class PointLocator:
         points = np.atleast_2d(np.asarray(points, dtype=float))
         if points.shape[1] != self.dim:
             raise ValueError(f"PointLocator.locate: points need {self.dim} coordinates, got shape {points.shape}")
+        if self.empty:
+            return Location(np.full(len(points), -1, dtype=np.int64), np.zeros((len(points), self.dim + 1)),
+                            np.full(len(points), -1, dtype=np.int64))
         coordinates = self.vertex_coordinates()
         if start is None:
             current = self._nearest_centroid(coordinates, points)
@@ -169,13 +172,23 @@ class PointLocator:
         """For each point the element whose smallest barycentric coordinate is largest (-1
         where even that one is below -TOLERANCE: outside the mesh)."""
         vertices = coordinates[self.elements]
+        # only elements whose bounding box (padded far beyond the barycentric tolerance)
+        # holds the point can hold it: the same answer as testing all, without the cost
+        # (on a piece of a distributed mesh most points are someone else's)
+        lower, upper = vertices.min(axis=1), vertices.max(axis=1)
+        pad = 1e-8 * (upper - lower).max(axis=1, keepdims=True)
+        lower, upper = lower - pad, upper + pad
         elements = np.full(len(points), -1, dtype=np.int64)
         weights = np.zeros((len(points), self.dim + 1))
         for i, point in enumerate(points):
-            all_weights = barycentric_coordinates(vertices, np.broadcast_to(point, (len(vertices), self.dim)))
+            candidates = np.nonzero(np.all((lower <= point) & (point <= upper), axis=1))[0]
+            if not len(candidates):
+                continue
+            all_weights = barycentric_coordinates(vertices[candidates],
+                                                  np.broadcast_to(point, (len(candidates), self.dim)))
             best = int(np.argmax(all_weights.min(axis=1)))
             if all_weights[best].min() >= -TOLERANCE:
-                elements[i], weights[i] = best, all_weights[best]
+                elements[i], weights[i] = candidates[best], all_weights[best]
         return elements, weights
 
     def mesh_points(self, location: Location):

@@ -162,6 +162,8 @@ def mesh_points_and_elements(mesh) -> tuple[np.ndarray, np.ndarray]:
     dim = mesh.dim
     points = np.array(ngmesh.Coordinates(), dtype=float)[:, :dim].copy()  # a view of the mesh otherwise
     table = (ngmesh.Elements2D() if dim == 2 else ngmesh.Elements3D()).NumPy()["nodes"]
+    if not len(table):   # a piece of a distributed mesh without elements (MPI rank 0)
+        return points.reshape(-1, dim), np.zeros((0, dim + 1), dtype=int)
     if table.shape[1] > dim + 1 and np.any(table[:, dim + 1:] > 0):
         raise ValueError("mesh_points_and_elements needs a simplex mesh (triangles / tetrahedra)")
     elements = np.asarray(table[:, :dim + 1], dtype=int) - 1

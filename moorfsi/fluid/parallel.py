@@ -186,7 +186,7 @@ class _MaskedInput(ngsolve.BaseMatrix):
         y.data = self.operator * self.masked
 
 
-def inverse(form: ngsolve.BilinearForm, space: ngsolve.FESpace, serial: str):
+def inverse(form: ngsolve.BilinearForm, space: ngsolve.FESpace, serial: str, parallel: str | None = None):
     """Solver operator for an assembled form on the free dofs of ``space``.
 
     Serial: ``form.mat.Inverse(freedofs, inverse=serial)`` (as before); a Cholesky-type
@@ -198,14 +198,18 @@ def inverse(form: ngsolve.BilinearForm, space: ngsolve.FESpace, serial: str):
     iterations for the mass-dominated level set;
     "masterinverse": the matrix gathered to rank 0 and factorised there (exact, but the
     gathering alone costs more than the serial factorisation and nothing is parallel).
+    ``parallel`` overrides that choice for this operator: "masterinverse" for a matrix
+    factorised once and applied at every step (the total-ALE mesh motion, whose Jacobi-CG
+    took some 1,800 iterations a step on a graded 2D mesh).
     """
     if not is_distributed(space.mesh):
         return form.mat.Inverse(space.FreeDofs(), inverse=serial)
-    if PARALLEL_SOLVER not in PARALLEL_SOLVERS:
-        raise ValueError(f"MOORFSI_MPI_SOLVER must be one of {PARALLEL_SOLVERS}, got {PARALLEL_SOLVER!r}")
+    choice = PARALLEL_SOLVER if parallel is None else parallel
+    if choice not in PARALLEL_SOLVERS:
+        raise ValueError(f"MOORFSI_MPI_SOLVER must be one of {PARALLEL_SOLVERS}, got {choice!r}")
     # the serial choice says what the matrix is (ParallelMatrix.is_symmetric does not)
     symmetric = serial in SYMMETRIC_POSITIVE_DEFINITE_SOLVERS
-    if PARALLEL_SOLVER == "masterinverse":
+    if choice == "masterinverse":
         return form.mat.Inverse(space.FreeDofs(), inverse="masterinverse")
     preconditioner = jacobi(form, space)
     if symmetric:
@@ -216,6 +220,32 @@ def inverse(form: ngsolve.BilinearForm, space: ngsolve.FESpace, serial: str):
 
 
 # --- reductions and gathers -------------------------------------------------------------
+def boundary_integral(integrand, mesh: ngsolve.Mesh, boundary: str) -> float:
+    """The integral of ``integrand`` (a scalar CoefficientFunction) over the boundary
+    region ``boundary`` (names ``|``-separated), summed over all processes.
+
+    Serial: ``Integrate(integrand * ds(boundary), mesh)`` (as before).  Parallel: the
+    ``Integrate(cf, mesh, BND, definedon=...)`` form, which NGSolve sums over the ranks
+    (the ``cf * ds`` form returns each rank's own part: measured, 0 on rank 0)."""
+    if not is_distributed(mesh):
+        return ngsolve.Integrate(integrand * ngsolve.ds(boundary), mesh)
+    return ngsolve.Integrate(integrand, mesh, ngsolve.BND, definedon=mesh.Boundaries(boundary))
+
+
+def global_max(value: float, mesh: ngsolve.Mesh) -> float:
+    """The largest of ``value`` over all processes (serial: value)."""
+    return -global_min(-float(value), mesh)
+
+
+def global_sum(value: float, mesh: ngsolve.Mesh) -> float:
+    """The sum of ``value`` over all processes (serial: value)."""
+    if not is_distributed(mesh):
+        return value
+    from mpi4py import MPI
+
+    return world().allreduce(value, op=MPI.SUM)
+
+
 def max_abs(vector, mesh: ngsolve.Mesh) -> float:
     """max |entries| of an NGSolve vector over all processes (nan/inf if any is not finite)."""
     if not is_distributed(mesh):
@@ -298,3 +328,20 @@ def evaluate_at(field, mapped: list, found: np.ndarray, mesh: ngsolve.Mesh) -> n
     with np.errstate(invalid="ignore", divide="ignore"):
         out = np.where(counts > 0, payload[:, :-1] / counts, np.nan)
     return out[:, 0] if width == 1 else out
+
+
+def average_over_holders(values: np.ndarray, found: np.ndarray, mesh: ngsolve.Mesh) -> np.ndarray:
+    """Values (n,) or (n, k) this process evaluated at the points it holds (``found``),
+    averaged over the processes that hold each point (nan where none does); serial: the
+    values as they are."""
+    if not is_distributed(mesh):
+        return values
+    from mpi4py import MPI
+
+    shaped = np.asarray(values, float).reshape(len(found), -1)
+    payload = np.concatenate([np.where(found[:, None], shaped, 0.0), found[:, None].astype(float)], axis=1)
+    world().Allreduce(MPI.IN_PLACE, payload, op=MPI.SUM)
+    counts = payload[:, -1:]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        out = np.where(counts > 0, payload[:, :-1] / counts, np.nan)
+    return out.reshape(np.shape(values))

@@ -3,7 +3,7 @@
 Point lookup uses NGSolve's ``mesh(x, z)``, which searches the UNDEFORMED mesh.  On a
 moving (ALE) mesh give the probes the mesh ``deformation``: they then find their points on
 the present mesh at every call, by the walk of :mod:`moorfsi.fluid.locate` from the
-elements of the last call (serial meshes).
+elements of the last call (on a distributed mesh, each process in its own piece).
 
 On a distributed mesh (mpirun) each point lives on one process (or a few, on the
 boundary between pieces): it is evaluated where found and the values are reduced over
@@ -26,7 +26,7 @@ class PointProbe:
         self.points = np.atleast_2d(np.asarray(points, dtype=float))
         self._moving = _MovingPoints(mesh, self.points, deformation) if deformation is not None else None
         if self._moving is not None:
-            found = self._moving.location.found
+            found = self._moving.found
         else:
             self._mapped, self._found = parallel.locate(mesh, self.points)
             found = parallel.found_anywhere(self._found, mesh)
@@ -51,10 +51,12 @@ class _MovingPoints:
         self.points = np.asarray(points, dtype=float)
         self.locator = PointLocator(mesh, deformation)
         self.location = self.locator.locate(self.points)
+        self.found = parallel.found_anywhere(self.location.found, mesh)
 
     def __call__(self, field) -> np.ndarray:
         self.location = self.locator.locate(self.points, start=self.location.elements)
-        return self.locator.evaluate(field, self.location)
+        values = self.locator.evaluate(field, self.location)
+        return parallel.average_over_holders(values, self.location.found, self.locator.mesh)
 
 
 class ElevationGauge:

@@ -8,7 +8,9 @@ from __future__ import annotations
 from typing import Sequence
 
 import ngsolve
-from ngsolve import CF, ds
+from ngsolve import CF
+
+from moorfsi.fluid import parallel
 
 DOF_NAMES = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 PLANAR_DOFS = (0, 2, 4)     # the DOFs of a 2D (x-z) mesh: surge, heave, pitch
@@ -32,7 +34,7 @@ def unit_fields(dim: int, reference_point: Sequence[float]) -> dict[int, CF]:
 def wall_normal_sign(mesh: ngsolve.Mesh, wall: str) -> float:
     """+1 if NGSolve's normal on ``wall`` points out of the body (into the fluid), else -1."""
     position = CF((ngsolve.x, ngsolve.y)) if mesh.dim == 2 else CF((ngsolve.x, ngsolve.y, ngsolve.z))
-    flux = ngsolve.Integrate(ngsolve.specialcf.normal(mesh.dim) * position * ds(wall), mesh)
+    flux = parallel.boundary_integral(ngsolve.specialcf.normal(mesh.dim) * position, mesh, wall)
     if abs(flux) < 1e-14:
         raise ValueError(f"wall {wall!r} encloses no volume: is it a closed body wall?")
     return 1.0 if flux > 0 else -1.0

@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from moorfsi.build import build_coupling, build_fluid_solver
+from moorfsi.build.fluid import body_position
 from moorfsi.fluid.twophase import FluidDivergenceError
 from moorfsi.io.series import read_series
 from moorfsi.io.results import pyplot, write_json
@@ -30,6 +31,11 @@ DT_MIN = 1e-7
 MOTION_COLUMNS = ("surge_m", "heave_m", "pitch_deg", "surge_velocity_m_s", "heave_velocity_m_s",
                   "pitch_rate_deg_s", "force_x_N", "force_z_N", "moment_y_Nm",
                   "added_mass_surge_kg", "added_mass_heave_kg", "added_mass_pitch_kgm2")
+#: a 3D tank's body adds its other three DOFs (N and N m, not per metre there); the roll,
+#: pitch and yaw columns are the rotation vector's components
+MOTION_COLUMNS_3D = ("sway_m", "roll_deg", "yaw_deg", "sway_velocity_m_s", "roll_rate_deg_s",
+                     "yaw_rate_deg_s", "force_y_N", "moment_x_Nm", "moment_z_Nm",
+                     "added_mass_sway_kg", "added_mass_roll_kgm2", "added_mass_yaw_kgm2")
 
 
 class FluidRun:
@@ -63,7 +69,10 @@ class FluidRun:
                 raise ValueError(f"fluid.pressure_gauges.{k} = {point}: outside the tank") from None
             self.gauges[f"pressure_{k}_Pa"] = lambda s, probe=probe: probe(s.pressure)[0]
         if fluid.elevation_gauges:
-            elevation = ElevationGauge(solver.mesh, fluid.elevation_gauges, -tank.depth + 1e-9,
+            # a 3D tank's gauges stand on its centre line, y = width / 2
+            positions = (fluid.elevation_gauges if solver.dim == 2 else
+                         [(x, tank.width / 2) for x in fluid.elevation_gauges])
+            elevation = ElevationGauge(solver.mesh, positions, -tank.depth + 1e-9,
                                        tank.height - tank.depth - 1e-9, deformation=deformation)
             # one evaluation per step for all the gauges' columns (a moving mesh's gauge
             # locates its points again on every call)
@@ -81,6 +90,8 @@ class FluidRun:
             columns = ["t_s"]
             for body in fluid.bodies:
                 columns += [f"{body.name}_{key}" for key in MOTION_COLUMNS]
+                if solver.dim == 3:
+                    columns += [f"{body.name}_{key}" for key in MOTION_COLUMNS_3D]
             self.series["motions.csv"] = columns + ["min_volume_ratio", "max_inverse_mean_ratio",
                                                     "inverted_elements"]
         self.vtk = None
@@ -169,14 +180,18 @@ class FluidRun:
         row = [f"{state.time:.10g}"]
         for body in self.fluid.bodies:
             rigid = self.coupling.multibody.body(body.name)
-            x, z = body.centre_of_gravity or body.centre
-            pitch = rotations.to_rotation_vector(rigid.orientation)[1]
+            meshed = body_position(body.centre_of_gravity or body.centre)
+            angles = rotations.to_rotation_vector(rigid.orientation)
             omega = rigid.rotation() @ rigid.angular_velocity_body
             load = state.loads[body.name]
             added = state.added_mass_diagonal.get(body.name, np.zeros(6))
-            values = [rigid.position[0] - x, rigid.position[2] - z, math.degrees(pitch),
+            values = [rigid.position[0] - meshed[0], rigid.position[2] - meshed[2], math.degrees(angles[1]),
                       rigid.velocity[0], rigid.velocity[2], math.degrees(omega[1]),
                       load[0], load[2], load[4], added[0], added[2], added[4]]
+            if self.solver.dim == 3:
+                values += [rigid.position[1] - meshed[1], math.degrees(angles[0]), math.degrees(angles[2]),
+                           rigid.velocity[1], math.degrees(omega[0]), math.degrees(omega[2]),
+                           load[1], load[3], load[5], added[1], added[3], added[5]]
             row += [f"{value:.10g}" for value in values]
         quality = state.mesh_quality or {"min_volume_ratio": 1.0, "max_inverse_mean_ratio": 1.0,
                                          "inverted_elements": 0}
