@@ -147,3 +147,10 @@ def test_the_heave_decay_validation_case_is_the_example_case():
     validation = load_case(ValidationContext.case_path("fluid_heave_decay.toml")).model_dump()
     example = load_case(CASES / "fluid_heave_decay.toml").model_dump()
     assert_same(validation, example)
+
+
+def test_the_mpi_consistency_box_is_the_example_case():
+    """`moorfsi validate mpi-consistency` distributes the model of cases/fluid_box_heave_3d.toml."""
+    validation = load_case(ValidationContext.case_path("fluid_box_heave_3d.toml")).model_dump()
+    example = load_case(CASES / "fluid_box_heave_3d.toml").model_dump()
+    assert_same(validation, example)
