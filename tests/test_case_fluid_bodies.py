@@ -113,3 +113,64 @@ def test_the_3d_box_first_load_is_the_buoyancy_of_its_displaced_volume(tmp_path)
     assert abs(rows[-1, column["box_sway_m"]]) < 1e-12 and abs(rows[-1, column["box_surge_m"]]) < 1e-12
     added = [rows[0, column[f"box_added_mass_{dof}_kg"]] for dof in ("surge", "sway", "heave")]
     assert min(added) > 0 and added[2] == max(added)
+
+
+# --- moored bodies in the fluid (issue 16) ------------------------------------------------
+
+def _moored(**replacements):
+    text = (CASES / "fluid_moored_box_3d.toml").read_text()
+    for old, new in replacements.items():
+        assert old in text, old
+        text = text.replace(old, new)
+    return text
+
+
+@pytest.mark.parametrize("replacements, message", [
+    ({"depth = 0.3\nwater_density": "depth = 0.4\nwater_density"},
+     r"environment.depth = 0.4 m but fluid.tank.depth = 0.3 m"),
+    ({'name = "upstream"': 'name = "upstream"\nbody = "hull"'}, r"mooring.lines.0.body = 'hull': not one of"),
+    ({'name = "upstream"': 'name = "upstream"\nanchor_body = "box"'}, r"lines between fluid bodies are not"),
+])
+def test_moored_fluid_body_keys_give_clear_errors(replacements, message):
+    with pytest.raises(Exception, match=message):
+        load_case_text(_moored(**replacements), source="moored")
+
+
+def test_a_moored_fluid_body_needs_a_3d_tank():
+    text = (CASES / "fluid_heave_decay.toml").read_text().replace(
+        'name = "heave-decay-cylinder-V41"', 'name = "moored-2d"\nkind = "fluid"')
+    mooring = _moored()[_moored().index("[environment]"):].replace("depth = 0.3", "depth = 1.22")
+    with pytest.raises(Exception, match=r"moored bodies need a 3D tank"):
+        load_case_text(text + "\n" + mooring.replace("[0.4, 0.25, -0.04]", "[2.9, 0.0, -0.04]"), source="moored2d")
+
+
+def test_the_moored_box_lines_start_at_their_catenary_tension(tmp_path):
+    """cases/fluid_moored_box_3d.toml, two steps: the ANCF lines start on their elastic
+    catenary between the anchor and the (released) fairlead, so after the first coupled
+    step, with the box and the water still nearly at rest, each fairlead tension is the
+    catenary's (a consistency check of the builder: the line, its joint to the body and the
+    reaction written to motions.csv; measured 2026-12-18: 0.05755 N for both against the
+    catenary's 0.05533 N, +4.0 %: the joint's reaction also carries the end node's share of
+    the last element's weight, 0.004 N on these 10 elements of 5 cm; tolerance 5 %); the
+    fore and aft lines mirror each other, so the tensions agree (to 1e-3) and the box does
+    not surge (below 1e-6 m)."""
+    from moorfsi.build.mooring import build_cable
+    from moorfsi.mooring.cable import catenary_state
+    from moorfsi.runs import run_case
+
+    path = tmp_path / "moored.toml"
+    path.write_text(_moored(**{"duration = 2.0\n": "duration = 0.007\n", "cfl_max = 0.3": "cfl_max = 0.3\nthreads = 1"}))
+    case = load_case_text(path.read_text(), source="moored")
+    assert run_case(case, path, tmp_path / "out") == 0
+    lines = (tmp_path / "out" / "motions.csv").read_text().splitlines()
+    header, rows = lines[0].split(","), np.array([line.split(",") for line in lines[1:]], dtype=float)
+    column = {name: k for k, name in enumerate(header)}
+    up, down = rows[:, column["line_upstream_fairlead_tension_N"]], rows[:, column["line_downstream_fairlead_tension_N"]]
+    spec = case.mooring.lines[0]
+    cable = build_cable(case, spec)
+    fairlead = np.array(spec.fairlead) + np.array([0.0, 0.0, -0.01])      # released 1 cm down
+    q0, _ = catenary_state(cable, np.array(spec.anchor, float), fairlead)
+    static = float(cable.tension(q0)[-1])
+    assert up[0] == pytest.approx(static, rel=0.05) and down[0] == pytest.approx(static, rel=0.05)
+    np.testing.assert_allclose(up, down, rtol=1e-3)
+    assert np.abs(rows[:, column["box_surge_m"]]).max() < 1e-6

@@ -139,7 +139,7 @@ def body_position(fluid_point) -> tuple[float, float, float]:
     return (fluid_point[0], 0.0, fluid_point[1]) if len(fluid_point) == 2 else tuple(fluid_point)
 
 
-def build_coupling(fluid: Fluid, waves=None, environment=None, base_dir=None):
+def build_coupling(fluid: Fluid, waves=None, environment=None, base_dir=None, case=None):
     """The coupled run of a ``[fluid]`` table with ``[[fluid.bodies]]``: the tank meshed
     with the bodies cut out, its ALE mesh motion, the solver with the bodies' walls, the
     bodies (2D: per metre of span, at y = 0; 3D: in the tank's axes) in a multibody system, the added-mass PDE
@@ -173,6 +173,8 @@ def build_coupling(fluid: Fluid, waves=None, environment=None, base_dir=None):
                           moving_walls=[body.name for body in fluid.bodies],
                           mesh_velocity=motion.mesh_velocity,
                           wall_condition=fluid.coupling.wall_condition)
+    lines = case.mooring.lines if case is not None and case.mooring is not None else []
+    fairleads = {}          # line name: the fairlead point on its body (at the meshed pose)
     bodies, dampers = [], []
     for entry in fluid.bodies:
         # 2D: the x-z plane at y = 0, per metre of span; 3D: the tank's coordinates
@@ -182,6 +184,9 @@ def build_coupling(fluid: Fluid, waves=None, environment=None, base_dir=None):
         inertia = (entry.pitch_inertia,) * 3 if entry.dim == 2 else tuple(entry.inertia)
         body = RigidBody(entry.name, mass=entry.mass, inertia=inertia,
                          position=position, free_dofs=entry.free_dofs, pivot=pivot)
+        for line in lines:
+            if (line.body or fluid.bodies[0].name) == entry.name:
+                fairleads[line.name] = BodyPoint.at_global(body, np.array(line.fairlead, dtype=float))
         if pitch:   # a rotation about the pivot (or the CoG): the CoG moves with it
             about = np.array(pivot if pivot is not None else body.position)
             rotation = rotations.to_matrix(rotations.from_rotation_vector((0.0, pitch, 0.0)))
@@ -195,14 +200,38 @@ def build_coupling(fluid: Fluid, waves=None, environment=None, base_dir=None):
             # a horizontal line to an anchor far up-tank: along x to within (motion / 1 km)
             anchor = GroundPoint(body.position - np.array([SURGE_SPRING_LENGTH, 0.0, 0.0]))
             dampers.append(LinearSpring(anchor, BodyPoint(body, (0.0, 0.0, 0.0)), entry.surge_stiffness))
-    multibody = MultibodySystem(bodies, elements=dampers,
+    components, line_joints, cable_kinematics = [], [], []
+    if lines:
+        from moorfsi.bodies.cable_component import CableComponent
+        from moorfsi.bodies import PointJoint
+        from moorfsi.build.mooring import build_cable
+        from moorfsi.build.waves import build_wave
+        from moorfsi.coupling.mooring_kinematics import CfdKinematics
+        from moorfsi.mooring.cable import catenary_state
+
+        wave = None if waves is None else build_wave(waves, environment.depth, environment.gravity)
+        for line in lines:
+            cable = build_cable(case, line)
+            # the line's Morison loads from the CFD where its nodes are in the tank's water,
+            # from the inlet's wave theory outside the tank, still water elsewhere
+            kinematics = CfdKinematics(solver, wave=wave, deformation=motion.deformation,
+                                       mesh_velocity=motion.mesh_velocity)
+            cable.kinematics = kinematics
+            cable_kinematics.append(kinematics)
+            anchor, fairlead = GroundPoint(np.array(line.anchor, dtype=float)), fairleads[line.name]
+            q0, _ = catenary_state(cable, anchor.position(0.0), fairlead.position(0.0))
+            component = CableComponent(f"line {line.name}", cable, q0, sparse=True)
+            components.append(component)
+            fairlead_joint = PointJoint(component.point(-1), fairlead)
+            line_joints += [PointJoint(component.point(0), anchor), fairlead_joint]
+    multibody = MultibodySystem(bodies, components=components, joints=line_joints, elements=dampers,
                                 gravity=(0.0, 0.0, -solver.props.gravity))
     coupling = fluid.coupling
     added_mass = None
     if coupling.added_mass_scale > 0:
         added_mass = AddedMassSolver(mesh, [AddedMassBody(name, centres[name]) for name in centres])
     options = dict(added_mass_scale=coupling.added_mass_scale, added_mass_every=coupling.added_mass_every,
-                   added_mass_coupling=coupling.added_mass_coupling)
+                   added_mass_coupling=coupling.added_mass_coupling, cable_kinematics=cable_kinematics)
     if coupling.scheme == "iss":
         from moorfsi.coupling.iss import ImprovedSerialStaggeredCoupling
 
@@ -211,6 +240,8 @@ def build_coupling(fluid: Fluid, waves=None, environment=None, base_dir=None):
     else:
         coupled = FluidStructureCoupling(solver, multibody, {name: name for name in centres}, motion,
                                          added_mass, **options)
+    #: (line name, the joint whose reaction is the fairlead tension), for motions.csv
+    coupled.fairlead_joints = [(line.name, joint) for line, joint in zip(lines, line_joints[1::2])]
     # the mesh has moved to the bodies' initial poses: the initial state again, on it
     _set_initial_state(solver, fluid)
     return coupled

@@ -212,8 +212,12 @@ class MultibodySections(Strict):
                 if getattr(self, key):
                     problems.append(f"{key}: [[{key}]] join bodies of [[bodies]]; the case has "
                                     "none (the single [body] has free_dofs, pivot and damping)")
+            fluid = getattr(self, "fluid", None)
+            fluid_bodies = fluid is not None and bool(fluid.bodies)
             for i, line in enumerate(lines):
                 for key in ("body", "anchor_body"):
+                    if fluid_bodies:
+                        continue    # [[fluid.bodies]]: checked by the Case (moored fluid bodies)
                     if getattr(line, key) is not None:
                         problems.append(f"mooring.lines.{i}.{key} = {getattr(line, key)!r}: "
                                         "names a body of [[bodies]]; the case has none")

@@ -244,6 +244,35 @@ class Case(MultibodySections):
             return "statics"
         return None
 
+    def _moored_fluid_problems(self) -> list[str]:
+        """[mooring] lines on the bodies of a [fluid] run: each line's ``body`` a fluid body,
+        anchored on the ground, in a 3D tank as deep as the environment, discretised by
+        [dynamics]."""
+        fluid, problems = self.fluid, []
+        names = [body.name for body in fluid.bodies]
+        if not names:
+            return ["[mooring] in a [fluid] run moors its [[fluid.bodies]]; the case has none"]
+        if fluid.tank.width is None:
+            problems.append("[mooring] with [fluid]: moored bodies need a 3D tank (fluid.tank.width): "
+                            "a 2D body is per metre of span, a line is not")
+        if self.dynamics is None:
+            problems.append("[mooring] with [fluid] needs [dynamics] for the lines' element_length "
+                            "and seabed (its duration and step are the fluid's)")
+        if abs(self.environment.depth - fluid.tank.depth) > 1e-9 * fluid.tank.depth:
+            problems.append(f"environment.depth = {self.environment.depth} m but fluid.tank.depth = "
+                            f"{fluid.tank.depth} m: the lines' seabed is the tank's floor; make them equal")
+        for i, line in enumerate(self.mooring.lines):
+            if line.body is None and len(names) > 1:
+                problems.append(f"mooring.lines.{i}.body: required with several [[fluid.bodies]]; "
+                                f"allowed: {', '.join(names)}")
+            elif line.body is not None and line.body not in names:
+                problems.append(f"mooring.lines.{i}.body = {line.body!r}: not one of the [[fluid.bodies]] "
+                                f"({', '.join(names)})")
+            if line.anchor_body is not None:
+                problems.append(f"mooring.lines.{i}.anchor_body: lines between fluid bodies are not "
+                                "supported yet; anchor the line on the ground (omit anchor_body)")
+        return problems
+
     def _potential_problems(self) -> list[str]:
         if self.hydrodynamics != "potential":
             if self.potential is not None:
@@ -293,6 +322,8 @@ class Case(MultibodySections):
             from moorfsi.case.fluid import fluid_wave_problems
 
             problems += fluid_wave_problems(self.fluid, self.waves, self.environment)
+            if self.mooring is not None and self.run_kind() == "fluid":
+                problems += self._moored_fluid_problems()
         if self.mooring is None:
             if problems:
                 raise ValueError("\n".join(problems))

@@ -27,7 +27,7 @@ always for three: ``moorfsi.bodies.stabilisation.lagged_radius``).  ISS: moorfsi
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable, Mapping
+from typing import Callable, Mapping, Sequence
 
 import numpy as np
 import ngsolve
@@ -110,7 +110,7 @@ class FluidStructureCoupling:
     def __init__(self, fluid: TwoPhaseSolver, multibody: MultibodySystem, walls: Mapping[str, str],
                  mesh_motion: MeshMotion | None = None, added_mass: AddedMassSolver | None = None,
                  added_mass_scale: float = 1.0, added_mass_every: int = 1,
-                 added_mass_coupling: str = "coupled"):
+                 added_mass_coupling: str = "coupled", cable_kinematics: Sequence = ()):
         for name, wall in walls.items():
             multibody.body(name)
             if wall not in fluid.moving_walls:
@@ -126,6 +126,9 @@ class FluidStructureCoupling:
             raise ValueError(f"added_mass_coupling must be one of {ADDED_MASS_COUPLINGS}, got "
                              f"{added_mass_coupling!r}")
         self.added_mass_coupling = added_mass_coupling
+        #: the CFD kinematics of the mooring lines (moorfsi.coupling.CfdKinematics): told
+        #: after every fluid step, saved in the checkpoints
+        self.cable_kinematics = list(cable_kinematics)
         self.fluid, self.multibody, self.walls = fluid, multibody, dict(walls)
         self.mesh_motion, self.added_mass = mesh_motion, added_mass
         self.added_mass_scale, self.added_mass_every = float(added_mass_scale), int(added_mass_every)
@@ -156,6 +159,7 @@ class FluidStructureCoupling:
         for name, wall in self.walls.items():
             self.fluid.wall_velocities[wall] = rigid_velocity_field(bodies[name], self.dim)
         fluid_info = self.fluid.step(dt)
+        self._fluid_stepped()
         # 3. added mass from the PDE with rho(n+1), about each centre of gravity
         points = {name: fluid_point(bodies[name], self.dim) for name in self.walls}
         diagonal = self._stabilisation(bodies, points)
@@ -166,6 +170,11 @@ class FluidStructureCoupling:
         self.step_count += 1
         return CoupledState(time=self.fluid.time, dt=dt, fluid=fluid_info, loads=loads,
                             added_mass_diagonal=diagonal, mesh_quality=quality, bodies=body_state)
+
+    def _fluid_stepped(self) -> None:
+        """The mooring lines' CFD kinematics record the new velocity field (for du/dt)."""
+        for kinematics in self.cable_kinematics:
+            kinematics.fluid_stepped()
 
     def _stabilisation(self, bodies: dict, points: dict) -> dict:
         """Every ``added_mass_every`` steps the PDE's added mass with the fluid's present
@@ -216,6 +225,8 @@ class FluidStructureCoupling:
             state["mesh_motion"] = self.mesh_motion.snapshot()
         if self.last_added_mass is not None:
             state["added_mass"] = self.last_added_mass.copy()
+        for k, kinematics in enumerate(self.cable_kinematics):
+            state[f"cable_kinematics_{k}"] = kinematics.snapshot()
         return state
 
     def restore(self, state: dict) -> None:
@@ -229,3 +240,5 @@ class FluidStructureCoupling:
         self.multibody.restore(state["multibody"])
         self.step_count = int(state["step_count"])
         self.last_added_mass = None if state.get("added_mass") is None else np.array(state["added_mass"])
+        for k, kinematics in enumerate(self.cable_kinematics):
+            kinematics.restore(state[f"cable_kinematics_{k}"])

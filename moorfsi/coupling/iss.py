@@ -115,6 +115,7 @@ class ImprovedSerialStaggeredCoupling(FluidStructureCoupling):
             self.fluid.wall_velocities[wall] = self._wall_velocity(self._fluid_poses[name], poses[name], fluid_dt)
         # 3. fluid to t(n) + dt/2
         fluid_info = self.fluid.step(fluid_dt)
+        self._fluid_stepped()
         # 4. added mass and loads f(n + 1/2) about the predicted centres of gravity
         points = {name: poses[name].reference_point for name in self.walls}
         diagonal = self._stabilisation(bodies, points)

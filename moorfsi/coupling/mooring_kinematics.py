@@ -44,15 +44,22 @@ class CfdKinematics:
 
     Call :meth:`fluid_stepped` after every fluid step (it keeps the velocity field of the
     step before, for the time derivative); before the second step the acceleration is the
-    convective part only.  ``deformation``: the ALE mesh displacement (None: a fixed mesh).
+    convective part only.  ``deformation``: the ALE mesh displacement (None: a fixed mesh);
+    ``mesh_velocity``: the ALE mesh velocity w (m/s; None: a fixed mesh), so the convective
+    part is (grad u)(u - w) beside the time derivative along the moving nodes.
     ``floor_tolerance`` (m): how far below the mesh's floor a node is still taken as on it.
     """
 
     def __init__(self, fluid, wave=None, deformation: ngsolve.GridFunction | None = None,
-                 floor_tolerance: float = 1e-3):
+                 floor_tolerance: float = 1e-3, mesh_velocity: ngsolve.GridFunction | None = None):
         if not floor_tolerance >= 0:
             raise ValueError(f"CfdKinematics: floor_tolerance must be >= 0 m, got {floor_tolerance!r}")
-        self.fluid, self.wave = fluid, wave
+        from moorfsi.fluid import parallel
+
+        if parallel.is_distributed(fluid.mesh):
+            raise NotImplementedError("CfdKinematics (moorings driven by the CFD): serial runs only "
+                                      "for now; run the case without mpirun")
+        self.fluid, self.wave, self.mesh_velocity = fluid, wave, mesh_velocity
         self.dim = fluid.mesh.dim
         self.locator = PointLocator(fluid.mesh, deformation)
         self.floor_tolerance = float(floor_tolerance)
@@ -74,6 +81,21 @@ class CfdKinematics:
         self._current.Set(self.fluid.corrected_velocity)
         self._current_time = float(self.fluid.time)
 
+    def snapshot(self) -> dict:
+        """The recorded fields and times, and the nodes' last elements (checkpoints)."""
+        return {"previous": self._previous.vec.FV().NumPy().copy(),
+                "current": self._current.vec.FV().NumPy().copy(),
+                "previous_time": np.nan if self._previous_time is None else self._previous_time,
+                "current_time": np.nan if self._current_time is None else self._current_time,
+                "elements": np.zeros(0, dtype=np.int64) if self._elements is None else self._elements.copy()}
+
+    def restore(self, state: dict) -> None:
+        self._previous.vec.FV().NumPy()[:] = state["previous"]
+        self._current.vec.FV().NumPy()[:] = state["current"]
+        self._previous_time = None if np.isnan(state["previous_time"]) else float(state["previous_time"])
+        self._current_time = None if np.isnan(state["current_time"]) else float(state["current_time"])
+        self._elements = None if len(state["elements"]) == 0 else np.array(state["elements"], dtype=np.int64)
+
     def __call__(self, points, t: float) -> tuple[np.ndarray, np.ndarray]:
         points = np.atleast_2d(np.asarray(points, dtype=float))
         count = len(points)
@@ -94,7 +116,11 @@ class CfdKinematics:
         if inside.any():
             u = self.locator.evaluate(self._current, location)[inside].reshape(-1, self.dim)
             gradient = self.locator.evaluate(ngsolve.grad(self._current), location)[inside].reshape(-1, self.dim, self.dim)
-            material = np.einsum("nij,nj->ni", gradient, u)        # (grad u) u
+            # (grad u)(u - w): the time derivative below follows the mesh nodes, which move
+            # at w on an ALE mesh (IV.39's convective velocity)
+            convective = u if self.mesh_velocity is None else \
+                u - self.locator.evaluate(self.mesh_velocity, location)[inside].reshape(-1, self.dim)
+            material = np.einsum("nij,nj->ni", gradient, convective)
             if self._previous_time is not None and self._current_time > self._previous_time:
                 old = self.locator.evaluate(self._previous, location)[inside].reshape(-1, self.dim)
                 material += (u - old) / (self._current_time - self._previous_time)

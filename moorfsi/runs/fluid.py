@@ -50,7 +50,7 @@ class FluidRun:
         self.case, self.fluid, self.threads = case, fluid, threads
         self.duration = fluid.duration
         if fluid.bodies:
-            self.coupling = build_coupling(fluid, case.waves, case.environment, base_dir=base_dir)
+            self.coupling = build_coupling(fluid, case.waves, case.environment, base_dir=base_dir, case=case)
             self.solver = solver = self.coupling.fluid
         else:
             self.coupling = None
@@ -93,7 +93,8 @@ class FluidRun:
                 if solver.dim == 3:
                     columns += [f"{body.name}_{key}" for key in MOTION_COLUMNS_3D]
             self.series["motions.csv"] = columns + ["min_volume_ratio", "max_inverse_mean_ratio",
-                                                    "inverted_elements"]
+                                                    "inverted_elements"] + [
+                f"line_{name}_fairlead_tension_N" for name, _ in self.coupling.fairlead_joints]
         self.vtk = None
         self.resumed = 0
         self.vtk_path = None
@@ -195,8 +196,9 @@ class FluidRun:
             row += [f"{value:.10g}" for value in values]
         quality = state.mesh_quality or {"min_volume_ratio": 1.0, "max_inverse_mean_ratio": 1.0,
                                          "inverted_elements": 0}
+        tensions = [f"{np.linalg.norm(joint.reaction):.10g}" for _, joint in self.coupling.fairlead_joints]
         return row + [f"{quality['min_volume_ratio']:.6g}", f"{quality['max_inverse_mean_ratio']:.6g}",
-                      str(quality["inverted_elements"])]
+                      str(quality["inverted_elements"])] + tensions
 
     def _plot_motions(self, out: Path, plt) -> None:
         motions = read_series(out / "motions.csv")

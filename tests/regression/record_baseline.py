@@ -104,7 +104,8 @@ FLUID = {"run/fluid_sloshing-short", "run/fluid_wave_tank-short", "validate/stil
          "validate/added-mass-effect", "validate/heave-decay", "run/fluid_roll_decay-short",
          "run/fluid_box_in_waves-short", "validate/added-mass-cluster", "run/fluid_roll_rao-short",
          "run/fluid_focused_wave-short", "run/fluid_heave_decay_iss-short", "run/fluid_sloshing_bdf2-short",
-         "run/fluid_standing_wave-short", "run/fluid_box_heave_3d-short"}
+         "run/fluid_standing_wave-short", "run/fluid_box_heave_3d-short",
+         "run/fluid_moored_box_3d-short"}
 
 
 def rtol_for(name: str) -> float:
@@ -149,6 +150,8 @@ MODIFY = {
     "fluid_focused_wave": {"fluid.duration": 0.02, "fluid.threads": 1},
     # the 3D box (issue 16): 2 s -> 6 steps of about 3.4 ms
     "fluid_box_heave_3d": {"fluid.duration": 0.02, "fluid.threads": 1},
+    # the same box moored by two chains (issue 16): 2 s -> 6 steps
+    "fluid_moored_box_3d": {"fluid.duration": 0.02, "fluid.threads": 1},
 }
 # cases/oc4_potential.toml (issue 17) is recorded by its waves/ entry only: its run starts
 # with a Capytaine solve, whose threaded LAPACK gives run-to-run differences of ~1e-9
@@ -170,6 +173,7 @@ SLOW = {
     "run/fluid_roll_rao-short", "run/fluid_focused_wave-short", "run/fluid_heave_decay_iss-short",
     "run/fluid_sloshing_bdf2-short", "run/fluid_standing_wave-short",
     "validate/oc4-uncoupled", "run/mooring_uncoupled_oc4", "run/fluid_box_heave_3d-short",
+    "run/fluid_moored_box_3d-short",
 }
 
 
