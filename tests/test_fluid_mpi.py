@@ -253,6 +253,6 @@ def test_coupled_heave_decay_same_on_1_and_3_processes(tmp_path):
     # the body moved (released 2.54 cm down): a comparison of something that changes
     heave = np.loadtxt(tmp_path / "one" / "motions.csv", delimiter=",", skiprows=1, usecols=2)
     assert np.ptp(heave) > 1e-4
-    # measured 2026-12-18: 0 for the motions, loads and added mass (10 written digits),
-    # <= 9.4e-10 relative for elevations of 2e-6 m (2e-15 m absolute)
+    # measured 2026-12-18: 0 for the motions, loads and added mass (10 written digits);
+    # elevations of 2e-6 m differ by 2e-15 m, 7e-14 of the 3 cm surface elements
     assert max(differences.values()) <= 1e-8, differences

@@ -7,6 +7,9 @@ series the runs write (``motions.csv``, ``gauges.csv``) are compared column by c
 
     relative difference of a column = max_t |x_P(t) - x_1(t)| / max_t |x_1(t)|,
 
+(for free-surface elevations the scale is at least the surface element size h_surface:
+a few steps into a run they are microns, and the level set's solver tolerance is relative
+to the tank's size, not to them),
 ``max_rel_diff`` the largest over the compared columns, cases and process counts.  The
 compared columns are the ones that carry the physics (a free DOF's motion and velocity,
 the fluid load on it, the added mass in use, elevations, pressures and the water volume);
@@ -40,6 +43,7 @@ import shutil
 import subprocess
 import sys
 import time
+import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -156,17 +160,30 @@ def read_columns(path: Path) -> dict[str, np.ndarray]:
     return {name: values[:, k] for k, name in enumerate(header)}
 
 
-def relative_differences(serial_dir: Path, parallel_dir: Path, columns: dict[str, list[str]]) -> dict[str, float]:
-    """Per compared column (``file:column``), max |parallel - serial| / max |serial|.
-    Raises when the two runs wrote different times or row counts."""
+def relative_differences(serial_dir: Path, parallel_dir: Path, columns: dict[str, list[str]],
+                         elevation_scale: float = 0.0) -> dict[str, float]:
+    """Per compared column (``file:column``), max |parallel - serial| / scale, the scale the
+    column's largest |serial| value, for free-surface elevations at least
+    ``elevation_scale`` (m; the surface element size: an elevation a few steps into a run
+    is microns, and the level set's solver tolerance is relative to the tank, not to it).
+    Raises when the two runs wrote different times or row counts, or nan in other places
+    (a gauge on a body's line has none; where both have nan the rows are skipped)."""
     out = {}
     for filename, names in columns.items():
         serial, parallel = read_columns(serial_dir / filename), read_columns(parallel_dir / filename)
         if len(serial["t_s"]) != len(parallel["t_s"]) or not np.array_equal(serial["t_s"], parallel["t_s"]):
             raise RuntimeError(f"{parallel_dir / filename}: other times or rows than the serial run's")
         for name in names:
-            scale = float(np.max(np.abs(serial[name])))
-            difference = float(np.max(np.abs(parallel[name] - serial[name])))
+            a, b = serial[name], parallel[name]
+            if not np.array_equal(np.isnan(a), np.isnan(b)):
+                raise RuntimeError(f"{parallel_dir / filename}: {name} is nan in other rows than the serial run's")
+            a, b = a[~np.isnan(a)], b[~np.isnan(b)]
+            if not len(a):
+                raise RuntimeError(f"{serial_dir / filename}: {name} has no value (nan in every row)")
+            scale = float(np.max(np.abs(a)))
+            if name.startswith("elevation_"):
+                scale = max(scale, elevation_scale)
+            difference = float(np.max(np.abs(b - a)))
             out[f"{filename}:{name}"] = difference / scale if scale > 0 else difference
     return out
 
@@ -186,7 +203,9 @@ def mpi_consistency(ctx: ValidationContext) -> dict[str, Metric]:
         walls[(name, 1)] = run_on(1, case, folder / "processes_1")
         for processes in PROCESSES:
             walls[(name, processes)] = run_on(processes, case, folder / f"processes_{processes}")
-            differences = relative_differences(folder / "processes_1", folder / f"processes_{processes}", columns)
+            surface = tomllib.loads(case.read_text(encoding="utf-8"))["fluid"]["tank"]
+            differences = relative_differences(folder / "processes_1", folder / f"processes_{processes}", columns,
+                                               elevation_scale=surface.get("h_surface", surface["h_far"]))
             for column, value in differences.items():
                 rows.append((name, processes, column, value))
                 worst = max(worst, value)
