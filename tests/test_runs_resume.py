@@ -178,3 +178,15 @@ def test_resume_without_a_checkpoint_is_refused(tmp_path):
     status, output = finished(moorfsi("run", case, "--out", tmp_path / "empty", "--resume"))
     assert status == 2, output
     assert "Traceback" not in output
+
+
+@pytest.mark.slow
+def test_moored_3d_body_run_resumes_after_a_stop(tmp_path):
+    """cases/fluid_moored_box_3d.toml (3D box, two ANCF lines with CFD kinematics), 0.05 s
+    (15 steps): kill -9 after a checkpoint and --resume give the uninterrupted series row
+    for row (the lines' CFD kinematics, two velocity fields, are in the checkpoint)."""
+    text = (CASES / "fluid_moored_box_3d.toml").read_text()
+    text = text.replace("duration = 2.0\n", "duration = 0.05\nthreads = 1\n", 1)
+    case = tmp_path / "fluid_moored_box_3d.toml"
+    case.write_text(text)
+    check_kill_and_resume(tmp_path, case, signal.SIGKILL, checkpoint_every=3.0, timeout=1800)
