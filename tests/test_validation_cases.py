@@ -154,3 +154,9 @@ def test_the_mpi_consistency_box_is_the_example_case():
     validation = load_case(ValidationContext.case_path("fluid_box_heave_3d.toml")).model_dump()
     example = load_case(CASES / "fluid_box_heave_3d.toml").model_dump()
     assert_same(validation, example)
+
+
+def test_the_mpi_consistency_moored_box_is_the_example_case():
+    validation = load_case(ValidationContext.case_path("fluid_moored_box_3d.toml")).model_dump()
+    example = load_case(CASES / "fluid_moored_box_3d.toml").model_dump()
+    assert_same(validation, example)

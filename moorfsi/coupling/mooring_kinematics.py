@@ -32,6 +32,7 @@ from __future__ import annotations
 import numpy as np
 import ngsolve
 
+from moorfsi.fluid import parallel
 from moorfsi.fluid.locate import PointLocator
 
 #: where each node's kinematics came from (``CfdKinematics.sources``)
@@ -54,17 +55,12 @@ class CfdKinematics:
                  floor_tolerance: float = 1e-3, mesh_velocity: ngsolve.GridFunction | None = None):
         if not floor_tolerance >= 0:
             raise ValueError(f"CfdKinematics: floor_tolerance must be >= 0 m, got {floor_tolerance!r}")
-        from moorfsi.fluid import parallel
-
-        if parallel.is_distributed(fluid.mesh):
-            raise NotImplementedError("CfdKinematics (moorings driven by the CFD): serial runs only "
-                                      "for now; run the case without mpirun")
         self.fluid, self.wave, self.mesh_velocity = fluid, wave, mesh_velocity
         self.dim = fluid.mesh.dim
         self.locator = PointLocator(fluid.mesh, deformation)
         self.floor_tolerance = float(floor_tolerance)
         #: the tank floor (m): the lowest vertex of the undeformed mesh (its walls slide)
-        self._floor = float(self.locator.vertex_coordinates()[:, -1].min())
+        self._floor = parallel.global_min(self.locator.vertex_coordinates()[:, -1].min(initial=np.inf), fluid.mesh)
         self._previous = ngsolve.GridFunction(fluid.velocity.space)
         self._previous_time: float | None = None
         self._current = ngsolve.GridFunction(fluid.velocity.space)
@@ -109,26 +105,34 @@ class CfdKinematics:
         self._elements = location.elements
         if self._current_time is None:
             self.fluid_stepped()
-        inside = location.found.copy()
-        if inside.any():
-            phi = self.locator.evaluate(self.fluid.phi, location)
-            inside &= phi < 0
-        if inside.any():
-            u = self.locator.evaluate(self._current, location)[inside].reshape(-1, self.dim)
-            gradient = self.locator.evaluate(ngsolve.grad(self._current), location)[inside].reshape(-1, self.dim, self.dim)
+        # on a distributed mesh each rank evaluates the nodes in its piece; the values are
+        # averaged over the ranks that hold a node (all ranks ask for the same nodes: the
+        # multibody system is stepped on every rank)
+        held = location.found
+        width = 1 + 2 * self.dim
+        local = np.full((count, width), np.nan)
+        if held.any():
+            phi = self.locator.evaluate(self.fluid.phi, location)[held]
+            u = self.locator.evaluate(self._current, location)[held].reshape(-1, self.dim)
+            gradient = self.locator.evaluate(ngsolve.grad(self._current), location)[held].reshape(-1, self.dim, self.dim)
             # (grad u)(u - w): the time derivative below follows the mesh nodes, which move
             # at w on an ALE mesh (IV.39's convective velocity)
             convective = u if self.mesh_velocity is None else \
-                u - self.locator.evaluate(self.mesh_velocity, location)[inside].reshape(-1, self.dim)
+                u - self.locator.evaluate(self.mesh_velocity, location)[held].reshape(-1, self.dim)
             material = np.einsum("nij,nj->ni", gradient, convective)
             if self._previous_time is not None and self._current_time > self._previous_time:
-                old = self.locator.evaluate(self._previous, location)[inside].reshape(-1, self.dim)
+                old = self.locator.evaluate(self._previous, location)[held].reshape(-1, self.dim)
                 material += (u - old) / (self._current_time - self._previous_time)
+            local[held] = np.column_stack([phi, u, material])
+        found = parallel.found_anywhere(held, self.fluid.mesh)
+        values = parallel.average_over_holders(local, held, self.fluid.mesh)
+        inside = found & (np.nan_to_num(values[:, 0], nan=1.0) < 0)
+        if inside.any():
             columns = [0, 2] if self.dim == 2 else [0, 1, 2]
-            velocity[np.ix_(inside, columns)] = u
-            acceleration[np.ix_(inside, columns)] = material
+            velocity[np.ix_(inside, columns)] = values[inside, 1:1 + self.dim]
+            acceleration[np.ix_(inside, columns)] = values[inside, 1 + self.dim:]
             sources[inside] = SOURCE_CFD
-        outside = ~location.found
+        outside = ~found
         if self.wave is not None and outside.any():
             x, y, z = points[outside, 0], points[outside, 1], points[outside, 2]
             wet = z <= np.asarray(self.wave.elevation(x, y, t), dtype=float)

@@ -26,6 +26,9 @@ The cases:
 - ``coupled-2d-iss`` (full version): the same under ISS;
 - ``coupled-3d`` (full version): the floating box of ``cases/fluid_box_heave_3d.toml``,
   3 steps (about 20k tetrahedra): the 3D mesh motion, wall loads and added mass;
+- ``moored-3d`` (full version): the same box moored by two ANCF chains
+  (``cases/fluid_moored_box_3d.toml``), 3 steps: the lines' CFD kinematics located on
+  each rank's piece and reduced, the fairlead tensions;
 - ``fluid-3d`` (full version): the sloshing tank made 3D (0.1 x 0.05 x 0.1 m, h = 1 cm,
   8 steps of 1 ms, redistancing every 2): the 3D redistancing and pressure gauges.
 
@@ -69,11 +72,11 @@ def _heave_case_text(scheme: str) -> str:
     return text
 
 
-def _box_3d_text() -> str:
-    text = ValidationContext.case_path("fluid_box_heave_3d.toml").read_text(encoding="utf-8")
-    if "duration = 2.0" not in text:
-        raise RuntimeError("mpi-consistency: 'duration = 2.0' is no longer in fluid_box_heave_3d.toml")
-    return text.replace("duration = 2.0", "duration = 0.007", 1)
+def _box_3d_text(filename: str = "fluid_box_heave_3d.toml") -> str:
+    text = ValidationContext.case_path(filename).read_text(encoding="utf-8")
+    if "duration = 2.0\n" not in text:
+        raise RuntimeError(f"mpi-consistency: 'duration = 2.0' is no longer in {filename}")
+    return text.replace("duration = 2.0\n", "duration = 0.007\n", 1)
 
 
 def _tank_3d_text() -> str:
@@ -115,6 +118,10 @@ CASES = {
                    {"motions.csv": ["box_heave_m", "box_heave_velocity_m_s", "box_force_z_N",
                                     "box_added_mass_heave_kg", "min_volume_ratio"],
                     "gauges.csv": ["elevation_0_m", "elevation_1_m", "water_volume_m3"]}),
+    "moored-3d": (lambda: _box_3d_text("fluid_moored_box_3d.toml"),
+                  {"motions.csv": ["box_heave_m", "box_heave_velocity_m_s", "box_force_z_N",
+                                   "line_upstream_fairlead_tension_N", "line_downstream_fairlead_tension_N"],
+                   "gauges.csv": ["elevation_0_m", "elevation_1_m", "water_volume_m3"]}),
     "fluid-3d": (_tank_3d_text,
                  {"gauges.csv": ["pressure_0_Pa", "pressure_1_Pa", "water_volume_m3"]}),
 }
