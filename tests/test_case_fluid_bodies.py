@@ -51,12 +51,17 @@ def test_the_surge_spring_pulls_the_body_back_horizontally():
 
 # --- 3D bodies (issue 16) ----------------------------------------------------------------
 
-def _box_3d(**replacements):
-    text = (CASES / "fluid_box_heave_3d.toml").read_text()
+def _case_text(filename, replacements):
+    """cases/FILENAME with each ``old`` string replaced by ``new`` (each must be there)."""
+    text = (CASES / filename).read_text()
     for old, new in replacements.items():
         assert old in text, old
         text = text.replace(old, new)
     return text
+
+
+def _box_3d(**replacements):
+    return _case_text("fluid_box_heave_3d.toml", replacements)
 
 
 @pytest.mark.parametrize("replacements, message", [
@@ -69,10 +74,17 @@ def _box_3d(**replacements):
     ({"inertia = [0.0083, 0.0083, 0.0133]": "pitch_inertia = 0.0083"}, r"needs inertia \[I_xx, I_yy, I_zz\]"),
     ({'free_dofs = ["heave"]': 'free_dofs = ["heave", "spin"]'}, r"free_dofs"),
     ({"size = [0.2, 0.2, 0.1]": "size = [0.2, 0.2, 0.1]\nwidth = 0.3"}, r"width does not apply to shape 'box'"),
+    # moored bodies (cases/fluid_moored_box_3d.toml)
+    ({"depth = 0.3\nwater_density": "depth = 0.4\nwater_density"},
+     r"environment.depth = 0.4 m but fluid.tank.depth = 0.3 m"),
+    ({'name = "upstream"': 'name = "upstream"\nbody = "hull"'}, r"mooring.lines.0.body = 'hull': not one of"),
+    ({'name = "upstream"': 'name = "upstream"\nanchor_body = "box"'}, r"lines between fluid bodies are not"),
 ])
-def test_3d_body_keys_give_clear_errors(replacements, message):
+def test_3d_and_moored_body_keys_give_clear_errors(replacements, message):
+    moored = "name = \"upstream\"" in next(iter(replacements)) or "water_density" in next(iter(replacements))
+    text = _moored(**replacements) if moored else _box_3d(**replacements)
     with pytest.raises(Exception, match=message):
-        load_case_text(_box_3d(**replacements), source="box3d")
+        load_case_text(text, source="case")
 
 
 def test_2d_bodies_keep_to_the_plane_dofs():
@@ -118,22 +130,7 @@ def test_the_3d_box_first_load_is_the_buoyancy_of_its_displaced_volume(tmp_path)
 # --- moored bodies in the fluid (issue 16) ------------------------------------------------
 
 def _moored(**replacements):
-    text = (CASES / "fluid_moored_box_3d.toml").read_text()
-    for old, new in replacements.items():
-        assert old in text, old
-        text = text.replace(old, new)
-    return text
-
-
-@pytest.mark.parametrize("replacements, message", [
-    ({"depth = 0.3\nwater_density": "depth = 0.4\nwater_density"},
-     r"environment.depth = 0.4 m but fluid.tank.depth = 0.3 m"),
-    ({'name = "upstream"': 'name = "upstream"\nbody = "hull"'}, r"mooring.lines.0.body = 'hull': not one of"),
-    ({'name = "upstream"': 'name = "upstream"\nanchor_body = "box"'}, r"lines between fluid bodies are not"),
-])
-def test_moored_fluid_body_keys_give_clear_errors(replacements, message):
-    with pytest.raises(Exception, match=message):
-        load_case_text(_moored(**replacements), source="moored")
+    return _case_text("fluid_moored_box_3d.toml", replacements)
 
 
 def test_a_moored_fluid_body_needs_a_3d_tank():
