@@ -3,7 +3,6 @@ serial helpers of moorfsi.fluid.parallel return what the serial code computed be
 
 import importlib.util
 import json
-import os
 import shutil
 import subprocess
 import sys
@@ -18,14 +17,11 @@ CASE = Path(__file__).resolve().parents[1] / "cases" / "fluid_sloshing.toml"
 
 
 def _mpi_env():
-    env = dict(os.environ)
     # Open MPI refuses root and more processes than cores unless told (CI runs as root
     # on 2 cores); other MPIs ignore these variables
-    env.update(OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
-               OMPI_MCA_rmaps_base_oversubscribe="1", OMP_NUM_THREADS="1")
-    for name in ("OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "MV2_COMM_WORLD_SIZE"):
-        env.pop(name, None)
-    return env
+    from moorfsi.validation.mpi_consistency import mpi_environment
+
+    return mpi_environment()
 
 
 def _run(processes: int, case: Path, out: Path, solver: str = "iterative") -> np.ndarray:

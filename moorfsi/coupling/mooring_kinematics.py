@@ -124,8 +124,8 @@ class CfdKinematics:
                 old = self.locator.evaluate(self._previous, location)[held].reshape(-1, self.dim)
                 material += (u - old) / (self._current_time - self._previous_time)
             local[held] = np.column_stack([phi, u, material])
-        found = parallel.found_anywhere(held, self.fluid.mesh)
         values = parallel.average_over_holders(local, held, self.fluid.mesh)
+        found = ~np.isnan(values[:, 0])       # held by some rank (nan: by none)
         inside = found & (np.nan_to_num(values[:, 0], nan=1.0) < 0)
         if inside.any():
             columns = [0, 2] if self.dim == 2 else [0, 1, 2]

@@ -316,17 +316,11 @@ def evaluate_at(field, mapped: list, found: np.ndarray, mesh: ngsolve.Mesh) -> n
     """
     if not is_distributed(mesh):
         return np.array([field(mp) for mp in mapped])
-    from mpi4py import MPI
-
     width = field.dim if hasattr(field, "dim") else 1
     values = np.zeros((len(mapped), width))
     for i in np.nonzero(found)[0]:
         values[i] = field(mapped[i])
-    payload = np.concatenate([values, found[:, None].astype(float)], axis=1)
-    world().Allreduce(MPI.IN_PLACE, payload, op=MPI.SUM)
-    counts = payload[:, -1:]
-    with np.errstate(invalid="ignore", divide="ignore"):
-        out = np.where(counts > 0, payload[:, :-1] / counts, np.nan)
+    out = average_over_holders(values, found, mesh)
     return out[:, 0] if width == 1 else out
 
 
