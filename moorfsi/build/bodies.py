@@ -97,7 +97,14 @@ def build_moored_body(case, base_dir=None, log=None) -> MultibodyModel:
                                            density=env.water_density, gravity=env.gravity)
         wave = None if case.waves is None else build_wave(case.waves, env.depth, env.gravity,
                                                           base_dir)
-        hydro = build_potential_loads(case, coefficients, wave)
+        # the RAOs of the mean drift: the hydrostatics in use and the lines' linearised
+        # stiffness at the equilibrium, about the CoG
+        from moorfsi.build.hydro import stiffness_about_cog
+        lines = (stiffness_about_cog(quasi_static.stiffness(equilibrium),
+                                     -rotation_matrix(*equilibrium[3:]) @ cog_body)
+                 if case.mooring.lines else np.zeros((6, 6)))
+        hydro = build_potential_loads(case, coefficients, wave,
+                                      stiffness=forces[0].stiffness + lines)
         forces.append(hydro)
         added_mass = hydro.added_mass_infinite
     body = RigidBody("body", spec.mass, spec.inertia, position=start[:3] + R @ cog_body,

@@ -1,6 +1,7 @@
 """The potential-flow model of a case (``hydrodynamics = "potential"``, ``[potential]``):
 coefficients (Capytaine on the mesh of ``[[potential.shapes]]``, cached, or WAMIT files)
-and the Cummins loads of ``moorfsi.hydro`` on the single ``[body]``."""
+and the Cummins loads of ``moorfsi.hydro`` on the single ``[body]``, with the mean wave
+drift force of the motions' RAOs."""
 
 from __future__ import annotations
 
@@ -11,8 +12,10 @@ import numpy as np
 
 from moorfsi.hydro import geometry
 from moorfsi.hydro.coefficients import HydroCoefficients, capytaine_coefficients
-from moorfsi.hydro.cummins import LinearExcitation, PotentialFlowLoads
+from moorfsi.hydro.cummins import LinearExcitation, PotentialFlowLoads, wave_components
 from moorfsi.hydro.drag import MemberDrag
+from moorfsi.hydro.drift import MeanDriftLoad, far_field_mean_drift
+from moorfsi.hydro.frequency import response_amplitude_operators
 from moorfsi.hydro.wamit import read_wamit
 
 
@@ -73,8 +76,52 @@ def build_coefficients(case, base_dir=None, log=None) -> HydroCoefficients:
                                   depth=bem_depth, cache_dir=cache, lid=p.lid, log=log)
 
 
-def build_potential_loads(case, coefficients: HydroCoefficients, wave=None) -> PotentialFlowLoads:
-    """The Cummins loads on the case's body, stepped by ``dynamics.time_step``."""
+def stiffness_about_cog(stiffness, reference_minus_cog) -> np.ndarray:
+    """A 6x6 stiffness given about a reference point, expressed about the CoG:
+    ``T^T K T`` with ``x_ref = x_cog + theta x d``, ``d`` = reference - CoG (m, global)."""
+    from moorfsi.rotations import skew
+
+    T = np.eye(6)
+    T[:3, 3:] = -skew(np.asarray(reference_minus_cog, float))
+    return T.T @ np.asarray(stiffness, float) @ T
+
+
+def body_mass_matrix(case) -> np.ndarray:
+    """The 6x6 rigid-body mass matrix of ``[body]`` about its CoG, global axes at the pose."""
+    from moorfsi.rotations import from_euler, to_matrix
+
+    M = np.zeros((6, 6))
+    M[:3, :3] = case.body.mass * np.eye(3)
+    R = to_matrix(from_euler(*case.body.pose[3:]))
+    M[3:, 3:] = R @ np.diag(case.body.inertia) @ R.T
+    return M
+
+
+def mean_drift_enabled(case) -> bool:
+    p = case.potential
+    return p.mean_drift == "far-field" or (p.mean_drift is None and p.wamit is None)
+
+
+def mean_drift_load(case, coefficients: HydroCoefficients, wave, stiffness) -> MeanDriftLoad:
+    """The mean drift of ``wave`` on the body moving with its linear RAOs: mass matrix of
+    ``[body]``, A(omega), B(omega), ``stiffness`` (6x6 about the CoG: hydrostatics and the
+    lines' linearised stiffness), the body's free DOFs."""
+    from moorfsi.rotations import DOF_NAMES
+
+    free = [DOF_NAMES.index(d) for d in case.body.free_dofs]
+    heading = headings(case)[0]
+    _, rao = response_amplitude_operators(coefficients, body_mass_matrix(case), heading=heading,
+                                          free_dofs=free, stiffness=stiffness)
+    drift = far_field_mean_drift(coefficients, rao, heading)
+    omegas, amplitudes, _, ramp, _ = wave_components(wave, coefficients.gravity, coefficients.depth)
+    return MeanDriftLoad(coefficients.omegas, drift, omegas, amplitudes, ramp=ramp)
+
+
+def build_potential_loads(case, coefficients: HydroCoefficients, wave=None,
+                          stiffness=None) -> PotentialFlowLoads:
+    """The Cummins loads on the case's body, stepped by ``dynamics.time_step``; the mean
+    drift (``[potential] mean_drift``) with the RAOs of ``stiffness`` (6x6 about the CoG,
+    default the coefficients' hydrostatics)."""
     p = case.potential
     excitation = None if wave is None else LinearExcitation(coefficients, wave)
     drag = None
@@ -82,5 +129,9 @@ def build_potential_loads(case, coefficients: HydroCoefficients, wave=None) -> P
         drag = MemberDrag([(m.end_a, m.end_b, m.diameter, m.cd) for m in p.drag_members],
                           rest_cog(case), np.eye(3), case.environment.water_density,
                           wave=wave, strip_length=p.drag_strip_length)
+    drift = None
+    if wave is not None and mean_drift_enabled(case):
+        drift = mean_drift_load(case, coefficients, wave,
+                                coefficients.stiffness if stiffness is None else stiffness)
     return PotentialFlowLoads(coefficients, case.dynamics.time_step, memory=p.memory,
-                              excitation=excitation, drag=drag)
+                              excitation=excitation, drag=drag, drift=drift)

@@ -99,6 +99,10 @@ class Potential(Strict):
     cache: Annotated[str, Field(min_length=1)] | None = None
     drag_members: list[DragMember] = Field(default_factory=list)
     drag_strip_length: PositiveFloat = 0.05
+    #: the mean (second-order) wave drift force: "far-field" (Maruo's momentum balance of
+    #: the Kochin functions, moorfsi.hydro.drift), "none"; default: far-field with
+    #: Capytaine, none with WAMIT files (which give no far-field data here)
+    mean_drift: Literal["far-field", "none"] | None = None
 
     @model_validator(mode="after")
     def _source(self):
@@ -107,6 +111,10 @@ class Potential(Strict):
                              "(WAMIT .1/.3/.hst files), exactly one")
         if self.shapes is not None and self.panel_size is None:
             raise ValueError("[[potential.shapes]] need panel_size (m)")
+        if self.wamit is not None and self.mean_drift == "far-field":
+            raise ValueError("mean_drift = 'far-field' needs the Kochin functions of a "
+                             "Capytaine solve ([[potential.shapes]]); with wamit = ... allowed: "
+                             "mean_drift = 'none'")
         if self.omega_max <= self.omega_min:
             raise ValueError(f"omega_max = {self.omega_max} must exceed omega_min = "
                              f"{self.omega_min} (rad/s)")

@@ -13,6 +13,12 @@ frequencies ``omegas`` (rad/s):
   ``Re(a e^{i phi} X e^{-i omega t})``); ``froude_krylov`` and ``diffraction`` its parts;
 - ``added_mass_infinite`` A(inf) (6, 6) where the solver gave it (Capytaine, deep water),
   else None (then :func:`moorfsi.hydro.cummins.infinite_frequency_added_mass` estimates it);
+- ``kochin_angles`` (n_theta,), ``kochin_diffraction`` (n, n_headings, n_theta) and
+  ``kochin_radiation`` (n, 6, n_theta), complex, with ``wavenumbers`` (n,) (1/m): the
+  far-field (Kochin) functions of the diffraction and radiation problems about the
+  reference's vertical axis, Capytaine's normalisation, on a uniform periodic grid of
+  angles; a Capytaine solve gives them (WAMIT files do not), for the mean drift force
+  (:mod:`moorfsi.hydro.drift`);
 - ``stiffness`` the 6x6 hydrostatic restoring matrix (N/m, N/rad, N m/rad) about the
   reference, including the weight's moment for the mass given, and ``volume`` (m^3).
 
@@ -36,7 +42,9 @@ from pathlib import Path
 import numpy as np
 
 DOFS = ("Surge", "Sway", "Heave", "Roll", "Pitch", "Yaw")
-FORMAT = 1          # bump when the cached content changes
+FORMAT = 2          # bump when the cached content changes (2: Kochin functions)
+#: angles of the Kochin functions (a uniform periodic grid on [0, 2 pi))
+KOCHIN_ANGLES = 128
 
 
 def missing_extra(package: str) -> ImportError:
@@ -61,6 +69,10 @@ class HydroCoefficients:
     froude_krylov: np.ndarray | None = None
     diffraction: np.ndarray | None = None
     added_mass_infinite: np.ndarray | None = None
+    kochin_angles: np.ndarray | None = None
+    kochin_diffraction: np.ndarray | None = None
+    kochin_radiation: np.ndarray | None = None
+    wavenumbers: np.ndarray | None = None
     source: str = ""
     info: dict = field(default_factory=dict)
 
@@ -73,10 +85,14 @@ class HydroCoefficients:
         self.added_mass = np.asarray(self.added_mass, float)[order]
         self.damping = np.asarray(self.damping, float)[order]
         self.excitation = np.asarray(self.excitation, complex)[order]
-        for name in ("froude_krylov", "diffraction"):
+        for name in ("froude_krylov", "diffraction", "kochin_diffraction", "kochin_radiation"):
             value = getattr(self, name)
             if value is not None:
                 setattr(self, name, np.asarray(value, complex)[order])
+        if self.wavenumbers is not None:
+            self.wavenumbers = np.asarray(self.wavenumbers, float)[order]
+        if self.kochin_angles is not None:
+            self.kochin_angles = np.asarray(self.kochin_angles, float)
         self.headings = np.atleast_1d(np.asarray(self.headings, float))
         self.stiffness = np.asarray(self.stiffness, float)
         self.reference = np.asarray(self.reference, float)
@@ -116,7 +132,8 @@ class HydroCoefficients:
         path.parent.mkdir(parents=True, exist_ok=True)
         arrays = {k: getattr(self, k) for k in ("omegas", "added_mass", "damping", "excitation",
                                                 "headings", "stiffness", "reference")}
-        for k in ("froude_krylov", "diffraction", "added_mass_infinite"):
+        for k in ("froude_krylov", "diffraction", "added_mass_infinite", "kochin_angles",
+                  "kochin_diffraction", "kochin_radiation", "wavenumbers"):
             if getattr(self, k) is not None:
                 arrays[k] = getattr(self, k)
         meta = {"volume": self.volume, "density": self.density, "gravity": self.gravity,
@@ -212,7 +229,31 @@ def capytaine_coefficients(vertices, faces, omegas, *, headings=(0.0,), referenc
                                   "radiating_dof": list(DOFS),
                                   "water_depth": [depth if finite else math.inf],
                                   "rho": [density], "g": [gravity]})
-    dataset = cpt.BEMSolver().fill_dataset(problems, body, progress_bar=False)
+    from capytaine.io.xarray import assemble_dataset, problems_from_dataset
+    from capytaine.post_pro.kochin import compute_kochin
+
+    # solved with their sources kept, for the Kochin functions (the same solve, the
+    # indirect method, that fill_dataset does)
+    results = cpt.BEMSolver().solve_all(problems_from_dataset(problems, body), keep_details=True,
+                                        progress_bar=False)
+    dataset = assemble_dataset(results)
+    angles = np.arange(KOCHIN_ANGLES) * 2 * math.pi / KOCHIN_ANGLES
+    index = {w: i for i, w in enumerate(omegas)}
+    kochin_diffraction = np.zeros((omegas.size, headings.size, angles.size), complex)
+    kochin_radiation = np.zeros((omegas.size, 6, angles.size), complex)
+    wavenumbers = np.zeros(omegas.size)
+    heading_index = {float(b): i for i, b in enumerate(headings)}
+    for result in results:
+        omega = float(result.omega)
+        if not math.isfinite(omega) or omega not in index:
+            continue
+        i = index[omega]
+        wavenumbers[i] = result.wavenumber
+        kochin = compute_kochin(result, angles, ref_point=tuple(reference[:2]))
+        if isinstance(result.problem, cpt.RadiationProblem):
+            kochin_radiation[i, DOFS.index(result.problem.radiating_dof)] = kochin
+        else:
+            kochin_diffraction[i, heading_index[float(result.problem.wave_direction)]] = kochin
     dims = ("omega", "radiating_dof", "influenced_dof")
     ds = dataset.squeeze(drop=True) if not {"water_depth", "rho", "g"}.isdisjoint(dataset.dims) else dataset
 
@@ -241,6 +282,8 @@ def capytaine_coefficients(vertices, faces, omegas, *, headings=(0.0,), referenc
         stiffness=stiffness, reference=reference, volume=float(body.mesh.volume),
         density=density, gravity=gravity, depth=depth if finite else math.inf,
         froude_krylov=fk, diffraction=diffraction, added_mass_infinite=A_inf,
+        kochin_angles=angles, kochin_diffraction=kochin_diffraction,
+        kochin_radiation=kochin_radiation, wavenumbers=wavenumbers,
         source=f"capytaine {cpt.__version__}, {len(faces)} panels",
         info={"panels": int(len(faces)), "solve_wall_s": round(wall, 3), "cache": f"wrote {path}"})
     if use_cache:

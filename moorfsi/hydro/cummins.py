@@ -127,6 +127,42 @@ class RadiationMemory:
         self.count = int(state["count"])
 
 
+def wave_components(wave, gravity: float, depth: float, origin=(0.0, 0.0), max_harmonics: int = 8):
+    """(omegas (rad/s), complex amplitudes (m), headings (rad), ramp, kind): a
+    ``moorfsi.waves`` wave as linear components ``Re(c e^{i(k x - omega t)})`` referred to
+    x = y = 0 (see :class:`LinearExcitation`); ``ramp`` is ``(ramp_time, start_time)`` or
+    None."""
+    ramp = None
+    if hasattr(wave, "ramp_time") and hasattr(wave, "wave"):
+        ramp = (wave.ramp_time, wave.start_time)
+        wave = wave.wave
+    if hasattr(wave, "amplitudes") and hasattr(wave, "omegas"):
+        omegas = np.asarray(wave.omegas, float)
+        amplitude = wave.amplitudes * np.exp(1j * wave.phases)
+        headings = np.asarray(wave.headings, float)
+        kind = "linear components"
+    elif hasattr(wave, "period"):
+        T = float(wave.period)
+        n = 256
+        t = np.arange(n) * T / n
+        eta = wave.elevation(np.full(n, origin[0]), np.full(n, origin[1]), t)
+        spectrum = np.fft.fft(eta) / n
+        # eta = Re(sum_m c_m e^{-i m omega t}) with c_m = 2 conj(spectrum[m])
+        m = np.arange(1, max_harmonics + 1)
+        amplitude = 2 * np.conj(spectrum[m])
+        omegas = 2 * math.pi * m / T
+        headings = np.full(m.size, float(getattr(wave, "heading", 0.0)))
+        # the harmonics are referred to ``origin``; the coefficients to x = y = 0
+        k = omegas ** 2 / gravity if not math.isfinite(depth) else None
+        if k is not None and (origin[0] or origin[1]):
+            amplitude = amplitude * np.exp(-1j * k * (origin[0] * np.cos(headings)
+                                                      + origin[1] * np.sin(headings)))
+        kind = f"{max_harmonics} Fourier harmonics of a periodic wave"
+    else:
+        raise TypeError(f"no linear excitation for wave {wave!r}")
+    return omegas, amplitude, headings, ramp, kind
+
+
 class LinearExcitation:
     """The first-order wave force ``F(t) = sum_j Re(c_j X(omega_j) e^{-i omega_j t})`` of a
     ``moorfsi.waves`` wave (global axes, moment about the coefficients' reference).
@@ -141,34 +177,8 @@ class LinearExcitation:
     """
 
     def __init__(self, coefficients, wave, origin=(0.0, 0.0), max_harmonics: int = 8):
-        self.ramp = None
-        if hasattr(wave, "ramp_time") and hasattr(wave, "wave"):
-            self.ramp = (wave.ramp_time, wave.start_time)
-            wave = wave.wave
-        if hasattr(wave, "amplitudes") and hasattr(wave, "omegas"):
-            omegas = np.asarray(wave.omegas, float)
-            amplitude = wave.amplitudes * np.exp(1j * wave.phases)
-            headings = np.asarray(wave.headings, float)
-            self.kind = "linear components"
-        elif hasattr(wave, "period"):
-            T = float(wave.period)
-            n = 256
-            t = np.arange(n) * T / n
-            eta = wave.elevation(np.full(n, origin[0]), np.full(n, origin[1]), t)
-            spectrum = np.fft.fft(eta) / n
-            # eta = Re(sum_m c_m e^{-i m omega t}) with c_m = 2 conj(spectrum[m])
-            m = np.arange(1, max_harmonics + 1)
-            amplitude = 2 * np.conj(spectrum[m])
-            omegas = 2 * math.pi * m / T
-            headings = np.full(m.size, float(getattr(wave, "heading", 0.0)))
-            # the harmonics are referred to ``origin``; the coefficients to x = y = 0
-            k = omegas ** 2 / coefficients.gravity if not math.isfinite(coefficients.depth) else None
-            if k is not None and (origin[0] or origin[1]):
-                amplitude = amplitude * np.exp(-1j * k * (origin[0] * np.cos(headings)
-                                                          + origin[1] * np.sin(headings)))
-            self.kind = f"{max_harmonics} Fourier harmonics of a periodic wave"
-        else:
-            raise TypeError(f"no linear excitation for wave {wave!r}")
+        omegas, amplitude, headings, self.ramp, self.kind = wave_components(
+            wave, coefficients.gravity, coefficients.depth, origin, max_harmonics)
         self.omegas = omegas
         X = np.zeros((omegas.size, 6), complex)
         for heading in np.unique(headings):
@@ -188,14 +198,19 @@ class LinearExcitation:
         return force
 
 
+#: the parts of :class:`PotentialFlowLoads`, the columns of ``potential_loads.csv``
+LOAD_PARTS = ("excitation", "radiation", "drag", "drift")
+
+
 class PotentialFlowLoads:
     """Force callback ``(body, t) -> 6-vector`` of the Cummins equation: radiation memory,
-    linear excitation (``excitation``: a callable of t, or None) and quadratic drag
-    (``drag``: ``(body, t) -> 6-vector`` or None).  Call :meth:`record` with the body
+    linear excitation (``excitation``: a callable of t, or None), quadratic drag
+    (``drag``: ``(body, t) -> 6-vector`` or None) and the mean wave drift (``drift``, the
+    same, e.g. ``moorfsi.hydro.drift.MeanDriftLoad``).  Call :meth:`record` with the body
     after every step (``moorfsi.runs`` does)."""
 
     def __init__(self, coefficients, dt: float, memory: float = 20.0, excitation=None,
-                 drag=None):
+                 drag=None, drift=None):
         self.coefficients = coefficients
         self.dt = float(dt)
         n = max(2, int(round(memory / dt)) + 1)
@@ -209,7 +224,8 @@ class PotentialFlowLoads:
         self.added_mass_infinite = infinite_frequency_added_mass(coefficients, memory, dt)
         self.excitation = excitation
         self.drag = drag
-        self.last = {"radiation": np.zeros(6), "excitation": np.zeros(6), "drag": np.zeros(6)}
+        self.drift = drift
+        self.last = {part: np.zeros(6) for part in LOAD_PARTS}
 
     @staticmethod
     def velocity(body) -> np.ndarray:
@@ -224,8 +240,10 @@ class PotentialFlowLoads:
         radiation = self.memory.force()
         excitation = np.zeros(6) if self.excitation is None else self.excitation(t)
         drag = np.zeros(6) if self.drag is None else self.drag(body, t)
-        self.last = {"radiation": radiation, "excitation": excitation, "drag": drag}
-        return radiation + excitation + drag
+        drift = np.zeros(6) if self.drift is None else self.drift(body, t)
+        self.last = {"radiation": radiation, "excitation": excitation, "drag": drag,
+                     "drift": drift}
+        return radiation + excitation + drag + drift
 
     def snapshot(self) -> dict:
         return {"memory": self.memory.snapshot()}

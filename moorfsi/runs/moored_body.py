@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from moorfsi.build import build_moored_body, build_multibody
+from moorfsi.hydro.cummins import LOAD_PARTS
 from moorfsi.io.series import read_series
 from moorfsi.io.results import pyplot, write_json
 from moorfsi.mooring.system import DOF_NAMES
@@ -46,8 +47,7 @@ class MooredBodyRun:
                        + [f"fairlead_tension_{n}_N" for n in self.names]}
         if self.hydro is not None:
             self.series["potential_loads.csv"] = (
-                ["t_s"] + [f"{part}_{dof}" for part in ("excitation", "radiation", "drag")
-                           for dof in DOF_NAMES])
+                ["t_s"] + [f"{part}_{dof}" for part in LOAD_PARTS for dof in DOF_NAMES])
 
     @property
     def time(self) -> float:
@@ -76,8 +76,7 @@ class MooredBodyRun:
 
     def _loads_row(self):
         last = self.hydro.last
-        return [[self.time] + [float(v) for part in ("excitation", "radiation", "drag")
-                               for v in last[part]]]
+        return [[self.time] + [float(v) for part in LOAD_PARTS for v in last[part]]]
 
     def steps(self):
         system = self.model.system
@@ -87,7 +86,7 @@ class MooredBodyRun:
             rows = {"body_motion.csv": [self._track(self._row([np.nan] * len(self.names)))]}
             if self.hydro is not None:
                 self.hydro.record(body)          # the velocity at t = 0
-                rows["potential_loads.csv"] = [[0.0] + [0.0] * 18]
+                rows["potential_loads.csv"] = [[0.0] + [0.0] * (6 * len(LOAD_PARTS))]
             yield rows
         while self.step_index < self.n_steps:
             system.step(self.time_step)

@@ -165,26 +165,17 @@ OC4_EXPERIMENT_PERIODS = {"surge": 107.0 / math.sqrt(50), "heave": 17.5 / math.s
                           "pitch": 26.8 / math.sqrt(50)}
 
 
-def _shifted_stiffness(K_ref, d):
-    """A 6x6 stiffness given about a reference point, expressed about the CoG:
-    ``T^T K T`` with ``x_ref = x_cog + theta x d``, ``d`` = reference - CoG (m)."""
-    from moorfsi.rotations import skew
-
-    T = np.eye(6)
-    T[:3, 3:] = -skew(np.asarray(d, float))
-    return T.T @ K_ref @ T
-
-
 def oc4_natural_periods(case, coefficients):
     """Natural periods (s) of surge, heave and pitch: linear eigen-analysis with M + A(omega),
     the case's hydrostatics and the quasi-static mooring stiffness at the equilibrium."""
     from moorfsi.build import system_from_case
+    from moorfsi.build.hydro import stiffness_about_cog
     from moorfsi.hydro.frequency import natural_modes
 
     qs, hydrostatics = system_from_case(case)
     rest = qs.equilibrium(hydrostatics, initial_pose=np.zeros(6))
     cog = np.array(case.body.centre_of_gravity, float)
-    K = _shifted_stiffness(qs.stiffness(rest), -cog) + hydrostatics.stiffness
+    K = stiffness_about_cog(qs.stiffness(rest), -cog) + hydrostatics.stiffness
     mass = case.body.mass
     M = np.zeros((6, 6))
     M[:3, :3] = mass * np.eye(3)
@@ -254,6 +245,12 @@ def oc4_potential(ctx: ValidationContext) -> dict[str, Metric]:
     # the offset from the still-water equilibrium the run starts from (t = 0, at rest:
     # the shorter upstream line holds it 0.017 m upstream of the pose)
     rest_surge = float(col["surge"][0])
+    loads = read_series(out / "run" / "potential_loads.csv")
+    with open(out / "run" / "potential_loads.csv") as f:
+        load_header = f.readline().strip().split(",")
+    in_window = loads[:, 0] >= window_start
+    drift_force = float(np.mean(loads[in_window, load_header.index("drift_surge")]))
+    drag_force = float(np.mean(loads[in_window, load_header.index("drag_surge")]))
     mean_surge = harmonics["surge"].mean - rest_surge
     # frequency-domain check of the first harmonics: RAO x wave first harmonic
     wave = build_wave(case.waves, case.environment.depth, case.environment.gravity)
@@ -319,9 +316,12 @@ def oc4_potential(ctx: ValidationContext) -> dict[str, Metric]:
         f"this 2-core machine shared with other work): {wall:.1f} s.  "
         f"Mean surge over the last {n_last} wave periods, from the still-water equilibrium "
         f"(surge {rest_surge:.4f} m at t = 0): {mean_surge:.4f} m (experiment "
-        f"0.062 m, thesis CFD 0.073 m): linear potential flow has no mean wave drift force "
-        f"(second order), so here the mean offset comes only from the members' quadratic "
-        f"drag; a low value is the expected failure of this model, not a tuning target.  "
+        f"0.062 m, thesis CFD 0.073 m).  The mean wave drift force (second order, far "
+        f"field: Kochin functions of diffraction and of the RAO-weighted radiation, "
+        f"moorfsi.hydro.drift) of the Fenton wave's harmonics is {drift_force:.4f} N, "
+        f"{drift_force / K[0, 0]:.4f} m over the lines' linearised surge stiffness "
+        f"{K[0, 0]:.3f} N/m; the rest of the offset is the members' quadratic drag "
+        f"(mean {drag_force:.4f} N over the window).  "
         f"First-harmonic amplitudes (time domain vs frequency-domain RAO times the "
         f"wave's first harmonic {eta1:.4f} m at the axis): "
         + ", ".join(f"{n} {harmonics[n].amplitude:.4g} vs {fd_amplitudes[n]:.4g}"
@@ -344,6 +344,9 @@ def oc4_potential(ctx: ValidationContext) -> dict[str, Metric]:
                                       goal="within 25 % of the experiment",
                                       met=bool(abs(mean_surge / 0.062 - 1) <= 0.25), unit="m"),
     }
+    metrics["mean_drift_force_N"] = Metric(
+        drift_force, source="far-field mean drift of the wave's harmonics (moorfsi.hydro.drift)",
+        goal="reported", unit="N")
     for name in ("heave", "pitch", "surge"):
         ref = OC4_EXPERIMENT_PERIODS[name]
         metrics[f"{name}_period_s"] = Metric(
