@@ -128,7 +128,7 @@ def build_potential_loads(case, coefficients: HydroCoefficients, wave=None,
     if p.drag_members:
         drag = MemberDrag([(m.end_a, m.end_b, m.diameter, m.cd) for m in p.drag_members],
                           rest_cog(case), np.eye(3), case.environment.water_density,
-                          wave=wave, strip_length=p.drag_strip_length)
+                          wave=wave, strip_length=p.drag_strip_length, wetting=p.drag_wetting)
     drift = None
     if wave is not None and mean_drift_enabled(case):
         drift = mean_drift_load(case, coefficients, wave,

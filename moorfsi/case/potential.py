@@ -99,6 +99,9 @@ class Potential(Strict):
     cache: Annotated[str, Field(min_length=1)] | None = None
     drag_members: list[DragMember] = Field(default_factory=list)
     drag_strip_length: PositiveFloat = 0.05
+    #: which drag strips are wetted: below z = 0 ("still-water") or below the incident
+    #: wave's elevation ("wave-surface": the splash zone's drag, the viscous drift force)
+    drag_wetting: Literal["still-water", "wave-surface"] = "still-water"
     #: the mean (second-order) wave drift force: "far-field" (Maruo's momentum balance of
     #: the Kochin functions, moorfsi.hydro.drift), "none"; default: far-field with
     #: Capytaine, none with WAMIT files (which give no far-field data here)
