@@ -277,6 +277,9 @@ class MultibodySystem:
         #: the mutual blocks C_am A_kl (k != l, global axes) of a coupled stabilisation
         #: added mass (set_coupled_added_mass_estimate): {(name_k, name_l): 6x6}
         self._mutual_estimate: dict[tuple[str, str], np.ndarray] = {}
+        #: the mutual blocks A_kl (k != l, global axes) of a physical added mass shared by
+        #: several bodies (set_mutual_added_mass): {(name_k, name_l): 6x6}
+        self._mutual_physical: dict[tuple[str, str], np.ndarray] = {}
 
     # -------------------------------------------------------------- public API
     def body(self, name: str) -> RigidBody:
@@ -316,6 +319,29 @@ class MultibodySystem:
                 if l != k and scale > 0 and body.prescribed_motion is None and other.prescribed_motion is None:
                     self._mutual_estimate[(body.name, other.name)] = \
                         float(scale) * matrix[6 * k:6 * k + 6, 6 * l:6 * l + 6].copy()
+
+    def set_mutual_added_mass(self, names: Sequence[str], added_mass_global) -> None:
+        """The mutual blocks of a physical added mass that several bodies share (global
+        axes, fixed in space, e.g. the infinite-frequency added mass of bodies solved
+        together by potential flow): the 6N x 6N matrix in the order of ``names`` (each
+        block about the bodies' CoGs; kg, kg m, kg m^2).  Its off-diagonal blocks A_kl
+        enter the mass matrix, so body k feels -A_kl a_l at the new accelerations; the
+        diagonal blocks are each body's own ``added_mass`` (give them to the bodies, with
+        ``added_mass_frame = "global"``).  Prescribed bodies' blocks are ignored."""
+        names = list(names)
+        matrix = np.asarray(added_mass_global, dtype=float)
+        if matrix.shape != (6 * len(names), 6 * len(names)) or not np.all(np.isfinite(matrix)):
+            raise ValueError(f"added_mass_global must be a finite {6 * len(names)}x{6 * len(names)} "
+                             f"matrix for bodies {names}, got shape {matrix.shape}")
+        if len(set(names)) != len(names):
+            raise ValueError(f"names repeat a body: {names}")
+        bodies = [self.body(name) for name in names]
+        self._mutual_physical = {}
+        for k, body in enumerate(bodies):
+            for l, other in enumerate(bodies):
+                if l != k and body.prescribed_motion is None and other.prescribed_motion is None:
+                    self._mutual_physical[(body.name, other.name)] = \
+                        matrix[6 * k:6 * k + 6, 6 * l:6 * l + 6].copy()
 
     def step(self, dt: float, external_forces: Mapping[str, Sequence[float]] | None = None) -> dict:
         """Advance by ``dt`` (s) in ``substeps`` sub-steps and return the new state.
@@ -479,7 +505,8 @@ class MultibodySystem:
         for body in self._free_bodies:
             cols = self._columns[id(body)]
             triplets.add(cols, cols, body.mass_matrix())
-        for (name, other), block in self._mutual_estimate.items():
+        mutual = list(self._mutual_estimate.items()) + list(self._mutual_physical.items())
+        for (name, other), block in mutual:
             body_k, body_l = self.body(name), self.body(other)
             triplets.add(self._columns[id(body_k)], self._columns[id(body_l)],
                          body_k.velocity_transform().T @ block @ body_l.velocity_transform())
@@ -490,8 +517,8 @@ class MultibodySystem:
 
     @property
     def _orientation_dependent_mass(self):
-        return any(b.added_mass is not None or b.added_mass_estimate is not None
-                   for b in self._free_bodies)
+        return bool(self._mutual_physical) or any(
+            b.added_mass is not None or b.added_mass_estimate is not None for b in self._free_bodies)
 
     def _body_loads(self, t, external, correction):
         """Generalised explicit loads on the free bodies at their current state: force

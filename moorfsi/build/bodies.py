@@ -194,13 +194,22 @@ def hinge_misalignment(joint: HingeJoint) -> float:
     return float(np.linalg.norm(joint.misalignment()))
 
 
-def build_multibody(case) -> MultibodyModel:
+def build_multibody(case, base_dir=None, log=None) -> MultibodyModel:
     """The ``[[bodies]]`` of a case with ``[dynamics]``: rigid bodies (hydrostatics, dampers,
     constant forces), joints, springs and the ANCF lines, released from the given poses plus
-    each ``initial_offset`` with every line on its catenary between its ends."""
+    each ``initial_offset`` with every line on its catenary between its ends; with
+    ``hydrodynamics = "potential"`` the bodies that have ``[[potential.shapes]]`` share one
+    radiation-diffraction solution (``moorfsi.build.hydro.build_shared_potential_loads``):
+    their infinite-frequency added mass with its mutual blocks, one radiation memory, the
+    excitation with each one's diffraction onto the others."""
     env = case.environment
     bodies, forces_of = {}, {}
     elements = []
+    potential = coefficients = None
+    if case.hydrodynamics == "potential":
+        from moorfsi.build.hydro import build_shared_potential_loads
+
+        coefficients, potential = build_shared_potential_loads(case, base_dir, log)
     for spec in case.bodies:
         forces = []
         hydro = _hydrostatics(spec, env)
@@ -209,11 +218,16 @@ def build_multibody(case) -> MultibodyModel:
         external = np.array(spec.external_force, dtype=float)
         if np.any(external):
             forces.append(lambda body, t, external=external: external)
+        added_mass = None
+        if potential is not None and spec.name in potential.body_names:
+            forces.append(potential.force_on(spec.name))
+            k = potential.body_names.index(spec.name)
+            added_mass = potential.added_mass_infinite[6 * k:6 * k + 6, 6 * k:6 * k + 6]
         bodies[spec.name] = RigidBody(
             spec.name, spec.mass, spec.inertia, position=spec.cog,
             orientation=rotations.from_euler(*spec.orientation), velocity=spec.velocity,
             angular_velocity=spec.angular_velocity, free_dofs=spec.free_dofs, pivot=spec.pivot,
-            forces=forces)
+            forces=forces, added_mass=added_mass, added_mass_frame="global")
         forces_of[spec.name] = forces
         if spec.damping is not None:
             elements += [DofDamper(bodies[spec.name], i, c) for i, c in enumerate(spec.damping) if c > 0]
@@ -275,5 +289,8 @@ def build_multibody(case) -> MultibodyModel:
     system = MultibodySystem(list(bodies.values()), components=components,
                              joints=list(joints.values()) + line_constraints, elements=elements,
                              gravity=(0, 0, -env.gravity))
+    if potential is not None:
+        system.set_mutual_added_mass(potential.body_names, potential.added_mass_infinite)
+        potential.bind(bodies)
     return MultibodyModel(system, bodies, {name: np.zeros(3) for name in bodies}, line_joints,
-                          joints)
+                          joints, hydro=potential, coefficients=coefficients)

@@ -107,7 +107,8 @@ def cable_estimate(case) -> SizeEstimate:
     length = case.dynamics.element_length
     elements = sum(max(1.0, math.ceil(seg.length / length)) if seg.length / length < 1e18
                    else seg.length / length
-                   for line in case.mooring.lines for seg in line.segments)
+                   for line in (case.mooring.lines if case.mooring is not None else [])
+                   for seg in line.segments)
     return SizeEstimate("ANCF cables", elements, elements * BYTES_PER_CABLE_ELEMENT,
                         "dynamics.element_length")
 

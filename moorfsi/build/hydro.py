@@ -11,8 +11,10 @@ from pathlib import Path
 import numpy as np
 
 from moorfsi.hydro import geometry
-from moorfsi.hydro.coefficients import HydroCoefficients, capytaine_coefficients
-from moorfsi.hydro.cummins import LinearExcitation, PotentialFlowLoads, wave_components
+from moorfsi.hydro.coefficients import (HydroCoefficients, capytaine_coefficients,
+                                        capytaine_multibody_coefficients)
+from moorfsi.hydro.cummins import (LinearExcitation, PotentialFlowLoads, SharedPotentialFlowLoads,
+                                   wave_components)
 from moorfsi.hydro.drag import MemberDrag
 from moorfsi.hydro.drift import MeanDriftLoad, far_field_mean_drift
 from moorfsi.hydro.frequency import response_amplitude_operators
@@ -49,6 +51,67 @@ def headings(case) -> list[float]:
     return [0.0 if case.waves is None else float(case.waves.heading)]
 
 
+def _bem_depth(case) -> float:
+    """Deep water where the depth exceeds half the longest wave of the band (Capytaine then
+    also gives A(inf)); the case's depth (finite-depth Green function) otherwise."""
+    p, env = case.potential, case.environment
+    longest = 2 * math.pi * env.gravity / p.omega_min ** 2
+    return math.inf if env.depth > longest / 2 else env.depth
+
+
+def _cache_dir(case, base_dir):
+    p = case.potential
+    if p.cache is None:
+        return None
+    cache = Path(p.cache)
+    return Path(base_dir) / cache if not cache.is_absolute() and base_dir is not None else cache
+
+
+def _global_shape(spec):
+    """A ``[[potential.shapes]]`` entry of a ``[[bodies]]`` case: global axes as given."""
+    if spec.type == "column":
+        return geometry.Column(tuple(tuple(section) for section in spec.sections),
+                               spec.centre[0], spec.centre[1])
+    return geometry.Box(spec.length, spec.width, spec.height, tuple(spec.centre))
+
+
+def build_shared_potential_loads(case, base_dir=None, log=None):
+    """(coefficients, SharedPotentialFlowLoads) of the ``[[bodies]]`` that have shapes,
+    solved together by Capytaine (cached), with the case's wave and each body's member
+    drag."""
+    from moorfsi.build.waves import build_wave
+    from moorfsi.rotations import from_euler, to_matrix
+
+    p, env = case.potential, case.environment
+    specs = [spec for spec in case.bodies if any(s.body == spec.name for s in p.shapes)]
+    parts = []
+    for spec in specs:
+        vertices, faces = geometry.wetted_mesh([_global_shape(s) for s in p.shapes
+                                                if s.body == spec.name], p.panel_size)
+        parts.append((spec.name, vertices, faces, np.asarray(spec.cog, float), spec.mass))
+    options = dict(headings=headings(case), density=env.water_density, gravity=env.gravity,
+                   depth=_bem_depth(case), cache_dir=_cache_dir(case, base_dir), lid=p.lid, log=log)
+    if len(parts) == 1:
+        name, vertices, faces, cog, mass = parts[0]
+        coefficients = capytaine_coefficients(vertices, faces, frequencies(case), reference=cog,
+                                              mass=mass, **options)
+        coefficients.body_names = [name]
+    else:
+        coefficients = capytaine_multibody_coefficients(parts, frequencies(case), **options)
+    wave = None if case.waves is None else build_wave(case.waves, env.depth, env.gravity, base_dir)
+    drags = {}
+    for spec in specs:
+        members = [(m.end_a, m.end_b, m.diameter, m.cd) for m in p.drag_members if m.body == spec.name]
+        if members:
+            drags[spec.name] = MemberDrag(members, spec.cog, to_matrix(from_euler(*spec.orientation)),
+                                          env.water_density, wave=wave,
+                                          strip_length=p.drag_strip_length, wetting=p.drag_wetting)
+    excitation = None if wave is None else LinearExcitation(coefficients, wave)
+    return coefficients, SharedPotentialFlowLoads(coefficients, case.dynamics.time_step,
+                                                  memory=p.memory, excitation=excitation,
+                                                  drags=drags)
+
+
 def build_coefficients(case, base_dir=None, log=None) -> HydroCoefficients:
     """Capytaine (cached) or WAMIT coefficients of the case's body about its CoG."""
     p, env = case.potential, case.environment
@@ -61,19 +124,11 @@ def build_coefficients(case, base_dir=None, log=None) -> HydroCoefficients:
                           ulen=p.wamit_length, depth=depth, reference=rest_cog(case),
                           volume=case.body.hydrostatics.displaced_volume)
     vertices, faces = geometry.wetted_mesh(potential_shapes(case), p.panel_size)
-    # deep water where the depth exceeds half the longest wave: Capytaine then also gives
-    # A(inf); the finite-depth Green function otherwise
-    longest = 2 * math.pi * env.gravity / p.omega_min ** 2
-    bem_depth = math.inf if depth > longest / 2 else depth
-    cache = None
-    if p.cache is not None:
-        cache = Path(p.cache)
-        if not cache.is_absolute() and base_dir is not None:
-            cache = Path(base_dir) / cache
     return capytaine_coefficients(vertices, faces, frequencies(case), headings=headings(case),
                                   reference=rest_cog(case), mass=case.body.mass,
                                   density=env.water_density, gravity=env.gravity,
-                                  depth=bem_depth, cache_dir=cache, lid=p.lid, log=log)
+                                  depth=_bem_depth(case), cache_dir=_cache_dir(case, base_dir),
+                                  lid=p.lid, log=log)
 
 
 def stiffness_about_cog(stiffness, reference_minus_cog) -> np.ndarray:

@@ -285,18 +285,53 @@ class Case(MultibodySections):
                             "([[potential.shapes]] with panel_size, or wamit = 'prefix')")
         else:
             problems += self.potential.frequency_problems(self.environment.gravity)
-        if self.bodies:
-            problems.append("hydrodynamics = 'potential': the single [body] only for now; "
-                            "[[bodies]] are not supported")
         if self.fluid is not None:
             problems.append("hydrodynamics = 'potential' replaces [fluid]; remove the [fluid] "
                             "table or use hydrodynamics = 'cfd'")
+        if self.bodies:
+            return problems + self._potential_bodies_problems()
+        if self.potential is not None:
+            named = [f"potential.shapes.{i}" for i, shape in enumerate(self.potential.shapes or [])
+                     if shape.body is not None]
+            named += [f"potential.drag_members.{i}" for i, member in
+                      enumerate(self.potential.drag_members) if member.body is not None]
+            if named:
+                problems.append(f"{', '.join(named)}: body = ... names one of [[bodies]]; with the "
+                                "single [body] leave it out")
         if self.dynamics is None or self.body.inertia is None:
             problems.append("hydrodynamics = 'potential' runs a free body: it needs [dynamics] "
                             "and body.inertia (kind = 'moored-body')")
         if any(self.body.pose[3:]):
             problems.append(f"body.pose = {self.body.pose}: hydrodynamics = 'potential' "
                             "meshes the body at zero roll, pitch and yaw")
+        return problems
+
+    def _potential_bodies_problems(self) -> list[str]:
+        """[[bodies]] with potential flow: shapes and drag members name existing bodies."""
+        p = self.potential
+        if p is None:
+            return []
+        problems = []
+        names = [b.name for b in self.bodies]
+        if p.wamit is not None:
+            problems.append("potential.wamit: WAMIT files hold one body; [[bodies]] need "
+                            "[[potential.shapes]] with body = ... (Capytaine solves them together)")
+        if p.restoring == "mesh":
+            problems.append("potential.restoring = 'mesh': with [[bodies]] each body's restoring is "
+                            "its own hydrostatics table; allowed: restoring = 'case'")
+        if p.mean_drift == "far-field":
+            problems.append("potential.mean_drift = 'far-field': the far field gives the whole "
+                            "group's mean force, not each body's; allowed with [[bodies]]: 'none'")
+        for i, shape in enumerate(p.shapes or []):
+            if shape.body not in names:
+                problems.append(f"potential.shapes.{i}.body = {shape.body!r}: with [[bodies]] every "
+                                f"shape names its body; allowed: {', '.join(names)}")
+        for i, member in enumerate(p.drag_members):
+            if member.body not in names:
+                problems.append(f"potential.drag_members.{i}.body = {member.body!r}: with [[bodies]] "
+                                f"every member names its body; allowed: {', '.join(names)}")
+        if self.dynamics is None:
+            problems.append("hydrodynamics = 'potential' with [[bodies]] needs [dynamics]")
         return problems
 
     @model_validator(mode="after")

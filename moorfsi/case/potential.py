@@ -15,6 +15,11 @@ checked).  ``memory`` (s): the length of the radiation memory; ``restoring``: th
 hydrostatic stiffness of the case's ``[body.hydrostatics]`` ("case", default, so the
 moorings and the statics are those of the CFD runs) or of the mesh ("mesh");
 ``[[potential.drag_members]]``: Morison drag on slender members (global axes at the pose).
+
+With ``[[bodies]]`` (several bodies solved together, each one's motion radiating onto the
+others) every shape and drag member names its body (``body = "name"``) and is in global
+axes at the bodies' given poses; the bodies' own ``hydrostatics`` tables are their
+restoring ("case") or the mesh's ("mesh").
 """
 
 from __future__ import annotations
@@ -34,6 +39,8 @@ class ShapeSpec(Strict):
     (One model rather than a tagged union, so an error names the key as written.)"""
 
     type: Literal["column", "box"]
+    #: the [[bodies]] entry the shape belongs to (with [[bodies]] only)
+    body: Annotated[str, Field(min_length=1)] | None = None
     sections: Annotated[list[Annotated[list[FiniteFloat], Field(min_length=3, max_length=3)]],
                         Field(min_length=1, max_length=20)] | None = None
     centre: Annotated[list[FiniteFloat], Field(min_length=2, max_length=3)] | None = None
@@ -79,6 +86,8 @@ class ShapeSpec(Strict):
 
 
 class DragMember(Strict):
+    #: the [[bodies]] entry the member belongs to (with [[bodies]] only)
+    body: Annotated[str, Field(min_length=1)] | None = None
     end_a: Vector3
     end_b: Vector3
     diameter: PositiveFloat

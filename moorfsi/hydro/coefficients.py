@@ -73,6 +73,10 @@ class HydroCoefficients:
     kochin_diffraction: np.ndarray | None = None
     kochin_radiation: np.ndarray | None = None
     wavenumbers: np.ndarray | None = None
+    #: the DOFs' names, six per body (Capytaine's "name__Surge" for several bodies)
+    dof_names: list = field(default_factory=lambda: list(DOFS))
+    #: the bodies, in the order of their DOFs; ``reference`` is then (n_bodies, 3)
+    body_names: list = field(default_factory=lambda: ["body"])
     source: str = ""
     info: dict = field(default_factory=dict)
 
@@ -96,23 +100,31 @@ class HydroCoefficients:
         self.headings = np.atleast_1d(np.asarray(self.headings, float))
         self.stiffness = np.asarray(self.stiffness, float)
         self.reference = np.asarray(self.reference, float)
-        n = self.omegas.size
-        for name, shape in (("added_mass", (n, 6, 6)), ("damping", (n, 6, 6)),
-                            ("excitation", (n, self.headings.size, 6)), ("stiffness", (6, 6))):
+        n, d = self.omegas.size, 6 * len(self.body_names)
+        self.dof_names, self.body_names = list(self.dof_names), list(self.body_names)
+        if len(self.dof_names) != d:
+            raise ValueError(f"dof_names: {len(self.dof_names)} names for {d} DOFs "
+                             f"({len(self.body_names)} bodies)")
+        for name, shape in (("added_mass", (n, d, d)), ("damping", (n, d, d)),
+                            ("excitation", (n, self.headings.size, d)), ("stiffness", (d, d))):
             if getattr(self, name).shape != shape:
                 raise ValueError(f"{name}: shape {getattr(self, name).shape}, expected {shape}")
 
+    @property
+    def n_dofs(self) -> int:
+        return 6 * len(self.body_names)
+
     # ---------------------------------------------------------------- interpolation
     def excitation_at(self, omegas, heading: float = 0.0) -> np.ndarray:
-        """X (len(omegas), 6) at the given frequencies (rad/s) and heading (rad): linear
+        """X (len(omegas), n_dofs) at the given frequencies (rad/s) and heading (rad): linear
         interpolation of the real and imaginary parts in frequency, nearest heading; zero
         outside the solved band, where the caller is told by :meth:`band_warning`."""
         omegas = np.atleast_1d(np.asarray(omegas, float))
         diff = np.angle(np.exp(1j * (self.headings - heading)))
         j = int(np.argmin(np.abs(diff)))
         X = self.excitation[:, j, :]
-        out = np.empty((omegas.size, 6), complex)
-        for i in range(6):
+        out = np.empty((omegas.size, self.n_dofs), complex)
+        for i in range(self.n_dofs):
             out[:, i] = (np.interp(omegas, self.omegas, X[:, i].real, left=np.nan, right=0.0)
                          + 1j * np.interp(omegas, self.omegas, X[:, i].imag, left=np.nan, right=0.0))
         # below the band: the long-wave limit is the hydrostatic force, take the lowest
@@ -137,7 +149,8 @@ class HydroCoefficients:
             if getattr(self, k) is not None:
                 arrays[k] = getattr(self, k)
         meta = {"volume": self.volume, "density": self.density, "gravity": self.gravity,
-                "depth": self.depth, "source": self.source, "info": self.info, "format": FORMAT}
+                "depth": self.depth, "source": self.source, "info": self.info, "format": FORMAT,
+                "dof_names": self.dof_names, "body_names": self.body_names}
         tmp = path.with_name(path.name + f".tmp{os.getpid()}")
         with open(tmp, "wb") as f:
             np.savez(f, meta=json.dumps(meta), **arrays)
@@ -148,14 +161,18 @@ class HydroCoefficients:
         with np.load(path, allow_pickle=False) as data:
             meta = json.loads(str(data["meta"]))
             arrays = {k: data[k] for k in data.files if k != "meta"}
+        if meta.get("format") != FORMAT:
+            raise ValueError(f"{path}: cache format {meta.get('format')}, expected {FORMAT}")
         return cls(volume=meta["volume"], density=meta["density"], gravity=meta["gravity"],
                    depth=meta["depth"], source=meta["source"], info=meta.get("info", {}),
-                   **arrays)
+                   dof_names=meta.get("dof_names", list(DOFS)),
+                   body_names=meta.get("body_names", ["body"]), **arrays)
 
 
 def _interp_matrix(omegas, values, omega):
     flat = values.reshape(len(omegas), -1)
-    return np.array([np.interp(omega, omegas, column) for column in flat.T]).reshape(6, 6)
+    d = values.shape[-1]
+    return np.array([np.interp(omega, omegas, column) for column in flat.T]).reshape(d, d)
 
 
 def default_cache_dir() -> Path:
@@ -178,6 +195,110 @@ def cache_key(vertices, faces, omegas, headings, reference, mass, density, gravi
     return digest.hexdigest()
 
 
+def _read_cache(path: Path, use_cache: bool):
+    if use_cache and path.exists():
+        try:
+            coefficients = HydroCoefficients.load(path)
+            coefficients.info["cache"] = f"read {path}"
+            return coefficients
+        except (OSError, ValueError, KeyError):
+            pass        # a damaged cache file: solve again and overwrite it
+    return None
+
+
+def _floating_body(cpt, vertices, faces, reference, mass, omega_max: float, lid: bool, name=None):
+    """A Capytaine rigid body about ``reference`` (its CoG), with a lid on the waterplane
+    (removes the interior problem's irregular frequencies) if ``lid``."""
+    # (a ReflectionSymmetricMesh about y = 0 gave the same numbers, no faster: measured
+    # 10.5 s vs 9.0 s for 708 OC4 panels at 3 frequencies, Capytaine 3.0)
+    mesh = cpt.Mesh(vertices=np.asarray(vertices, float), faces=np.asarray(faces, int))
+    lid_mesh = None
+    if lid:
+        with np.errstate(invalid="ignore"):
+            z_lid = float(mesh.lowest_lid_position(omega_max=omega_max))
+        # (NaN when no depth keeps the lid's own irregular frequencies above the band)
+        lid_mesh = mesh.generate_lid(z=z_lid if math.isfinite(z_lid) else 0.0)
+    kwargs = {} if name is None else {"name": name}
+    return cpt.FloatingBody(mesh, lid_mesh=lid_mesh,
+                            dofs=cpt.rigid_body_dofs(rotation_center=tuple(reference)),
+                            center_of_mass=tuple(reference),
+                            mass=None if mass is None else float(mass), **kwargs)
+
+
+def _bem_solve(cpt, body, dof_names, omegas, headings, density, gravity, depth,
+               kochin_reference=None) -> dict:
+    """Radiation and diffraction of ``body`` (its DOFs ``dof_names``): A, B (n, d, d) in our
+    [influenced, radiating] order, A(inf) (deep water), Froude-Krylov and diffraction
+    forces (n, n_headings, d) and, about ``kochin_reference`` (x, y) if given, the Kochin
+    functions."""
+    import xarray as xr
+    from capytaine.io.xarray import assemble_dataset, problems_from_dataset
+    from capytaine.post_pro.kochin import compute_kochin
+
+    cpt.set_logging("ERROR")
+    finite = math.isfinite(depth)
+    frequencies = list(omegas) + ([] if finite else [math.inf])
+    problems = xr.Dataset(coords={"omega": frequencies, "wave_direction": list(headings),
+                                  "radiating_dof": list(dof_names),
+                                  "water_depth": [depth if finite else math.inf],
+                                  "rho": [density], "g": [gravity]})
+    # solved with their sources kept, for the Kochin functions (the same solve, the
+    # indirect method, that fill_dataset does)
+    results = cpt.BEMSolver().solve_all(problems_from_dataset(problems, body),
+                                        keep_details=kochin_reference is not None,
+                                        progress_bar=False)
+    dataset = assemble_dataset(results)
+    dims = ("omega", "radiating_dof", "influenced_dof")
+    ds = dataset.squeeze(drop=True) if not {"water_depth", "rho", "g"}.isdisjoint(dataset.dims) else dataset
+
+    def matrix(name, omega_values):
+        da = ds[name].sel(omega=omega_values, radiating_dof=list(dof_names),
+                          influenced_dof=list(dof_names))
+        # Capytaine's A[radiating, influenced]: the force on ``influenced`` by motion of
+        # ``radiating``; our A[i, j] = force on i per acceleration of j
+        return np.transpose(da.transpose(*dims).values, (0, 2, 1))
+
+    def vector(name):
+        da = ds[name].sel(omega=list(omegas), influenced_dof=list(dof_names))
+        return da.transpose("omega", "wave_direction", "influenced_dof").values
+
+    out = {"added_mass": matrix("added_mass", list(omegas)),
+           "damping": matrix("radiation_damping", list(omegas)),
+           "added_mass_infinite": None if finite else matrix("added_mass", [math.inf])[0],
+           "froude_krylov": vector("Froude_Krylov_force"),
+           "diffraction": vector("diffraction_force")}
+    if kochin_reference is not None:
+        angles = np.arange(KOCHIN_ANGLES) * 2 * math.pi / KOCHIN_ANGLES
+        index = {w: i for i, w in enumerate(omegas)}
+        heading_index = {float(b): i for i, b in enumerate(headings)}
+        kochin_diffraction = np.zeros((len(omegas), len(headings), angles.size), complex)
+        kochin_radiation = np.zeros((len(omegas), len(dof_names), angles.size), complex)
+        wavenumbers = np.zeros(len(omegas))
+        for result in results:
+            omega = float(result.omega)
+            if not math.isfinite(omega) or omega not in index:
+                continue
+            i = index[omega]
+            wavenumbers[i] = result.wavenumber
+            kochin = compute_kochin(result, angles, ref_point=tuple(kochin_reference))
+            if isinstance(result.problem, cpt.RadiationProblem):
+                kochin_radiation[i, list(dof_names).index(result.problem.radiating_dof)] = kochin
+            else:
+                kochin_diffraction[i, heading_index[float(result.problem.wave_direction)]] = kochin
+        out.update(kochin_angles=angles, kochin_diffraction=kochin_diffraction,
+                   kochin_radiation=kochin_radiation, wavenumbers=wavenumbers)
+    return out
+
+
+def _import_capytaine():
+    try:
+        import capytaine as cpt
+        import xarray  # noqa: F401
+    except ImportError:
+        raise missing_extra("Capytaine") from None
+    return cpt
+
+
 def capytaine_coefficients(vertices, faces, omegas, *, headings=(0.0,), reference=(0.0, 0.0, 0.0),
                            mass: float | None = None, density: float = 1000.0,
                            gravity: float = 9.81, depth: float = math.inf,
@@ -188,11 +309,7 @@ def capytaine_coefficients(vertices, faces, omegas, *, headings=(0.0,), referenc
     (rad/s), waves of ``headings`` (rad), by Capytaine; read from / written to the cache
     (``cache_dir``, default :func:`default_cache_dir`).  ``mass`` (kg, default the
     displaced mass) enters the roll/pitch stiffness through the weight's moment."""
-    try:
-        import capytaine as cpt
-        import xarray as xr
-    except ImportError:
-        raise missing_extra("Capytaine") from None
+    cpt = _import_capytaine()
     omegas = np.asarray(omegas, float)
     headings = np.atleast_1d(np.asarray(headings, float))
     reference = np.asarray(reference, float)
@@ -201,76 +318,13 @@ def capytaine_coefficients(vertices, faces, omegas, *, headings=(0.0,), referenc
                     -1.0 if mass is None else mass, density, gravity,
                     depth if finite else -1.0, f"{cpt.__version__}-lid{int(lid)}")
     path = Path(cache_dir or default_cache_dir()) / f"{key}.npz"
-    if use_cache and path.exists():
-        try:
-            coefficients = HydroCoefficients.load(path)
-            coefficients.info["cache"] = f"read {path}"
-            return coefficients
-        except (OSError, ValueError, KeyError):
-            pass        # a damaged cache file: solve again and overwrite it
-    cpt.set_logging("ERROR")
+    cached = _read_cache(path, use_cache)
+    if cached is not None:
+        return cached
     start = time.perf_counter()
-    # (a ReflectionSymmetricMesh about y = 0 gave the same numbers, no faster: measured
-    # 10.5 s vs 9.0 s for 708 OC4 panels at 3 frequencies, Capytaine 3.0)
-    mesh = cpt.Mesh(vertices=np.asarray(vertices, float), faces=np.asarray(faces, int))
-    # a lid on the waterplane removes the irregular frequencies of the interior problem
-    if lid:
-        with np.errstate(invalid="ignore"):
-            z_lid = float(mesh.lowest_lid_position(omega_max=float(np.max(omegas))))
-        # (NaN when no depth keeps the lid's own irregular frequencies above the band)
-        lid = mesh.generate_lid(z=z_lid if math.isfinite(z_lid) else 0.0)
-    else:
-        lid = None
-    body = cpt.FloatingBody(mesh, lid_mesh=lid, dofs=cpt.rigid_body_dofs(rotation_center=tuple(reference)),
-                            center_of_mass=tuple(reference),
-                            mass=None if mass is None else float(mass))
-    frequencies = list(omegas) + ([] if finite else [math.inf])
-    problems = xr.Dataset(coords={"omega": frequencies, "wave_direction": list(headings),
-                                  "radiating_dof": list(DOFS),
-                                  "water_depth": [depth if finite else math.inf],
-                                  "rho": [density], "g": [gravity]})
-    from capytaine.io.xarray import assemble_dataset, problems_from_dataset
-    from capytaine.post_pro.kochin import compute_kochin
-
-    # solved with their sources kept, for the Kochin functions (the same solve, the
-    # indirect method, that fill_dataset does)
-    results = cpt.BEMSolver().solve_all(problems_from_dataset(problems, body), keep_details=True,
-                                        progress_bar=False)
-    dataset = assemble_dataset(results)
-    angles = np.arange(KOCHIN_ANGLES) * 2 * math.pi / KOCHIN_ANGLES
-    index = {w: i for i, w in enumerate(omegas)}
-    kochin_diffraction = np.zeros((omegas.size, headings.size, angles.size), complex)
-    kochin_radiation = np.zeros((omegas.size, 6, angles.size), complex)
-    wavenumbers = np.zeros(omegas.size)
-    heading_index = {float(b): i for i, b in enumerate(headings)}
-    for result in results:
-        omega = float(result.omega)
-        if not math.isfinite(omega) or omega not in index:
-            continue
-        i = index[omega]
-        wavenumbers[i] = result.wavenumber
-        kochin = compute_kochin(result, angles, ref_point=tuple(reference[:2]))
-        if isinstance(result.problem, cpt.RadiationProblem):
-            kochin_radiation[i, DOFS.index(result.problem.radiating_dof)] = kochin
-        else:
-            kochin_diffraction[i, heading_index[float(result.problem.wave_direction)]] = kochin
-    dims = ("omega", "radiating_dof", "influenced_dof")
-    ds = dataset.squeeze(drop=True) if not {"water_depth", "rho", "g"}.isdisjoint(dataset.dims) else dataset
-
-    def matrix(name, omega_values):
-        da = ds[name].sel(omega=omega_values, radiating_dof=list(DOFS), influenced_dof=list(DOFS))
-        # Capytaine's A[radiating, influenced]: the force on ``influenced`` by motion of
-        # ``radiating``; our A[i, j] = force on i per acceleration of j
-        return np.transpose(da.transpose(*dims).values, (0, 2, 1))
-
-    def vector(name):
-        da = ds[name].sel(omega=list(omegas), influenced_dof=list(DOFS))
-        return da.transpose("omega", "wave_direction", "influenced_dof").values
-
-    A = matrix("added_mass", list(omegas))
-    B = matrix("radiation_damping", list(omegas))
-    A_inf = None if finite else matrix("added_mass", [math.inf])[0]
-    fk, diffraction = vector("Froude_Krylov_force"), vector("diffraction_force")
+    body = _floating_body(cpt, vertices, faces, reference, mass, float(np.max(omegas)), lid)
+    arrays = _bem_solve(cpt, body, DOFS, omegas, headings, density, gravity, depth,
+                        kochin_reference=reference[:2])
     if mass is None:
         mass = density * body.mesh.volume
     body.mass = float(mass)
@@ -278,17 +332,75 @@ def capytaine_coefficients(vertices, faces, omegas, *, headings=(0.0,), referenc
                            float)
     wall = time.perf_counter() - start
     coefficients = HydroCoefficients(
-        omegas=omegas, added_mass=A, damping=B, excitation=fk + diffraction, headings=headings,
-        stiffness=stiffness, reference=reference, volume=float(body.mesh.volume),
-        density=density, gravity=gravity, depth=depth if finite else math.inf,
-        froude_krylov=fk, diffraction=diffraction, added_mass_infinite=A_inf,
-        kochin_angles=angles, kochin_diffraction=kochin_diffraction,
-        kochin_radiation=kochin_radiation, wavenumbers=wavenumbers,
+        omegas=omegas, excitation=arrays["froude_krylov"] + arrays["diffraction"],
+        headings=headings, stiffness=stiffness, reference=reference,
+        volume=float(body.mesh.volume), density=density, gravity=gravity,
+        depth=depth if finite else math.inf,
         source=f"capytaine {cpt.__version__}, {len(faces)} panels",
-        info={"panels": int(len(faces)), "solve_wall_s": round(wall, 3), "cache": f"wrote {path}"})
+        info={"panels": int(len(faces)), "solve_wall_s": round(wall, 3), "cache": f"wrote {path}"},
+        **arrays)
     if use_cache:
         coefficients.save(path)
     if log is not None:
-        log(f"Capytaine: {len(faces)} panels, {len(frequencies)} frequencies x "
+        log(f"Capytaine: {len(faces)} panels, {len(omegas) + (0 if finite else 1)} frequencies x "
+            f"{len(headings)} headings in {wall:.1f} s; cached as {path}")
+    return coefficients
+
+
+def capytaine_multibody_coefficients(parts, omegas, *, headings=(0.0,), density: float = 1000.0,
+                                     gravity: float = 9.81, depth: float = math.inf,
+                                     cache_dir: Path | None = None, use_cache: bool = True,
+                                     lid: bool = True, log=None) -> HydroCoefficients:
+    """The coefficients of several bodies solved together, so that each one's motion
+    radiates onto the others and each diffracts the waves onto the others: ``parts`` is a
+    list of ``(name, vertices, faces, reference, mass)`` (each wetted mesh in global axes,
+    about its own CoG ``reference``).  The DOFs are the six of each part in turn
+    (``dof_names`` "name__Surge", ...); A, B are 6N x 6N with the mutual blocks, X is 6N
+    per heading, the stiffness is block-diagonal (each body's own hydrostatics); no Kochin
+    functions (the far field's mean drift is the whole group's, not each body's)."""
+    cpt = _import_capytaine()
+    omegas = np.asarray(omegas, float)
+    headings = np.atleast_1d(np.asarray(headings, float))
+    finite = math.isfinite(depth)
+    names = [part[0] for part in parts]
+    if len(set(names)) != len(names) or len(names) < 2:
+        raise ValueError(f"multibody coefficients need two or more distinct bodies, got {names}")
+    digest = hashlib.sha256("|".join(names).encode())
+    for name, vertices, faces, reference, mass in parts:
+        digest.update(cache_key(vertices, faces, omegas, headings, reference,
+                                -1.0 if mass is None else mass, density, gravity,
+                                depth if finite else -1.0, f"{cpt.__version__}-lid{int(lid)}").encode())
+    path = Path(cache_dir or default_cache_dir()) / f"multi-{digest.hexdigest()}.npz"
+    cached = _read_cache(path, use_cache)
+    if cached is not None:
+        return cached
+    start = time.perf_counter()
+    bodies, stiffness, volume, panels = [], np.zeros((6 * len(parts), 6 * len(parts))), 0.0, 0
+    for k, (name, vertices, faces, reference, mass) in enumerate(parts):
+        body = _floating_body(cpt, vertices, faces, reference, mass, float(np.max(omegas)), lid,
+                              name=name)
+        body.mass = float(density * body.mesh.volume if mass is None else mass)
+        stiffness[6 * k:6 * k + 6, 6 * k:6 * k + 6] = np.asarray(
+            body.compute_hydrostatic_stiffness(rho=density, g=gravity).values, float)
+        volume += float(body.mesh.volume)
+        panels += len(faces)
+        bodies.append(body)
+    group = cpt.FloatingBody.join_bodies(*bodies)
+    dof_names = [f"{name}__{dof}" for name in names for dof in DOFS]
+    arrays = _bem_solve(cpt, group, dof_names, omegas, headings, density, gravity, depth)
+    wall = time.perf_counter() - start
+    coefficients = HydroCoefficients(
+        omegas=omegas, excitation=arrays["froude_krylov"] + arrays["diffraction"],
+        headings=headings, stiffness=stiffness,
+        reference=np.array([part[3] for part in parts], float), volume=volume,
+        density=density, gravity=gravity, depth=depth if finite else math.inf,
+        dof_names=dof_names, body_names=names,
+        source=f"capytaine {cpt.__version__}, {len(parts)} bodies, {panels} panels",
+        info={"panels": panels, "solve_wall_s": round(wall, 3), "cache": f"wrote {path}"},
+        **arrays)
+    if use_cache:
+        coefficients.save(path)
+    if log is not None:
+        log(f"Capytaine: {len(parts)} bodies, {panels} panels, {len(omegas)} frequencies x "
             f"{len(headings)} headings in {wall:.1f} s; cached as {path}")
     return coefficients

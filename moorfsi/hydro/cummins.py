@@ -49,21 +49,23 @@ def _cos_integral(omega0, omega1, b0, b1, t):
 
 
 def retardation_function(omegas, damping, times, tail: float | None = None) -> np.ndarray:
-    """K(t) (len(times), 6, 6) from B(omega) (n, 6, 6) at ``omegas`` (rad/s): B linear
+    """K(t) (len(times), d, d) from B(omega) (n, d, d) at ``omegas`` (rad/s): B linear
     between the frequencies, from B(omega_0) linearly down to B(0) = 0 (radiation
     vanishes at zero frequency; the lowest frequency should be low enough that this
     interval carries little damping) and falling linearly to zero over ``tail`` rad/s (default
     the last frequency step times 3) above the last one."""
     omegas = np.asarray(omegas, float)
-    B = np.asarray(damping, float).reshape(len(omegas), 36)
+    B = np.asarray(damping, float)
+    d = B.shape[-1]
+    B = B.reshape(len(omegas), d * d)
     tail = 3 * (omegas[-1] - omegas[-2]) if tail is None else float(tail)
     w = np.concatenate([[0.0], omegas, [omegas[-1] + tail]])
-    b = np.concatenate([np.zeros((1, 36)), B, np.zeros((1, 36))])   # B(0) = 0
+    b = np.concatenate([np.zeros((1, d * d)), B, np.zeros((1, d * d))])   # B(0) = 0
     t = np.asarray(times, float)[:, None]
-    K = np.zeros((t.shape[0], 36))
+    K = np.zeros((t.shape[0], d * d))
     for i in range(len(w) - 1):
         K += _cos_integral(w[i], w[i + 1], b[i][None, :], b[i + 1][None, :], t)
-    return (2.0 / math.pi) * K.reshape(-1, 6, 6)
+    return (2.0 / math.pi) * K.reshape(-1, d, d)
 
 
 def infinite_frequency_added_mass(coefficients, memory: float, dt: float) -> np.ndarray:
@@ -87,7 +89,7 @@ def infinite_frequency_added_mass(coefficients, memory: float, dt: float) -> np.
 
 class RadiationMemory:
     """The radiation force ``-int_0^t K(t - tau) u(tau) dtau`` on a uniform grid of step
-    ``dt`` (s), ``u`` the 6 body velocities (global axes, angular velocity in rad/s),
+    ``dt`` (s), ``u`` the body velocities (6 per body, global axes, angular velocity in rad/s),
     truncated at ``len(kernel) dt``.  :meth:`record` appends the velocity after each step.
 
     :meth:`force` is the force at the middle of the coming step, ``t_n + dt/2``, by the
@@ -99,9 +101,10 @@ class RadiationMemory:
     def __init__(self, kernel, dt: float):
         self.dt = float(dt)
         kernel = np.asarray(kernel, float)[::-1]                          # oldest first
-        # (6, n*6): the convolution is one matrix-vector product
-        self.kernel = np.ascontiguousarray(kernel.transpose(1, 0, 2).reshape(6, -1))
-        self.history = np.zeros((len(kernel), 6))             # u(t - (n-1) dt) .. u(t)
+        d = kernel.shape[-1]
+        # (d, n*d): the convolution is one matrix-vector product
+        self.kernel = np.ascontiguousarray(kernel.transpose(1, 0, 2).reshape(d, -1))
+        self.history = np.zeros((len(kernel), d))             # u(t - (n-1) dt) .. u(t)
         self.count = 0
 
     def record(self, velocity) -> None:
@@ -111,7 +114,7 @@ class RadiationMemory:
 
     def force(self) -> np.ndarray:
         if self.count == 0:
-            return np.zeros(6)
+            return np.zeros(self.history.shape[1])
         n = len(self.history)
         weights = np.full(n, self.dt)
         if self.count <= n:
@@ -180,7 +183,7 @@ class LinearExcitation:
         omegas, amplitude, headings, self.ramp, self.kind = wave_components(
             wave, coefficients.gravity, coefficients.depth, origin, max_harmonics)
         self.omegas = omegas
-        X = np.zeros((omegas.size, 6), complex)
+        X = np.zeros((omegas.size, coefficients.n_dofs), complex)
         for heading in np.unique(headings):
             mask = headings == heading
             X[mask] = coefficients.excitation_at(omegas[mask], heading)
@@ -250,3 +253,59 @@ class PotentialFlowLoads:
 
     def restore(self, state) -> None:
         self.memory.restore(state["memory"])
+
+
+class SharedPotentialFlowLoads:
+    """The Cummins loads of several bodies solved together (``coefficients`` with six DOFs
+    per body, ``coefficients.body_names``): one radiation memory over all their velocities,
+    so each body's motion radiates onto the others, and one excitation, each body's part
+    with the others' diffraction in it.  :meth:`bind` gives it the bodies (``{name:
+    RigidBody}``); :meth:`force_on` is a body's force callback (its slice of the shared
+    loads plus its own quadratic drag, ``drags[name]``); :meth:`record` after every step
+    records all velocities.  ``added_mass_infinite`` is 6N x 6N: its diagonal blocks are
+    the bodies' own added mass, the others ``MultibodySystem.set_mutual_added_mass``."""
+
+    def __init__(self, coefficients, dt: float, memory: float = 20.0, excitation=None,
+                 drags=None):
+        self.shared = PotentialFlowLoads(coefficients, dt, memory=memory, excitation=excitation)
+        self.coefficients = coefficients
+        self.body_names = list(coefficients.body_names)
+        self.drags = dict(drags or {})
+        unknown = sorted(set(self.drags) - set(self.body_names))
+        if unknown:
+            raise ValueError(f"drag on {unknown}: not among the bodies {self.body_names}")
+        self.added_mass_infinite = self.shared.added_mass_infinite
+        self.bodies = []
+        self.last = {name: {part: np.zeros(6) for part in LOAD_PARTS} for name in self.body_names}
+
+    def bind(self, bodies) -> None:
+        self.bodies = [bodies[name] for name in self.body_names]
+
+    def record(self, *_) -> None:
+        if not self.bodies:
+            raise RuntimeError("SharedPotentialFlowLoads.bind(bodies) first")
+        self.shared.memory.record(np.concatenate([PotentialFlowLoads.velocity(b) for b in self.bodies]))
+
+    def force_on(self, name: str):
+        k = self.body_names.index(name)
+        rows = slice(6 * k, 6 * k + 6)
+        drag_of = self.drags.get(name)
+
+        def force(body, t):
+            if self.shared.memory.count == 0:
+                self.record()           # the initial velocities, at t = 0
+            radiation = self.shared.memory.force()[rows]
+            excitation = (np.zeros(6) if self.shared.excitation is None
+                          else self.shared.excitation(t)[rows])
+            drag = np.zeros(6) if drag_of is None else drag_of(body, t)
+            self.last[name] = {"radiation": radiation, "excitation": excitation, "drag": drag,
+                               "drift": np.zeros(6)}
+            return radiation + excitation + drag
+
+        return force
+
+    def snapshot(self) -> dict:
+        return self.shared.snapshot()
+
+    def restore(self, state) -> None:
+        self.shared.restore(state)

@@ -22,8 +22,8 @@ import math
 import numpy as np
 
 
-def _free(free_dofs):
-    free = np.zeros(6, bool)
+def _free(free_dofs, n: int = 6):
+    free = np.zeros(n, bool)
     free[list(free_dofs)] = True
     return np.flatnonzero(free)
 
@@ -31,14 +31,15 @@ def _free(free_dofs):
 def response_amplitude_operators(coefficients, mass_matrix, omegas=None, heading: float = 0.0,
                                  free_dofs=range(6), extra_stiffness=None, extra_damping=None,
                                  stiffness=None) -> tuple[np.ndarray, np.ndarray]:
-    """(omegas, RAO (n, 6) complex): locked DOFs are zero."""
+    """(omegas, RAO (n, n_dofs) complex): locked DOFs are zero."""
     omegas = coefficients.omegas if omegas is None else np.asarray(omegas, float)
-    idx = _free(free_dofs)
+    d = coefficients.n_dofs
+    idx = _free(free_dofs, d)
     C = coefficients.stiffness if stiffness is None else np.asarray(stiffness, float)
     C = C + (0 if extra_stiffness is None else np.asarray(extra_stiffness, float))
     Bx = 0 if extra_damping is None else np.asarray(extra_damping, float)
     X = coefficients.excitation_at(omegas, heading)
-    out = np.zeros((omegas.size, 6), complex)
+    out = np.zeros((omegas.size, d), complex)
     for k, w in enumerate(omegas):
         H = (-w * w * (mass_matrix + coefficients.added_mass_at(w))
              - 1j * w * (coefficients.damping_at(w) + Bx) + C)

@@ -31,7 +31,7 @@ class MooredBodyRun:
         self.time_step = dyn.time_step
         self.n_steps = int(round(dyn.duration / dyn.time_step))
         self.multibody = bool(case.bodies)
-        self.model = (build_multibody(case) if self.multibody
+        self.model = (build_multibody(case, base_dir, log) if self.multibody
                       else build_moored_body(case, base_dir, log))
         self.hydro = self.model.hydro
         self.body_names = list(self.model.bodies)
@@ -47,7 +47,8 @@ class MooredBodyRun:
                        + [f"fairlead_tension_{n}_N" for n in self.names]}
         if self.hydro is not None:
             self.series["potential_loads.csv"] = (
-                ["t_s"] + [f"{part}_{dof}" for part in LOAD_PARTS for dof in DOF_NAMES])
+                ["t_s"] + [f"{prefix}{part}_{dof}" for prefix in self._load_prefixes()
+                           for part in LOAD_PARTS for dof in DOF_NAMES])
 
     @property
     def time(self) -> float:
@@ -74,9 +75,15 @@ class MooredBodyRun:
         self.extrema[2] = np.fmax(self.extrema[2], row)
         return row.tolist()
 
+    def _load_prefixes(self):
+        """'' for the single [body]; 'name_' per body of a shared potential-flow model."""
+        names = getattr(self.hydro, "body_names", None)
+        return [""] if names is None else [f"{name}_" for name in names]
+
     def _loads_row(self):
-        last = self.hydro.last
-        return [[self.time] + [float(v) for part in LOAD_PARTS for v in last[part]]]
+        names = getattr(self.hydro, "body_names", None)
+        lasts = [self.hydro.last] if names is None else [self.hydro.last[n] for n in names]
+        return [[self.time] + [float(v) for last in lasts for part in LOAD_PARTS for v in last[part]]]
 
     def steps(self):
         system = self.model.system
@@ -86,7 +93,8 @@ class MooredBodyRun:
             rows = {"body_motion.csv": [self._track(self._row([np.nan] * len(self.names)))]}
             if self.hydro is not None:
                 self.hydro.record(body)          # the velocity at t = 0
-                rows["potential_loads.csv"] = [[0.0] + [0.0] * (6 * len(LOAD_PARTS))]
+                rows["potential_loads.csv"] = [[0.0] + [0.0] * (6 * len(LOAD_PARTS)
+                                                                 * len(self._load_prefixes()))]
             yield rows
         while self.step_index < self.n_steps:
             system.step(self.time_step)
@@ -155,7 +163,11 @@ class MooredBodyRun:
             axes[2].plot(time, tension[:, j], label=f"line {name}")
         axes[2].set_ylabel("fairlead tension (N)")
         axes[2].set_xlabel("t (s)")
-        axes[2].legend()
+        if self.names:
+            axes[2].legend()
+        else:
+            axes[2].text(0.5, 0.5, "no mooring lines", ha="center", va="center",
+                         transform=axes[2].transAxes)
         fig.suptitle(f"{self.case.name}: moored " + ("bodies" if self.multibody else "body"))
         fig.tight_layout()
         fig.savefig(out / "moored_body.png", dpi=110)
