@@ -225,6 +225,18 @@ def _solve_saddle_point(H, G, residual, residual_c, G_force=None):
 
 
 # ---------------------------------------------------------------------- the system
+def _group_matrix(names, added_mass_global):
+    """(names, the 6N x 6N matrix) checked: finite, of the bodies' size, no name twice."""
+    names = list(names)
+    matrix = np.asarray(added_mass_global, dtype=float)
+    if matrix.shape != (6 * len(names), 6 * len(names)) or not np.all(np.isfinite(matrix)):
+        raise ValueError(f"added_mass_global must be a finite {6 * len(names)}x{6 * len(names)} "
+                         f"matrix for bodies {names}, got shape {matrix.shape}")
+    if len(set(names)) != len(names):
+        raise ValueError(f"names repeat a body: {names}")
+    return names, matrix
+
+
 class MultibodySystem:
     """Bodies, components, force elements and joints stepped as one implicit system.
 
@@ -302,13 +314,7 @@ class MultibodySystem:
         the lagged mutual reaction, which can grow (``stabilisation.lagged_radius``).
         ``scale`` is C_am (0 disables).  Prescribed bodies' mutual blocks are ignored.
         """
-        names = list(names)
-        matrix = np.asarray(added_mass_global, dtype=float)
-        if matrix.shape != (6 * len(names), 6 * len(names)) or not np.all(np.isfinite(matrix)):
-            raise ValueError(f"added_mass_global must be a finite {6 * len(names)}x{6 * len(names)} "
-                             f"matrix for bodies {names}, got shape {matrix.shape}")
-        if len(set(names)) != len(names):
-            raise ValueError(f"names repeat a body: {names}")
+        names, matrix = _group_matrix(names, added_mass_global)
         if not (np.isfinite(scale) and scale >= 0):
             raise ValueError(f"added-mass scale C_am must be >= 0, got {scale!r}")
         bodies = [self.body(name) for name in names]
@@ -328,13 +334,7 @@ class MultibodySystem:
         enter the mass matrix, so body k feels -A_kl a_l at the new accelerations; the
         diagonal blocks are each body's own ``added_mass`` (give them to the bodies, with
         ``added_mass_frame = "global"``).  Prescribed bodies' blocks are ignored."""
-        names = list(names)
-        matrix = np.asarray(added_mass_global, dtype=float)
-        if matrix.shape != (6 * len(names), 6 * len(names)) or not np.all(np.isfinite(matrix)):
-            raise ValueError(f"added_mass_global must be a finite {6 * len(names)}x{6 * len(names)} "
-                             f"matrix for bodies {names}, got shape {matrix.shape}")
-        if len(set(names)) != len(names):
-            raise ValueError(f"names repeat a body: {names}")
+        names, matrix = _group_matrix(names, added_mass_global)
         bodies = [self.body(name) for name in names]
         self._mutual_physical = {}
         for k, body in enumerate(bodies):

@@ -290,6 +290,15 @@ def _bem_solve(cpt, body, dof_names, omegas, headings, density, gravity, depth,
     return out
 
 
+def _keep(coefficients, path: Path, use_cache: bool, log, what: str) -> HydroCoefficients:
+    """Write the solve to the cache and say so."""
+    if use_cache:
+        coefficients.save(path)
+    if log is not None:
+        log(f"Capytaine: {what}; cached as {path}")
+    return coefficients
+
+
 def _import_capytaine():
     try:
         import capytaine as cpt
@@ -339,12 +348,9 @@ def capytaine_coefficients(vertices, faces, omegas, *, headings=(0.0,), referenc
         source=f"capytaine {cpt.__version__}, {len(faces)} panels",
         info={"panels": int(len(faces)), "solve_wall_s": round(wall, 3), "cache": f"wrote {path}"},
         **arrays)
-    if use_cache:
-        coefficients.save(path)
-    if log is not None:
-        log(f"Capytaine: {len(faces)} panels, {len(omegas) + (0 if finite else 1)} frequencies x "
-            f"{len(headings)} headings in {wall:.1f} s; cached as {path}")
-    return coefficients
+    return _keep(coefficients, path, use_cache, log,
+                 f"{len(faces)} panels, {len(omegas) + (0 if finite else 1)} frequencies x "
+                 f"{len(headings)} headings in {wall:.1f} s")
 
 
 def capytaine_multibody_coefficients(parts, omegas, *, headings=(0.0,), density: float = 1000.0,
@@ -398,9 +404,6 @@ def capytaine_multibody_coefficients(parts, omegas, *, headings=(0.0,), density:
         source=f"capytaine {cpt.__version__}, {len(parts)} bodies, {panels} panels",
         info={"panels": panels, "solve_wall_s": round(wall, 3), "cache": f"wrote {path}"},
         **arrays)
-    if use_cache:
-        coefficients.save(path)
-    if log is not None:
-        log(f"Capytaine: {len(parts)} bodies, {panels} panels, {len(omegas)} frequencies x "
-            f"{len(headings)} headings in {wall:.1f} s; cached as {path}")
-    return coefficients
+    return _keep(coefficients, path, use_cache, log,
+                 f"{len(parts)} bodies, {panels} panels, {len(omegas)} frequencies x "
+                 f"{len(headings)} headings in {wall:.1f} s")
