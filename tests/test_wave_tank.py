@@ -282,3 +282,43 @@ def test_inlet_inflow_reaches_the_level_set_and_the_volume_target():
     # set then gained nothing and the correction added all of it)
     length = 3 * wave.wavelength
     assert abs(sum(shifts)) < 0.1 * inflow / length
+
+
+def test_wave_maker_in_3d_relaxes_to_the_wave_at_each_vertex():
+    """A 3D tank (netgen, 0.6 x 0.2 x 0.3 m) and an Airy wave at 0.3 rad to the x axis: the
+    generation zone's velocity target is the wave's three components at each vertex's
+    (x, y, z) below the surface, and the level set relaxes towards the signed distance to
+    eta(x, y, t) with both slopes."""
+    from moorfsi.fluid.mesh import Tank, tank_mesh
+    from moorfsi.fluid.twophase import TwoPhaseSolver
+
+    wave = Airy(0.01, 0.6, 0.2, heading=0.3)
+    tank = Tank(length=0.6, height=0.3, depth=0.2, width=0.2, h_far=0.08, h_surface=0.04,
+                band_half_width=0.04, zones=[("generation", 0.0, 0.3)])
+    mesh = tank_mesh(tank)
+    assert mesh.dim == 3
+    # air "surface": the target is the wave's velocity at min(z, eta), no smoothing
+    maker = WaveMaker(mesh, wave, [WaveZone("generation", 0.0, 0.3, "left", 50.0, True)], air="surface")
+    solver = TwoPhaseSolver(mesh, 0.04, relaxation_zones=maker.relaxation_zones)
+    maker.attach(solver)
+    solver.set_initial(ngsolve.z)
+    inside = maker._inside[0]
+    assert maker.y is not None and np.ptp(maker.y[inside]) > 0.1
+    field = maker.relaxation_zones[0].target_velocity(0.25)
+    x, y, z = maker.x[inside], maker.y[inside], maker.z[inside]
+    eta = wave.elevation(x, y, 0.25)
+    water = z < eta - 1e-9
+    expected = wave.velocity(x, y, np.minimum(z, eta), 0.25)
+    for k in range(3):
+        values = field.components[k].vec.FV().NumPy()[inside]
+        np.testing.assert_allclose(values, expected[:, k], atol=1e-14)
+    assert np.abs(expected[water, 1]).max() > 0.1 * np.abs(expected[water, 0]).max()   # y flow
+    before = solver.phi.vec.FV().NumPy().copy()
+    maker.relax_level_set(solver, 0.25, 0.01)
+    after = solver.phi.vec.FV().NumPy()
+    # the exact gradient of eta = a cos(k (x cos b + y sin b) - omega t + p): its size is
+    # a k |sin(...)| = k sqrt(a^2 - eta^2), along the heading (the y slope is 30 % of it)
+    slope = wave.k * np.sqrt(np.maximum(wave.amplitude ** 2 - eta ** 2, 0.0))
+    target = (z - eta) / np.sqrt(1 + slope ** 2)
+    weight = level_set_weight(maker.zones[0].blending(x), 50.0, 0.01)
+    np.testing.assert_allclose(after[inside], before[inside] + weight * (target - before[inside]), atol=1e-9)

@@ -60,8 +60,7 @@ def build_solver(fluid: Fluid, waves=None, environment=None, base_dir=None, *,
                       z.alpha_0 if z.alpha_0 is not None else 30.0 / wave_period(waves),
                       z.relax_level_set) for z in fluid.zones]
     if any(z.kind == "generation" for z in zones) or any(z.relax_level_set for z in zones):
-        maker = (WaveMaker(mesh, wave, zones, inlet=fluid.wave_inlet, air=fluid.generation_air)
-                 if tank.dim == 2 else None)
+        maker = WaveMaker(mesh, wave, zones, inlet=fluid.wave_inlet, air=fluid.generation_air)
     else:
         maker = None
     if maker is not None:

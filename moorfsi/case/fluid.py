@@ -376,12 +376,6 @@ class Fluid(Strict):
             if not zone.x_start < zone.x_end <= self.tank.length:
                 raise ValueError(f"fluid.zones[{zone.name!r}]: need x_start < x_end <= tank.length "
                                  f"({self.tank.length} m), got ({zone.x_start}, {zone.x_end})")
-            if self.tank.width is not None and "relax_level_set" in zone.model_fields_set:
-                raise ValueError(f"fluid.zones[{zone.name!r}].relax_level_set: 2D only; 3D zones "
-                                 "relax the velocity only")
-            if zone.kind == "generation" and self.tank.width is not None:
-                raise ValueError(f"fluid.zones[{zone.name!r}]: kind 'generation' is 2D only "
-                                 f"(fluid.tank.width = {self.tank.width} m)")
         names = [zone.name for zone in self.zones]
         if len(set(names)) != len(names):
             raise ValueError(f"fluid.zones: names must be unique, got {names}")

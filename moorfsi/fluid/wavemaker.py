@@ -29,7 +29,9 @@ zone at the left wall, the same target (its air at rest for ``air="free"``) is t
 Dirichlet value of u_x on ``left`` (the wave inlet of Table III.2; the wall is otherwise
 free-slip, u_x = 0, which contradicts the zone's target where the forcing is strongest);
 the solver keeps the inlet's flux through its projection and adds the inflowing water to
-the mass correction's target.  2D tanks only (x, z); waves travel along +x.
+the mass correction's target.  2D (x, z) and 3D (x, y, z) tanks; the waves' own heading
+(``moorfsi.waves``) sets their direction, along +x for the inlet: in 3D the targets are the
+wave's three velocity components and its elevation at each vertex's (x, y).
 """
 
 from __future__ import annotations
@@ -94,17 +96,23 @@ def blend(value, target, weight):
     return value + np.asarray(weight) * (np.asarray(target) - value)
 
 
-def surface_signed_distance(wave: Wave | None, x, z, t, slope_step: float = 1e-4):
-    """(z - eta) / sqrt(1 + eta_x^2) (m): the signed distance to the wave's surface to
-    first order (negative in water); the still level z for ``wave=None``.  eta_x by a
-    central difference of width 2 slope_step (m)."""
+def surface_signed_distance(wave: Wave | None, x, z, t, slope_step: float = 1e-4, y=None):
+    """(z - eta) / sqrt(1 + |grad eta|^2) (m): the signed distance to the wave's surface to
+    first order (negative in water); the still level z for ``wave=None``.  The slope by
+    central differences of width 2 slope_step (m); ``y`` (3D) None: the plane y = 0 and
+    eta_x only."""
     x = np.asarray(x, dtype=float)
     z = np.asarray(z, dtype=float)
     if wave is None:
         return z.copy()
-    eta = wave.elevation(x, 0.0, t)
-    slope = (wave.elevation(x + slope_step, 0.0, t) - wave.elevation(x - slope_step, 0.0, t)) / (2 * slope_step)
-    return (z - eta) / np.sqrt(1.0 + slope**2)
+    at_y = 0.0 if y is None else np.asarray(y, dtype=float)
+    eta = wave.elevation(x, at_y, t)
+    slope = (wave.elevation(x + slope_step, at_y, t) - wave.elevation(x - slope_step, at_y, t)) / (2 * slope_step)
+    slope_squared = slope ** 2
+    if y is not None:
+        slope_squared = slope_squared + ((wave.elevation(x, at_y + slope_step, t)
+                                          - wave.elevation(x, at_y - slope_step, t)) / (2 * slope_step)) ** 2
+    return (z - eta) / np.sqrt(1.0 + slope_squared)
 
 
 AIR_TARGETS = ("zero", "surface")
@@ -114,21 +122,24 @@ AIR_TARGETS = ("zero", "surface")
 AIR_MODES = ("zero", "surface", "free")
 
 
-def wave_velocity_2d(wave: Wave | None, x, z, t, air: str = "zero", smoothing: float = 0.0):
-    """(u_x, u_z) (m/s), shape (n, 2): the wave's velocity below its surface; above it
-    (``air``) zero, or the surface velocity continued upward (``"surface"``).  With
-    ``smoothing`` = eps > 0 the water and air values are blended with the smoothed
-    Heaviside H_eps(z - eta) of the two-phase solver.  Zero for ``wave=None``."""
+def wave_velocity_2d(wave: Wave | None, x, z, t, air: str = "zero", smoothing: float = 0.0, y=None):
+    """(u_x, u_z) (m/s), shape (n, 2), or with ``y`` (3D) (u_x, u_y, u_z), shape (n, 3):
+    the wave's velocity below its surface; above it (``air``) zero, or the surface velocity
+    continued upward (``"surface"``).  With ``smoothing`` = eps > 0 the water and air
+    values are blended with the smoothed Heaviside H_eps(z - eta) of the two-phase solver.
+    Zero for ``wave=None``."""
     from moorfsi.fluid.interface import heaviside_numpy
 
     if air not in AIR_TARGETS:
         raise ValueError(f"air must be one of {AIR_TARGETS}, got {air!r}")
     x = np.asarray(x, dtype=float)
     z = np.asarray(z, dtype=float)
+    components = [0, 2] if y is None else [0, 1, 2]
     if wave is None:
-        return np.zeros(x.shape + (2,))
-    eta = wave.elevation(x, 0.0, t)
-    velocity = wave.velocity(x, 0.0, np.minimum(z, eta), t)[..., [0, 2]]
+        return np.zeros(x.shape + (len(components),))
+    at_y = 0.0 if y is None else np.asarray(y, dtype=float)
+    eta = wave.elevation(x, at_y, t)
+    velocity = wave.velocity(x, at_y, np.minimum(z, eta), t)[..., components]
     if air == "surface":
         return velocity
     if smoothing > 0:
@@ -137,7 +148,7 @@ def wave_velocity_2d(wave: Wave | None, x, z, t, air: str = "zero", smoothing: f
 
 
 class WaveMaker:
-    """Generation and absorption zones for a 2D ``TwoPhaseSolver``.
+    """Generation and absorption zones for a 2D or 3D ``TwoPhaseSolver``.
 
     Build it on the mesh, pass ``relaxation_zones`` to the solver, then ``attach`` it::
 
@@ -151,8 +162,8 @@ class WaveMaker:
 
     def __init__(self, mesh: ngsolve.Mesh, wave: Wave | None, zones: list[WaveZone],
                  inlet: bool = True, air: str = "free"):
-        if mesh.dim != 2:
-            raise ValueError(f"WaveMaker: 2D meshes only, got dimension {mesh.dim}")
+        if mesh.dim not in (2, 3):
+            raise ValueError(f"WaveMaker: 2D or 3D meshes, got dimension {mesh.dim}")
         if any(zone.kind == "generation" for zone in zones) and wave is None:
             raise ValueError("WaveMaker: a generation zone needs a wave")
         self.mesh = mesh
@@ -164,8 +175,11 @@ class WaveMaker:
         self._solver = None     # set by attach
         self.zones = list(zones)
         # this process's vertices (none on rank 0 of a distributed mesh)
-        points = np.array([v.point for v in mesh.vertices]).reshape(-1, 2)
-        self.x, self.z = points[:, 0], points[:, 1]
+        self.dim = mesh.dim
+        points = np.array([v.point for v in mesh.vertices]).reshape(-1, self.dim)
+        self.x, self.z = points[:, 0], points[:, -1]
+        #: y (m) of this process's vertices in 3D, None in 2D
+        self.y = points[:, 1] if self.dim == 3 else None
         x_min = parallel.global_min(self.x.min(initial=np.inf), mesh)
         self._p1 = ngsolve.VectorH1(mesh, order=1)
         self.relaxation_zones = []
@@ -191,17 +205,17 @@ class WaveMaker:
 
     def _velocity_target(self, inside: np.ndarray, air: str):
         field = ngsolve.GridFunction(self._p1)
-        ux = field.components[0].vec.FV().NumPy()
-        uz = field.components[1].vec.FV().NumPy()
+        values = [component.vec.FV().NumPy() for component in field.components]
 
         last = [None]
 
         def target_velocity(t: float):
             if last[0] != t:   # the zone source and the inlet ask for the same time
-                x, z = self.vertex_positions()
-                velocity = wave_velocity_2d(self.wave, x[inside], z[inside], t, air, self.smoothing)
-                ux[inside] = velocity[:, 0]
-                uz[inside] = velocity[:, 1]
+                x, y, z = self._positions()
+                velocity = wave_velocity_2d(self.wave, x[inside], z[inside], t, air, self.smoothing,
+                                            y=None if y is None else y[inside])
+                for k, value in enumerate(values):
+                    value[inside] = velocity[:, k]
                 last[0] = t
             return field
         return target_velocity
@@ -209,9 +223,16 @@ class WaveMaker:
     def vertex_positions(self, solver=None) -> tuple[np.ndarray, np.ndarray]:
         """x, z (m) of this process's vertices where they are now: those of ``solver``'s
         (or the attached solver's) moved mesh, else where the mesh was made."""
+        x, _, z = self._positions(solver)
+        return x, z
+
+    def _positions(self, solver=None):
+        """(x, y, z) of the vertices now (y None in 2D)."""
         solver = solver if solver is not None else self._solver
         points = getattr(solver, "vertex_coordinates", None)
-        return (self.x, self.z) if points is None else (points[:, 0], points[:, 1])
+        if points is None:
+            return self.x, self.y, self.z
+        return points[:, 0], (points[:, 1] if self.dim == 3 else None), points[:, -1]
 
     def attach(self, solver) -> None:
         """Relax the solver's level set after each transport step (for zones with
@@ -235,7 +256,7 @@ class WaveMaker:
         docs/fsi.md), and the still level taken at their first positions was offset by that
         much, following the body."""
         phi = solver.phi.vec.FV().NumPy()
-        x, z = self.vertex_positions(solver)
+        x, y, z = self._positions(solver)
         moved = x is not self.x
         for zone, inside, alpha_b in zip(self.zones, self._inside, self._alpha_b):
             if not zone.relax_level_set:
@@ -243,5 +264,6 @@ class WaveMaker:
             if moved:
                 alpha_b = zone.blending(x[inside])
             wave = self.wave if zone.kind == "generation" else None
-            target = surface_signed_distance(wave, x[inside], z[inside], time)
+            target = surface_signed_distance(wave, x[inside], z[inside], time,
+                                             y=None if y is None else y[inside])
             phi[inside] = blend(phi[inside], target, level_set_weight(alpha_b, zone.alpha_0, dt))
