@@ -81,6 +81,43 @@ def test_redistancing_recovers_signed_distance(mesh):
     assert np.max(np.abs(phi.vec.FV().NumPy()[near] - d[near])) < 1e-3
 
 
+def test_redistancing_in_3d_is_the_distance_to_the_iso_surface():
+    """3D: a plane level set with the wrong slope comes back to z - z0 exactly (the old
+    distance to the edge-crossing points moved still water's phi by up to 0.4 h near the
+    surface), and a sphere's to within O(h^2 / R)."""
+    tank = Tank(length=0.4, height=0.2, depth=0.1, width=0.2, h_far=0.04, h_surface=0.02,
+                band_half_width=0.03)
+    mesh3 = tank_mesh(tank)
+    space = ngsolve.H1(mesh3, order=1)
+    phi = ngsolve.GridFunction(space)
+    phi.Set(3.0 * (ngsolve.z - 0.003))
+    interface.GeometricRedistancer(mesh3)(phi)
+    pts = np.array([v.point for v in mesh3.vertices])
+    np.testing.assert_allclose(phi.vec.FV().NumPy()[: len(pts)], pts[:, 2] - 0.003, atol=1e-12)
+    centre, radius = np.array([0.2, 0.1, 0.0]), 0.06
+    phi.Set(4 * ((ngsolve.x - 0.2) ** 2 + (ngsolve.y - 0.1) ** 2 + ngsolve.z ** 2 - radius ** 2))
+    interface.GeometricRedistancer(mesh3)(phi)
+    d = np.linalg.norm(pts - centre, axis=1) - radius
+    near = np.abs(d) < 0.03
+    assert np.max(np.abs(phi.vec.FV().NumPy()[: len(pts)][near] - d[near])) < 0.15 * 0.02 ** 2 / radius * 10
+
+
+def test_point_triangle_distance_against_sampling():
+    rng = np.random.default_rng(3)
+    triangles = rng.normal(size=(50, 3, 3))
+    points = rng.normal(size=(50, 3)) * 2
+    exact = interface.point_triangle_distance(points, triangles)
+    s, t = np.meshgrid(np.linspace(0, 1, 301), np.linspace(0, 1, 301))
+    keep = s + t <= 1
+    s, t = s[keep], t[keep]
+    for k in range(50):
+        a, b, c = triangles[k]
+        samples = a + s[:, None] * (b - a) + t[:, None] * (c - a)
+        sampled = np.linalg.norm(samples - points[k], axis=1).min()
+        assert exact[k] <= sampled + 1e-12
+        assert sampled - exact[k] < 0.02 * np.linalg.norm(b - a + c - a)
+
+
 def test_linear_sloshing_mode_satisfies_free_surface_conditions():
     mode = LinearSloshingMode(tank_length=0.1, depth=0.05, amplitude=0.005)
     assert abs(mode.period - 0.3739) < 1e-3          # CASES.md V.2.1: T ~ 0.374 s

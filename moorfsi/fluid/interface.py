@@ -284,19 +284,62 @@ def _ones(phi: ngsolve.GridFunction):
 
 
 # --- redistancing ------------------------------------------------------------------------
+def crossing_rows(redistancer, v, el, rows, i, j):
+    """The zero crossings on edge (i, j) (per-row local vertex indices) of tetrahedra
+    ``rows`` (``v`` the level set at their vertices): points (len(rows), 3)."""
+    vi, vj = v[rows, i], v[rows, j]
+    t = vi / (vi - vj)
+    pi, pj = redistancer.points[el[rows, i]], redistancer.points[el[rows, j]]
+    return pi + t[:, None] * (pj - pi)
+
+
+def _segment_distance(p, a, b):
+    d = b - a
+    t = np.clip(np.einsum("...i,...i", p - a, d) / np.maximum(np.einsum("...i,...i", d, d), 1e-300), 0.0, 1.0)
+    return np.linalg.norm(p - (a + t[..., None] * d), axis=-1)
+
+
+def point_triangle_distance(p, triangles):
+    """Distance (m) from points ``p`` (..., 3) to triangles (..., 3, 3) (broadcast): the
+    plane distance where the projection falls inside, else the nearest edge's."""
+    a, b, c = triangles[..., 0, :], triangles[..., 1, :], triangles[..., 2, :]
+    normal = np.cross(b - a, c - a)
+    area2 = np.linalg.norm(normal, axis=-1)
+    unit = normal / np.maximum(area2, 1e-300)[..., None]
+    height = np.einsum("...i,...i", p - a, unit)
+    projected = p - height[..., None] * unit
+    # inside: the projection on the same side of every edge as the normal
+    inside = np.ones(height.shape, bool)
+    for u, w in ((a, b), (b, c), (c, a)):
+        inside &= np.einsum("...i,...i", np.cross(w - u, projected - u), unit) >= 0
+    inside &= area2 > 1e-300
+    edges = np.minimum(np.minimum(_segment_distance(p, a, b), _segment_distance(p, b, c)),
+                       _segment_distance(p, c, a))
+    return np.where(inside, np.abs(height), edges)
+
 class GeometricRedistancer:
     """Reset a P1 level set to the signed distance of its own zero contour.
 
     2D: exact distance from every vertex to the piecewise-linear zero contour (segments
-    in the cut triangles).  3D: distance to the contour's edge-crossing points (an
-    approximation of the distance to the iso-surface, good to O(h^2/d) away from it).
+    in the cut triangles).  3D: exact distance to the piecewise-linear iso-surface (one
+    triangle per tetrahedron cut 1-3, two per tetrahedron cut 2-2), over the
+    ``neighbours`` triangles whose centroids are nearest (default 32; 8 segments in 2D).  (Until 2026-12-18 the 3D
+    distance was to the nearest edge-crossing point, sqrt(d^2 + r^2) with r up to about h
+    along the surface: it moved the level set of still water by O(h) next to the surface
+    at every redistancing, and the density and pressure that follow drove the air and
+    the water; docs/fluid.md.)
     Vertices farther than ``band`` from the contour are set to the distance too (with
     the sign of phi); the zero contour is kept in place up to the P1 interpolation.
     """
 
-    def __init__(self, mesh: ngsolve.Mesh, neighbours: int = 8):
+    def __init__(self, mesh: ngsolve.Mesh, neighbours: int | None = None):
         self.mesh = mesh
         self.dim = mesh.dim
+        if neighbours is None:
+            # 3D: the projection of a vertex 1.5 h off a flat surface falls in a triangle
+            # beyond the nearest 8 centroids for about 1 % of them (1.5e-4 m too far on a
+            # 2 cm mesh); 32 finds it for all (tests/test_fluid_interface.py)
+            neighbours = 8 if mesh.dim == 2 else 32
         # reshape: on a distributed mesh rank 0 holds no vertices or elements
         self.points = np.array([v.point for v in mesh.vertices]).reshape(-1, self.dim)
         self.elements = np.array([[v.nr for v in el.vertices] for el in mesh.Elements(ngsolve.VOL)],
@@ -311,6 +354,31 @@ class GeometricRedistancer:
         a, b = a[cut], b[cut]
         t = values[a] / (values[a] - values[b])
         return self.points[a] + t[:, None] * (self.points[b] - self.points[a])
+
+    def triangles(self, values: np.ndarray) -> np.ndarray:
+        """3D: the zero iso-surface's triangles (n, 3, 3): one per tetrahedron with one
+        vertex on one side, two (a quadrilateral split) per tetrahedron cut two-two."""
+        el = self.elements
+        v = values[el]
+        negative = v < 0
+        count = negative.sum(axis=1)
+        lonely = np.array([[k for k in range(4) if k != a] for a in range(4)])
+        out = []
+        for alone_count, side in ((1, negative), (3, ~negative)):   # one vertex alone: a triangle
+            rows = np.flatnonzero(count == alone_count)
+            if rows.size:
+                alone = np.argmax(side[rows], axis=1)
+                others = lonely[alone]
+                out.append(np.stack([crossing_rows(self, v, el, rows, alone, others[:, m])
+                                     for m in range(3)], axis=1))
+        rows = np.flatnonzero(count == 2)
+        if rows.size:
+            order = np.argsort(~negative[rows], axis=1, kind="stable")   # the two negatives first
+            a, b, c, d = (order[:, m] for m in range(4))
+            # the crossings on ac, ad, bd, bc go round the quadrilateral
+            q = [crossing_rows(self, v, el, rows, i, j) for i, j in ((a, c), (a, d), (b, d), (b, c))]
+            out += [np.stack([q[0], q[1], q[2]], axis=1), np.stack([q[0], q[2], q[3]], axis=1)]
+        return np.concatenate(out) if out else np.zeros((0, 3, 3))
 
     def segments(self, values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """2D: endpoints (n, 2) and (n, 2) of the zero-contour segments."""
@@ -352,8 +420,13 @@ class GeometricRedistancer:
             nearest = s + t[..., None] * d
             dist = np.sqrt(((self.points[:, None, :] - nearest) ** 2).sum(-1)).min(axis=1)
         else:
-            crossings = parallel.allgather_rows(self.crossing_points(values), self.mesh)
-            if len(crossings) == 0:
+            triangles = self.triangles(values)
+            # distributed mesh: the whole surface on every rank (serial: unchanged)
+            triangles = parallel.allgather_rows(triangles.reshape(-1, 9), self.mesh).reshape(-1, 3, 3)
+            if len(triangles) == 0:
                 return
-            dist, _ = cKDTree(crossings).query(self.points)
+            k = min(self.neighbours, len(triangles))
+            _, idx = cKDTree(triangles.mean(axis=1)).query(self.points, k=k)
+            idx = idx.reshape(len(self.points), k)
+            dist = point_triangle_distance(self.points[:, None, :], triangles[idx]).min(axis=1)
         phi.vec.FV().NumPy()[: len(self.points)] = np.sign(values) * dist
