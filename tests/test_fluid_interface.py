@@ -228,3 +228,19 @@ def test_mass_correction_band_integral_equals_whole_mesh(mesh):
     assert abs(shift - 0.002) < 1e-9
     assert abs(corrected - target) < 1e-13 * target
     assert abs(interface.water_volume(phi, EPS, mesh) - target) < 1e-13 * target
+
+
+def test_still_water_in_3d_stays_at_rest_through_a_redistancing():
+    """A 3D tank of still water: 11 steps, the 10th redistances.  With the distance to the
+    edge-crossing points (before 2026-12-18) the velocity jumped from 1e-15 to 1.5 mm/s
+    at the first redistancing and grew from there."""
+    from moorfsi.fluid.twophase import TwoPhaseSolver
+
+    tank = Tank(length=0.4, height=0.2, depth=0.1, width=0.1, h_far=0.05, h_surface=0.025,
+                band_half_width=0.03)
+    solver = TwoPhaseSolver(tank_mesh(tank), 0.025, redistance_every=10)
+    solver.set_initial(ngsolve.z)
+    for _ in range(11):
+        solver.step(0.002)
+    speeds = np.abs(np.concatenate([c.vec.FV().NumPy() for c in solver.velocity.components]))
+    assert speeds.max() < 1e-10
