@@ -427,15 +427,21 @@ def caisson_rao_potential(ctx: ValidationContext) -> dict[str, Metric]:
     ours = {cd: np.interp(omega_t, r["omegas"], rao) for cd, rao in r["raos"].items()}
     omega_n = r["omega_n"]
     high = omega_t / CAISSON["omega_n_experiment"] > 1.1
+    # moorfsi's own CFD points (roll-rao --quick, first results; the file says which run)
+    cfd_lines = [line for line in ctx.reference_path("roll_rao_moorfsi_cfd_quick.csv").read_text().splitlines()
+                 if line and not line.startswith("#")]
+    cfd = np.genfromtxt(cfd_lines, delimiter=",", names=True)
+    cfd_rao = {(int(row), float(cd)): rao for row, cd, rao in zip(cfd["row"], cfd["cd"], cfd["rao_phi_over_ka"])}
     with open(ctx.out_dir / "caisson_rao.csv", "w", newline="") as f:
         writer = csv.writer(f)
         writer.writerow(["case", "T_s", "omega_rad_s", "H_m", "rao_thesis_cfd_cd0",
                          "rao_potential_cd0", "rao_thesis_cfd_cd0275", "rao_potential_cd0275",
-                         "rao_moorfsi_cfd"])
+                         "rao_moorfsi_cfd_cd0", "rao_moorfsi_cfd_cd0275"])
         for i in range(len(omega_t)):
-            writer.writerow([int(table["case"][i]), table["T_s"][i], omega_t[i], table["H_m"][i],
+            row = int(table["case"][i])
+            writer.writerow([row, table["T_s"][i], omega_t[i], table["H_m"][i],
                              thesis[0.0][i], ours[0.0][i], thesis[0.275][i], ours[0.275][i],
-                             "not available (the FSI issue's CFD does not exist yet)"])
+                             cfd_rao.get((row, 0.0), ""), cfd_rao.get((row, 0.275), "")])
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 4.5))
     x = r["omegas"] / CAISSON["omega_n_experiment"]
@@ -444,9 +450,13 @@ def caisson_rao_potential(ctx: ValidationContext) -> dict[str, Metric]:
     xt = omega_t / CAISSON["omega_n_experiment"]
     ax.plot(xt, thesis[0.0], "bo", mfc="none", label="thesis CFD, C_d = 0 (Table V.5)")
     ax.plot(xt, thesis[0.275], "gs", mfc="none", label="thesis CFD, C_d = 0.275 (Table V.5)")
+    for cd, style in ((0.0, "b^"), (0.275, "gv")):
+        mask = cfd["cd"] == cd
+        ax.plot(cfd["omega_over_omega_n"][mask], cfd["rao_phi_over_ka"][mask], style, ms=8,
+                label=f"moorfsi CFD, C_d = {cd:g} (roll-rao --quick, 2 waves)")
     ax.set_xlabel("omega / omega_n (omega_n = 6.78 rad/s, experiment)")
     ax.set_ylabel("roll RAO phi / (k a)")
-    ax.set_title("moorfsi CFD of the FSI issue: not yet available")
+    ax.set_title("caisson roll RAO: linear potential flow against CFD (thesis and moorfsi)")
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(ctx.out_dir / "caisson_rao.png", dpi=110)
