@@ -105,7 +105,7 @@ def test_capytaine_finite_depth_drift_is_the_known_deviation(fixed_cylinder):
                      coords={"omega": [c.omegas[i]], "wave_direction": [0.0], "radiating_dof": ["Surge"]})
     theirs = float(np.real(far_field_mean_drift_force(X, ds)["drift_force_surge"].values.ravel()[0]))
     exact = bottom_mounted_cylinder_drift(RADIUS, DEPTH, c.omegas[i], RHO, G)
-    assert theirs / exact == pytest.approx(0.57, abs=0.04)
+    assert theirs / exact == pytest.approx(0.574, abs=0.005)    # the README quotes 0.57
 
 
 def test_floating_body_drift_agrees_with_capytaine_in_deep_water(tmp_path):
