@@ -86,7 +86,8 @@ def test_example_case_files_load_and_build():
     assert len(waves_files) >= 2
     for path in waves_files:
         data = tomllib.loads(path.read_text())
-        if "mooring" not in data:       # a waves (or fluid) case; a moored one has more
+        if "mooring" not in data and "bodies" not in data:
+            # a waves (or fluid) case; a moored one or one of [[bodies]] has more
             assert set(data) <= {"name", "description", "environment", "waves", "fluid"}
         assert set(data["environment"]) <= {"depth", "gravity", "water_density"}
         section = WavesSection.model_validate(data["waves"])
