@@ -345,15 +345,6 @@ class GeometricRedistancer:
         self.elements = np.array([[v.nr for v in el.vertices] for el in mesh.Elements(ngsolve.VOL)],
                                  dtype=int).reshape(-1, self.dim + 1)
         self.neighbours = neighbours
-        pairs = [(i, j) for i in range(self.dim + 1) for j in range(i + 1, self.dim + 1)]
-        self.edges = np.unique(np.sort(np.concatenate([self.elements[:, list(p)] for p in pairs]), axis=1), axis=0)
-
-    def crossing_points(self, values: np.ndarray) -> np.ndarray:
-        a, b = self.edges[:, 0], self.edges[:, 1]
-        cut = values[a] * values[b] < 0
-        a, b = a[cut], b[cut]
-        t = values[a] / (values[a] - values[b])
-        return self.points[a] + t[:, None] * (self.points[b] - self.points[a])
 
     def triangles(self, values: np.ndarray) -> np.ndarray:
         """3D: the zero iso-surface's triangles (n, 3, 3): one per tetrahedron with one
