@@ -68,7 +68,7 @@ def _box_3d(**replacements):
     ({"width = 0.5\n": ""}, r"shape = 'box': a 3D shape in a 2D tank"),
     ({'shape = "box"': 'shape = "circle"', "size = [0.2, 0.2, 0.1]": "radius = 0.1"},
      r"a circle is a 2D shape and needs \(x, z\) coordinates \(2D tanks take rectangle, circle, polygon; "
-     r"3D tanks box, cylinder\)"),
+     r"3D tanks box, cylinder, columns\)"),
     ({"centre = [0.5, 0.25, 0.0]": "centre = [0.5, 0.0]"}, r"centre = \[0.5, 0.0\]: a box is a 3D shape and needs \(x, y, z\)"),
     ({"centre = [0.5, 0.25, 0.0]": "centre = [0.5, 0.6, 0.0]"}, r"outside the tank \(x in \(0, 1.0\), y in \(0, 0.5\)"),
     ({"inertia = [0.0083, 0.0083, 0.0133]": "pitch_inertia = 0.0083"}, r"needs inertia \[I_xx, I_yy, I_zz\]"),
@@ -171,3 +171,69 @@ def test_the_moored_box_lines_start_at_their_catenary_tension(tmp_path):
     assert up[0] == pytest.approx(static, rel=0.05) and down[0] == pytest.approx(static, rel=0.05)
     np.testing.assert_allclose(up, down, rtol=1e-3)
     assert np.abs(rows[:, column["box_surge_m"]]).max() < 1e-6
+
+
+# --- a hull of vertical columns (shape = "columns"; the OC4-DeepCwind CFD case) -----------
+
+def _oc4_cfd(**replacements):
+    return _case_text("fluid_oc4_3d.toml", replacements)
+
+
+@pytest.mark.parametrize("replacements, message", [
+    ({"sections = [[0.065, 0.2, -0.4]]": "sections = [[0.065, -0.4, 0.2]]"},
+     r"sections.0: z_bottom 0.2 must be below z_top -0.4"),
+    ({"sections = [[0.065, 0.2, -0.4]]": "sections = [[0.065, 0.2, -0.4], [0.1, -0.3, -0.5]]"},
+     r"sections.1: z_top -0.3 must equal the z_bottom -0.4 of the section above"),
+    ({'shape = "columns"': 'shape = "box"'}, r"shape 'box' needs size"),
+])
+def test_column_hull_keys_give_clear_errors(replacements, message):
+    with pytest.raises(Exception, match=message):
+        load_case_text(_oc4_cfd(**replacements), source="oc4")
+
+
+def test_the_column_hull_is_cut_out_with_its_volume():
+    """The OC4 hull's four stepped columns (two of them separate solids) cut out of a box of
+    water: the hole's volume and the submerged volume from the wall's pressure integral
+    (the divergence theorem: -int_wall z n_z over z < 0) against the analytic cylinders'.
+    The wall is faceted (straight chords of the circles), so the mesh's volumes are short;
+    measured 2026-12-24 at h_wall = 0.03 m: hole -0.67 %, submerged -0.58 %; tolerance
+    1.5 %, and below the analytic value (a chordal mesh inside the circle)."""
+    import ngsolve
+
+    from moorfsi.build.fluid import body_shape
+    from moorfsi.fluid.body_mesh import BodyWall, box_domain_with_bodies
+
+    case = load_case_text(_oc4_cfd(), source="oc4")
+    body = case.fluid.bodies[0]
+    hull = body_shape(body)
+    x, y, _ = body.centre
+    mesh = box_domain_with_bodies((x - 1.0, y - 1.0, -0.6), (x + 1.0, y + 1.0, 0.4),
+                                  [BodyWall(hull, name="platform", h_wall=0.03)], h_far=0.25, grading=0.5)
+    assert set(mesh.GetBoundaries()) == {"wall", "platform"}
+    hole = 2.0 * 2.0 * 1.0 - ngsolve.Integrate(ngsolve.CF(1.0), mesh)
+    total = hull.volume_below(1.0)
+    assert total == pytest.approx(np.pi * (0.065**2 * 0.6 + 3 * (0.12**2 * 0.52 + 0.24**2 * 0.12)), rel=1e-12)
+    assert 0.985 * total < hole < total
+    normal = ngsolve.specialcf.normal(3)
+    submerged = -ngsolve.Integrate(ngsolve.IfPos(-ngsolve.z, ngsolve.z * normal[2], 0.0), mesh,
+                                   definedon=mesh.Boundaries("platform"))
+    below = hull.volume_below(0.0)
+    assert 0.985 * below < submerged < below
+
+
+def test_the_oc4_cfd_lines_are_the_potential_cases_moved_to_the_tank():
+    """cases/fluid_oc4_3d.toml writes the lines in the tank's axes; they must be the lines of
+    cases/oc4_potential.toml (the body frame, the thesis's Table V.10 layout and adjusted
+    lengths) moved to the platform's axis at (9.32, 2.33, 0): a consistency check of the two
+    files, to 1e-6 m."""
+    cfd = load_case_text(_oc4_cfd(), source="oc4")
+    potential = load_case_text((CASES / "oc4_potential.toml").read_text(), source="oc4p")
+    offset = np.array(cfd.fluid.bodies[0].centre)
+    assert len(cfd.mooring.lines) == len(potential.mooring.lines) == 3
+    for line_cfd, line_potential in zip(cfd.mooring.lines, potential.mooring.lines):
+        assert line_cfd.name == line_potential.name
+        for key in ("anchor", "fairlead"):
+            assert np.allclose(np.array(getattr(line_cfd, key)) - offset, getattr(line_potential, key), atol=1e-6), key
+        assert [s.length for s in line_cfd.segments] == [s.length for s in line_potential.segments]
+    assert cfd.mooring.line_types == potential.mooring.line_types
+    assert cfd.mooring.seabed_friction == 0.3       # thesis V.6 (the statics case has none)

@@ -114,9 +114,12 @@ def _set_initial_state(solver, fluid: Fluid) -> None:
 
 def body_shape(body):
     """The moorfsi.fluid.body_mesh shape of a ``[[fluid.bodies]]`` entry."""
-    from moorfsi.fluid.body_mesh import Box, Circle, Cylinder, Polygon, Rectangle
+    from moorfsi.fluid.body_mesh import Box, Circle, Columns, Cylinder, Polygon, Rectangle
 
     centre = tuple(body.centre)
+    if body.shape == "columns":
+        return Columns(centre, tuple((tuple(column.centre), tuple(tuple(section) for section in column.sections))
+                                     for column in body.columns))
     if body.shape == "box":
         return Box(centre, tuple(body.size))
     if body.shape == "cylinder":

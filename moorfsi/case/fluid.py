@@ -10,7 +10,8 @@ from typing import Annotated, Literal
 from pydantic import Field, model_validator
 
 from moorfsi.case.types import (Count, Depth, FiniteFloat, Flag, GasDensity, KinematicViscosity,
-                                LiquidDensity, NonNegativeFloat, Number, PositiveFloat, Strict)
+                                LiquidDensity, NonNegativeFloat, Number, PositiveFloat, Strict,
+                                column_sections_error)
 
 
 class FluidTank(Strict):
@@ -121,7 +122,24 @@ PLANAR_DOF_NAMES = ("surge", "heave", "pitch")
 DOF_NAMES_3D = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 #: shapes of a 2D tank and of a 3D one
 PLANAR_SHAPES = ("rectangle", "circle", "polygon")
-SOLID_SHAPES = ("box", "cylinder")
+SOLID_SHAPES = ("box", "cylinder", "columns")
+
+
+class FluidColumn(Strict):
+    """One column of a ``shape = "columns"`` body: its axis at ``centre`` = [x, y] and its
+    ``sections`` = [[radius, z_top, z_bottom], ...] top to bottom, relative to the body's
+    ``centre`` (m)."""
+
+    centre: Annotated[list[FiniteFloat], Field(min_length=2, max_length=2)] = [0.0, 0.0]
+    sections: Annotated[list[Annotated[list[FiniteFloat], Field(min_length=3, max_length=3)]],
+                        Field(min_length=1, max_length=20)]
+
+    @model_validator(mode="after")
+    def _stacked(self):
+        problem = column_sections_error(self.sections)
+        if problem:
+            raise ValueError(problem)
+        return self
 
 
 class FluidBody(Strict):
@@ -131,10 +149,11 @@ class FluidBody(Strict):
     "rectangle"`` with ``width`` and ``height``, ``"circle"`` with ``radius``, ``"polygon"``
     with ``vertices`` [[x, z], ...], cut out of the fluid mesh at rest about ``centre`` =
     (x, z), m; ``mass`` (kg/m) and ``pitch_inertia`` (kg m^2/m).  3D tanks
-    (``fluid.tank.width`` given): ``shape = "box"`` with ``size`` [x, y, z] or
+    (``fluid.tank.width`` given): ``shape = "box"`` with ``size`` [x, y, z],
     ``"cylinder"`` with ``radius``, ``length`` and ``axis`` ("z" vertical, "y" across the
-    tank), about ``centre`` = (x, y, z); ``mass`` (kg) and ``inertia`` [I_xx, I_yy, I_zz]
-    (kg m^2, principal axes along x, y, z).
+    tank) or ``"columns"`` with ``columns`` (``[[fluid.bodies.columns]]``: vertical stepped
+    columns fused into one hull, FluidColumn), about ``centre`` = (x, y, z); ``mass`` (kg)
+    and ``inertia`` [I_xx, I_yy, I_zz] (kg m^2, principal axes along x, y, z).
 
     Its wall is meshed with ``h_wall`` (m).  The inertias are about the centre of gravity
     ``centre_of_gravity`` (default the shape's centre).  ``free_dofs``: a subset of surge,
@@ -147,7 +166,7 @@ class FluidBody(Strict):
     was meshed."""
 
     name: Annotated[str, Field(min_length=1, pattern=r"^[A-Za-z][A-Za-z0-9_]*$")]
-    shape: Literal["rectangle", "circle", "polygon", "box", "cylinder"]
+    shape: Literal["rectangle", "circle", "polygon", "box", "cylinder", "columns"]
     centre: Annotated[list[FiniteFloat], Field(min_length=2, max_length=3)]
     width: PositiveFloat | None = None
     height: PositiveFloat | None = None
@@ -156,6 +175,7 @@ class FluidBody(Strict):
     size: Annotated[list[PositiveFloat], Field(min_length=3, max_length=3)] | None = None
     length: PositiveFloat | None = None
     axis: Literal["y", "z"] | None = None
+    columns: Annotated[list[FluidColumn], Field(min_length=1)] | None = None
     h_wall: PositiveFloat
     mass: PositiveFloat
     pitch_inertia: PositiveFloat | None = None
@@ -178,12 +198,12 @@ class FluidBody(Strict):
     @model_validator(mode="after")
     def _shape_keys(self):
         needs = {"rectangle": ("width", "height"), "circle": ("radius",), "polygon": ("vertices",),
-                 "box": ("size",), "cylinder": ("radius", "length", "axis")}
+                 "box": ("size",), "cylinder": ("radius", "length", "axis"), "columns": ("columns",)}
         where = f"fluid.bodies[{self.name!r}]"
         for key in needs[self.shape]:
             if getattr(self, key) is None:
                 raise ValueError(f"{where}: shape {self.shape!r} needs {key}")
-        for key in ("width", "height", "radius", "vertices", "size", "length", "axis"):
+        for key in ("width", "height", "radius", "vertices", "size", "length", "axis", "columns"):
             if key not in needs[self.shape] and getattr(self, key) is not None:
                 raise ValueError(f"{where}.{key} does not apply to shape "
                                  f"{self.shape!r} (it takes {', '.join(needs[self.shape])})")

@@ -30,7 +30,7 @@ from typing import Annotated, Literal
 from pydantic import Field, model_validator
 
 from moorfsi.case.types import (Count, FiniteFloat, Flag, NonNegativeFloat, PositiveFloat,
-                                Strict, Vector3)
+                                Strict, Vector3, column_sections_error)
 
 
 class ShapeSpec(Strict):
@@ -60,14 +60,9 @@ class ShapeSpec(Strict):
                 self.centre = [0.0, 0.0]
             if len(self.centre) != 2:
                 raise ValueError(f"centre = {self.centre}: a column's centre is [x, y] (m)")
-            for k, (radius, top, bottom) in enumerate(self.sections):
-                if radius <= 0:
-                    raise ValueError(f"sections.{k}: radius {radius} must be > 0 (m)")
-                if bottom >= top:
-                    raise ValueError(f"sections.{k}: z_bottom {bottom} must be below z_top {top}")
-                if k and abs(self.sections[k - 1][2] - top) > 1e-9:
-                    raise ValueError(f"sections.{k}: z_top {top} must equal the z_bottom "
-                                     f"{self.sections[k - 1][2]} of the section above")
+            problem = column_sections_error(self.sections)
+            if problem:
+                raise ValueError(problem)
             if self.sections[-1][2] >= 0:
                 raise ValueError("the column does not reach below the still water (z = 0)")
             return self

@@ -95,3 +95,17 @@ DOF = Literal["surge", "sway", "heave", "roll", "pitch", "yaw"]
 
 class Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", validate_default=True)
+
+
+def column_sections_error(sections: list[list[float]]) -> str | None:
+    """What is wrong with a stepped column's ``sections`` = [[radius, z_top, z_bottom], ...]
+    (m, top to bottom, each section's top on the bottom of the one above), or None."""
+    for k, (radius, top, bottom) in enumerate(sections):
+        if radius <= 0:
+            return f"sections.{k}: radius {radius} must be > 0 (m)"
+        if bottom >= top:
+            return f"sections.{k}: z_bottom {bottom} must be below z_top {top}"
+        if k and abs(sections[k - 1][2] - top) > 1e-9:
+            return (f"sections.{k}: z_top {top} must equal the z_bottom "
+                    f"{sections[k - 1][2]} of the section above")
+    return None

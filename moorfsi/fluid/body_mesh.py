@@ -11,7 +11,9 @@ Shapes (all lengths in m, centre = (x, z) in 2D, (x, y, z) in 3D):
 - ``Rectangle(centre, width, height)`` (2D), ``Box(centre, size)`` (3D);
 - ``Circle(centre, radius)`` (2D), ``Cylinder(centre, radius, length, axis)`` (3D, axis
   "y" across the tank or "z" vertical);
-- ``Polygon(vertices)`` (2D, counter-clockwise or not).
+- ``Polygon(vertices)`` (2D, counter-clockwise or not);
+- ``Columns(centre, columns)`` (3D): vertical stepped columns joined into one body (a
+  semi-submersible's hull; pieces that do not touch stay separate solids of the one wall).
 """
 
 from __future__ import annotations
@@ -94,6 +96,32 @@ class Cylinder:
         if self.axis == "z":
             return occ.Cylinder(occ.Pnt(x, y, z - self.length / 2), occ.Z, self.radius, self.length)
         raise ValueError(f"Cylinder.axis must be 'y' or 'z', got {self.axis!r}")
+
+
+@dataclass(frozen=True)
+class Columns:
+    """Vertical stepped columns, fused into one body: ``columns`` = (((x, y), ((radius, z_top,
+    z_bottom), ...)), ...), each column's axis at (x, y) and its sections top to bottom, all
+    relative to ``centre`` (m).  A semi-submersible's hull without its braces."""
+
+    centre: tuple[float, float, float]
+    columns: tuple[tuple[tuple[float, float], tuple[tuple[float, float, float], ...]], ...]
+    dim = 3
+
+    def shape(self):
+        x0, y0, z0 = self.centre
+        sections = [occ.Cylinder(occ.Pnt(x0 + x, y0 + y, z0 + bottom), occ.Z, radius, top - bottom)
+                    for (x, y), column in self.columns for radius, top, bottom in column]
+        return sections[0] if len(sections) == 1 else occ.Fuse(sections)
+
+    def volume_below(self, level: float = 0.0) -> float:
+        """m^3: the volume of the columns below z = ``level`` (fluid coordinates), the
+        sections of a column taken as stacked, the columns as not overlapping."""
+        import math
+
+        z0 = self.centre[2]
+        return sum(math.pi * radius**2 * max(0.0, min(z0 + top, level) - (z0 + bottom))
+                   for _, column in self.columns for radius, top, bottom in column)
 
 
 @dataclass(frozen=True)
