@@ -218,3 +218,47 @@ def test_3d_bodies_are_cut_out_with_their_volume():
     volume = ngsolve.Integrate(ngsolve.CF(1.0), mesh)
     exact = 2.0 - 0.008 - math.pi * 0.01 * 0.6
     assert volume == pytest.approx(exact, rel=2e-3)     # flat-faceted cylinder wall
+
+
+def test_the_oc4_hull_added_mass_agrees_with_capytaine(tmp_path):
+    """A peer check in 3D: the added-mass PDE on the OC4-DeepCwind 1:50 hull of
+    cases/fluid_oc4_3d.toml (its four stepped columns, p~ = 0 on the still-water plane, the
+    water 4 m deep, walls 6 m from the axis; 40k tetrahedra, wall h = 0.03 m) against
+    Capytaine's infinite-frequency added mass of the same columns (cases/oc4_potential.toml,
+    2,424 panels, deep water, unbounded), both about the CoG 0.198 m below the still water.
+    Measured 2026-12-24, FEM / BEM (kg, kg m^2): surge 47.94 / 50.30 (-4.7 %), heave
+    108.27 / 109.47 (-1.1 %), roll 18.61 / 18.86 (-1.3 %), yaw 14.82 / 15.45 (-4.1 %); on
+    finer meshes (80k tetrahedra at h = 0.02 m, 4,328 panels) -3.0, -0.2, -0.4, -2.6 %, the
+    two converging towards each other (BEM surge 52.13, 50.30, 49.81 kg; FEM 47.94, 48.32 kg).
+    Tolerances: 6 % in surge, sway and yaw (the heave plates' sharp edges converge slowly in
+    both), 2 % in heave, roll and pitch."""
+    pytest.importorskip("capytaine", reason="the `potential` extra")
+    from pathlib import Path
+
+    from moorfsi.build.fluid import body_shape
+    from moorfsi.build.hydro import potential_shapes, rest_cog
+    from moorfsi.case.loader import load_case_text
+    from moorfsi.fluid.body_mesh import Columns
+    from moorfsi.hydro import geometry
+    from moorfsi.hydro.coefficients import capytaine_coefficients
+
+    cases = Path(__file__).parents[1] / "cases"
+    fluid_case = load_case_text((cases / "fluid_oc4_3d.toml").read_text(), source="oc4-cfd")
+    potential_case = load_case_text((cases / "oc4_potential.toml").read_text(), source="oc4-potential")
+    # the same columns in both files (body frame: axis at the origin, z = 0 at the still water)
+    columns = body_shape(fluid_case.fluid.bodies[0]).columns
+    assert sorted((tuple(shape.centre), tuple(map(tuple, shape.sections))) for shape in potential_case.potential.shapes) \
+        == sorted(columns)
+    cog = tuple(rest_cog(potential_case))
+    assert cog == pytest.approx((0.0, 0.0, fluid_case.fluid.bodies[0].centre_of_gravity[2]))
+
+    mesh = box_domain_with_bodies((-6.0, -6.0, -4.0), (6.0, 6.0, 0.0),
+                                  [BodyWall(Columns((0.0, 0.0, 0.0), columns), name="platform", h_wall=0.03)],
+                                  h_far=1.0, grading=0.3, top="surface")
+    fem = np.diag(AddedMassSolver(mesh, [AddedMassBody("platform", cog)],
+                                  zero_pressure_boundaries="surface").matrix(998.2))
+    vertices, faces = geometry.wetted_mesh(potential_shapes(potential_case), 0.04)
+    bem = np.diag(capytaine_coefficients(vertices, faces, [3.67], reference=cog, mass=potential_case.body.mass,
+                                         density=998.2, cache_dir=tmp_path, lid=False).added_mass_infinite)
+    tolerance = np.array([0.06, 0.06, 0.02, 0.02, 0.02, 0.06])
+    assert np.all(np.abs(fem / bem - 1) < tolerance), (fem, bem)

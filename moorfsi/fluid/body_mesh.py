@@ -149,10 +149,12 @@ def _cut_bodies(domain, bodies: list[BodyWall], dim: int):
 
 def box_domain_with_bodies(lower: tuple[float, ...], upper: tuple[float, ...],
                            bodies: list[BodyWall], h_far: float,
-                           grading: float = 0.1) -> ngsolve.Mesh:
+                           grading: float = 0.1, top: str | None = None) -> ngsolve.Mesh:
     """A single-fluid box [lower, upper] (outer boundary ``wall``, region ``fluid``) with the
     bodies cut out; ``h_far`` (m) caps the element size, ``grading`` in (0, 1) sets how
-    fast it grows away from the walls (Netgen's mesh grading)."""
+    fast it grows away from the walls (Netgen's mesh grading).  ``top``: a name for the
+    box's upper side (z = upper[-1]; in 2D the upper edge), e.g. a still-water plane where
+    the added-mass pressure vanishes; by default it is ``wall`` as well."""
     dim = len(lower)
     if dim == 2:
         domain = occ.WorkPlane().MoveTo(*lower).Rectangle(upper[0] - lower[0],
@@ -163,6 +165,8 @@ def box_domain_with_bodies(lower: tuple[float, ...], upper: tuple[float, ...],
         pieces = domain.faces
     for piece in pieces:
         piece.name = "wall"
+    if top is not None:
+        pieces.Max(occ.Y if dim == 2 else occ.Z).name = top
     domain = _cut_bodies(domain, bodies, dim)
     if dim == 2:
         domain.faces.name = "fluid"
