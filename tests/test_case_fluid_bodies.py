@@ -109,7 +109,7 @@ def test_the_3d_box_first_load_is_the_buoyancy_of_its_displaced_volume(tmp_path)
     from moorfsi.runs import run_case
 
     path = tmp_path / "box.toml"
-    path.write_text(_box_3d(**{"duration = 1.2\n": "duration = 0.007\n", "cfl_max = 0.3": "cfl_max = 0.3\nthreads = 1"}))
+    path.write_text(_box_3d(**{"duration = 2.8\n": "duration = 0.007\n", "cfl_max = 0.3": "cfl_max = 0.3\nthreads = 1"}))
     assert run_case(load_case_text(path.read_text(), source="box3d"), path, tmp_path / "out") == 0
     lines = (tmp_path / "out" / "motions.csv").read_text().splitlines()
     header, rows = lines[0].split(","), np.array([line.split(",") for line in lines[1:]], dtype=float)
@@ -156,7 +156,7 @@ def test_the_moored_box_lines_start_at_their_catenary_tension(tmp_path):
     from moorfsi.runs import run_case
 
     path = tmp_path / "moored.toml"
-    path.write_text(_moored(**{"duration = 1.2\n": "duration = 0.007\n", "cfl_max = 0.3": "cfl_max = 0.3\nthreads = 1"}))
+    path.write_text(_moored(**{"duration = 2.8\n": "duration = 0.007\n", "cfl_max = 0.3": "cfl_max = 0.3\nthreads = 1"}))
     case = load_case_text(path.read_text(), source="moored")
     assert run_case(case, path, tmp_path / "out") == 0
     lines = (tmp_path / "out" / "motions.csv").read_text().splitlines()

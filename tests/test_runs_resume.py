@@ -186,7 +186,7 @@ def test_moored_3d_body_run_resumes_after_a_stop(tmp_path):
     (15 steps): kill -9 after a checkpoint and --resume give the uninterrupted series row
     for row (the lines' CFD kinematics, two velocity fields, are in the checkpoint)."""
     text = (CASES / "fluid_moored_box_3d.toml").read_text()
-    text = text.replace("duration = 1.2\n", "duration = 0.05\nthreads = 1\n", 1)
+    text = text.replace("duration = 2.8\n", "duration = 0.05\nthreads = 1\n", 1)
     case = tmp_path / "fluid_moored_box_3d.toml"
     case.write_text(text)
     check_kill_and_resume(tmp_path, case, signal.SIGKILL, checkpoint_every=3.0, timeout=1800)

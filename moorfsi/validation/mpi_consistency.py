@@ -74,9 +74,9 @@ def _heave_case_text(scheme: str) -> str:
 
 def _box_3d_text(filename: str = "fluid_box_heave_3d.toml") -> str:
     text = ValidationContext.case_path(filename).read_text(encoding="utf-8")
-    if "duration = 1.2\n" not in text:
-        raise RuntimeError(f"mpi-consistency: 'duration = 1.2' is no longer in {filename}")
-    return text.replace("duration = 1.2\n", "duration = 0.007\n", 1)
+    if "duration = 2.8\n" not in text:
+        raise RuntimeError(f"mpi-consistency: 'duration = 2.8' is no longer in {filename}")
+    return text.replace("duration = 2.8\n", "duration = 0.007\n", 1)
 
 
 def _tank_3d_text() -> str:
