@@ -262,3 +262,7 @@ def test_the_oc4_hull_added_mass_agrees_with_capytaine(tmp_path):
                                          density=998.2, cache_dir=tmp_path, lid=False).added_mass_infinite)
     tolerance = np.array([0.06, 0.06, 0.02, 0.02, 0.02, 0.06])
     assert np.all(np.abs(fem / bem - 1) < tolerance), (fem, bem)
+    # the README quotes -1.1 % (heave) and -4.7 % (surge): they must not move by more than
+    # 0.2 percentage points unnoticed
+    assert 100 * (fem[2] / bem[2] - 1) == pytest.approx(-1.1, abs=0.2)
+    assert 100 * (fem[0] / bem[0] - 1) == pytest.approx(-4.7, abs=0.2)
