@@ -68,7 +68,7 @@ def _box_3d(**replacements):
     ({"width = 0.5\n": ""}, r"shape = 'box': a 3D shape in a 2D tank"),
     ({'shape = "box"': 'shape = "circle"', "size = [0.2, 0.2, 0.1]": "radius = 0.1"},
      r"a circle is a 2D shape and needs \(x, z\) coordinates \(2D tanks take rectangle, circle, polygon; "
-     r"3D tanks box, cylinder, columns\)"),
+     r"3D tanks box, cylinder, columns, file\)"),
     ({"centre = [0.5, 0.25, 0.0]": "centre = [0.5, 0.0]"}, r"centre = \[0.5, 0.0\]: a box is a 3D shape and needs \(x, y, z\)"),
     ({"centre = [0.5, 0.25, 0.0]": "centre = [0.5, 0.6, 0.0]"}, r"outside the tank \(x in \(0, 1.0\), y in \(0, 0.5\)"),
     ({"inertia = [0.0083, 0.0083, 0.0133]": "pitch_inertia = 0.0083"}, r"needs inertia \[I_xx, I_yy, I_zz\]"),
@@ -237,3 +237,97 @@ def test_the_oc4_cfd_lines_are_the_potential_cases_moved_to_the_tank():
         assert [s.length for s in line_cfd.segments] == [s.length for s in line_potential.segments]
     assert cfd.mooring.line_types == potential.mooring.line_types
     assert cfd.mooring.seabed_friction == 0.3       # thesis V.6 (the statics case has none)
+
+
+# --- a body from a file (shape = "file": STL or CAD) --------------------------------------
+
+def _box_triangles(a, b, c):
+    """The 12 outward triangles of the box [0, a] x [0, b] x [0, c] (m)."""
+    vertices = np.array([[x, y, z] for x in (0, a) for y in (0, b) for z in (0, c)], float)
+    triangles = []
+    for q in ((0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)):
+        triangles += [(q[0], q[1], q[2]), (q[0], q[2], q[3])]
+    return vertices, np.array(triangles)
+
+
+def _write_stl(path, vertices, triangles, binary):
+    import struct
+
+    with open(path, "wb") as stl:
+        if binary:
+            stl.write(b"\0" * 80 + struct.pack("<I", len(triangles)))
+            for triangle in triangles:
+                stl.write(struct.pack("<3f", 0, 0, 0) + b"".join(struct.pack("<3f", *vertices[i]) for i in triangle)
+                          + b"\0\0")
+        else:
+            lines = ["solid box"]
+            for triangle in triangles:
+                lines += ["facet normal 0 0 0", "outer loop"]
+                lines += ["vertex %.17g %.17g %.17g" % tuple(vertices[i]) for i in triangle]
+                lines += ["endloop", "endfacet"]
+            stl.write(("\n".join(lines + ["endsolid box"]) + "\n").encode())
+
+
+@pytest.mark.parametrize("binary, inward", [(True, False), (False, False), (False, True)])
+def test_an_stl_box_is_cut_out_with_its_exact_volume(tmp_path, binary, inward):
+    """A 0.2 x 0.2 x 0.1 m box as STL (binary float32 / ASCII, outward or inward facets),
+    moved by centre and cut out of a 1 m box of water: the hole's volume and the wall's
+    area are the box's to roundoff (the facets are the box's faces: nothing to approximate)."""
+    import ngsolve
+
+    from moorfsi.fluid.body_mesh import BodyWall, SolidFile, box_domain_with_bodies, read_stl
+
+    vertices, triangles = _box_triangles(0.2, 0.2, 0.1)
+    path = tmp_path / "box.stl"
+    _write_stl(path, vertices, triangles[:, ::-1] if inward else triangles, binary)
+    read_vertices, read_triangles = read_stl(path)
+    assert read_vertices.shape == (8, 3) and read_triangles.shape == (12, 3)   # corners merged
+    hull = SolidFile(str(path), centre=(-0.1, -0.1, -0.05))
+    assert hull.shape().mass == pytest.approx(0.004, rel=1e-6)
+    mesh = box_domain_with_bodies((-0.5, -0.5, -0.5), (0.5, 0.5, 0.5), [BodyWall(hull, name="hull", h_wall=0.05)],
+                                  h_far=0.25)
+    assert 1.0 - ngsolve.Integrate(ngsolve.CF(1.0), mesh) == pytest.approx(0.004, rel=1e-6)
+    area = ngsolve.Integrate(ngsolve.CF(1.0), mesh, definedon=mesh.Boundaries("hull"))
+    assert area == pytest.approx(2 * (0.04 + 0.02 + 0.02), rel=1e-6)
+
+
+def test_a_body_file_must_be_a_closed_surface_that_exists(tmp_path):
+    from moorfsi.build.fluid import body_shape
+    from moorfsi.fluid.body_mesh import SolidFile
+
+    vertices, triangles = _box_triangles(0.2, 0.2, 0.1)
+    _write_stl(tmp_path / "open.stl", vertices, triangles[:-1], binary=False)
+    with pytest.raises(ValueError, match=r"not closed \(3 edges belong to one triangle only"):
+        SolidFile(str(tmp_path / "open.stl")).shape()
+    (tmp_path / "hull.obj").write_text("v 0 0 0\n")
+    with pytest.raises(ValueError, match=r"a body file is .stl, .step/.stp, .iges/.igs or .brep, got '.obj'"):
+        SolidFile(str(tmp_path / "hull.obj")).shape()
+    text = _case_text("fluid_stl_buoy_3d.toml", {'file = "bodies/buoy.stl"': 'file = "bodies/missing.stl"'})
+    case = load_case_text(text, source="buoy")
+    with pytest.raises(ValueError, match=r"fluid.bodies\['buoy'\].file = 'bodies/missing.stl': no such file"):
+        body_shape(case.fluid.bodies[0], CASES)
+    with pytest.raises(Exception, match=r"scale does not apply to shape 'box'"):
+        load_case_text(_box_3d(**{"size = [0.2, 0.2, 0.1]": "size = [0.2, 0.2, 0.1]\nscale = 2.0"}), source="box3d")
+
+
+def test_the_stl_buoy_first_load_is_the_buoyancy_of_its_facets(tmp_path):
+    """cases/fluid_stl_buoy_3d.toml (the STL of cases/bodies/buoy.stl, found from the case
+    file's folder) run by run_case: with the buoy at rest 1 cm below its rest position and
+    the water still, the first row's heave load is rho g V of the volume the facets enclose
+    below z = 0.01 (a 24-sided prism on a cone: V = A (0.06 + 0.1 / 3), A the polygon's
+    area), 28.386 N.  Measured 2026-12-24: 28.419 N (+0.12 %); tolerance 0.5 % (the 3D
+    box's check: +0.08 %)."""
+    import math
+
+    from moorfsi.runs import run_case
+
+    text = _case_text("fluid_stl_buoy_3d.toml", {"duration = 1.0\n": "duration = 0.007\n",
+                                                  "cfl_max = 0.3": "cfl_max = 0.3\nthreads = 1"})
+    path = CASES / "fluid_stl_buoy_3d.toml"     # so that bodies/buoy.stl is found beside it
+    case = load_case_text(text, source=str(path))
+    assert run_case(case, path, tmp_path / "out") == 0
+    lines = (tmp_path / "out" / "motions.csv").read_text().splitlines()
+    header, first = lines[0].split(","), np.array(lines[1].split(","), dtype=float)
+    polygon = 12 * 0.1**2 * math.sin(2 * math.pi / 24)
+    buoyancy = 998.2 * 9.81 * polygon * (0.06 + 0.1 / 3)
+    assert first[header.index("buoy_force_z_N")] == pytest.approx(buoyancy, rel=5e-3)

@@ -112,11 +112,22 @@ def _set_initial_state(solver, fluid: Fluid) -> None:
                            * ngsolve.cos(fluid.initial.mode * math.pi / t.length * ngsolve.x))
 
 
-def body_shape(body):
-    """The moorfsi.fluid.body_mesh shape of a ``[[fluid.bodies]]`` entry."""
-    from moorfsi.fluid.body_mesh import Box, Circle, Columns, Cylinder, Polygon, Rectangle
+def body_shape(body, base_dir=None):
+    """The moorfsi.fluid.body_mesh shape of a ``[[fluid.bodies]]`` entry (``base_dir``: the
+    case file's folder, where a relative ``file`` is looked for)."""
+    from pathlib import Path
+
+    from moorfsi.fluid.body_mesh import Box, Circle, Columns, Cylinder, Polygon, Rectangle, SolidFile
 
     centre = tuple(body.centre)
+    if body.shape == "file":
+        path = Path(body.file)
+        if not path.is_absolute() and base_dir is not None:
+            path = Path(base_dir) / path
+        if not path.is_file():
+            raise ValueError(f"fluid.bodies[{body.name!r}].file = {body.file!r}: no such file ({path}; a "
+                             "relative path is taken from the case file's folder)")
+        return SolidFile(str(path), centre, body.scale if body.scale is not None else 1.0)
     if body.shape == "columns":
         return Columns(centre, tuple((tuple(column.centre), tuple(tuple(section) for section in column.sections))
                                      for column in body.columns))
@@ -164,7 +175,7 @@ def build_coupling(fluid: Fluid, waves=None, environment=None, base_dir=None, ca
                 h_surface=t.h_surface, band_half_width=t.band_half_width, h_transition=t.h_transition,
                 transition_half_width=t.transition_half_width,
                 zones=[(z.name, z.x_start, z.x_end) for z in fluid.zones])
-    walls = [BodyWall(body_shape(body), name=body.name, h_wall=body.h_wall) for body in fluid.bodies]
+    walls = [BodyWall(body_shape(body, base_dir), name=body.name, h_wall=body.h_wall) for body in fluid.bodies]
     mesh = tank_mesh_with_bodies(tank, walls, grading=fluid.coupling.grading)
     centres = {body.name: tuple(body.centre_of_gravity or body.centre) for body in fluid.bodies}
     # tank walls slide along themselves (their normal component held)

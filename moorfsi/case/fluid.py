@@ -122,7 +122,7 @@ PLANAR_DOF_NAMES = ("surge", "heave", "pitch")
 DOF_NAMES_3D = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 #: shapes of a 2D tank and of a 3D one
 PLANAR_SHAPES = ("rectangle", "circle", "polygon")
-SOLID_SHAPES = ("box", "cylinder", "columns")
+SOLID_SHAPES = ("box", "cylinder", "columns", "file")
 
 
 class FluidColumn(Strict):
@@ -152,8 +152,11 @@ class FluidBody(Strict):
     (``fluid.tank.width`` given): ``shape = "box"`` with ``size`` [x, y, z],
     ``"cylinder"`` with ``radius``, ``length`` and ``axis`` ("z" vertical, "y" across the
     tank) or ``"columns"`` with ``columns`` (``[[fluid.bodies.columns]]``: vertical stepped
-    columns fused into one hull, FluidColumn), about ``centre`` = (x, y, z); ``mass`` (kg)
-    and ``inertia`` [I_xx, I_yy, I_zz] (kg m^2, principal axes along x, y, z).
+    columns fused into one hull, FluidColumn) or ``"file"`` with ``file`` (a closed STL
+    surface, or a STEP/IGES/BREP solid; relative to the case file's folder) whose
+    coordinates times ``scale`` (default 1: the file in m) are placed with their origin at
+    ``centre`` = (x, y, z); ``mass`` (kg) and ``inertia`` [I_xx, I_yy, I_zz] (kg m^2,
+    principal axes along x, y, z).
 
     Its wall is meshed with ``h_wall`` (m).  The inertias are about the centre of gravity
     ``centre_of_gravity`` (default the shape's centre).  ``free_dofs``: a subset of surge,
@@ -166,7 +169,7 @@ class FluidBody(Strict):
     was meshed."""
 
     name: Annotated[str, Field(min_length=1, pattern=r"^[A-Za-z][A-Za-z0-9_]*$")]
-    shape: Literal["rectangle", "circle", "polygon", "box", "cylinder", "columns"]
+    shape: Literal["rectangle", "circle", "polygon", "box", "cylinder", "columns", "file"]
     centre: Annotated[list[FiniteFloat], Field(min_length=2, max_length=3)]
     width: PositiveFloat | None = None
     height: PositiveFloat | None = None
@@ -176,6 +179,8 @@ class FluidBody(Strict):
     length: PositiveFloat | None = None
     axis: Literal["y", "z"] | None = None
     columns: Annotated[list[FluidColumn], Field(min_length=1)] | None = None
+    file: Annotated[str, Field(min_length=1)] | None = None
+    scale: PositiveFloat | None = None
     h_wall: PositiveFloat
     mass: PositiveFloat
     pitch_inertia: PositiveFloat | None = None
@@ -198,13 +203,14 @@ class FluidBody(Strict):
     @model_validator(mode="after")
     def _shape_keys(self):
         needs = {"rectangle": ("width", "height"), "circle": ("radius",), "polygon": ("vertices",),
-                 "box": ("size",), "cylinder": ("radius", "length", "axis"), "columns": ("columns",)}
+                 "box": ("size",), "cylinder": ("radius", "length", "axis"), "columns": ("columns",), "file": ("file",)}
         where = f"fluid.bodies[{self.name!r}]"
         for key in needs[self.shape]:
             if getattr(self, key) is None:
                 raise ValueError(f"{where}: shape {self.shape!r} needs {key}")
-        for key in ("width", "height", "radius", "vertices", "size", "length", "axis", "columns"):
-            if key not in needs[self.shape] and getattr(self, key) is not None:
+        for key in ("width", "height", "radius", "vertices", "size", "length", "axis", "columns", "file", "scale"):
+            if key not in needs[self.shape] + (("scale",) if self.shape == "file" else ()) \
+                    and getattr(self, key) is not None:
                 raise ValueError(f"{where}.{key} does not apply to shape "
                                  f"{self.shape!r} (it takes {', '.join(needs[self.shape])})")
         if self.shape == "polygon" and len(self.vertices) < 3:

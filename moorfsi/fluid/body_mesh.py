@@ -13,13 +13,18 @@ Shapes (all lengths in m, centre = (x, z) in 2D, (x, y, z) in 3D):
   "y" across the tank or "z" vertical);
 - ``Polygon(vertices)`` (2D, counter-clockwise or not);
 - ``Columns(centre, columns)`` (3D): vertical stepped columns joined into one body (a
-  semi-submersible's hull; pieces that do not touch stay separate solids of the one wall).
+  semi-submersible's hull; pieces that do not touch stay separate solids of the one wall);
+- ``SolidFile(path, centre, scale)`` (3D): a closed surface from a file, STL (ASCII or
+  binary: each triangle becomes a face of the solid, so the wall mesh follows the facets)
+  or a CAD solid (STEP, IGES, BREP), scaled and moved to ``centre``.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
+import numpy as np
 import ngsolve
 from netgen import occ
 
@@ -122,6 +127,81 @@ class Columns:
         z0 = self.centre[2]
         return sum(math.pi * radius**2 * max(0.0, min(z0 + top, level) - (z0 + bottom))
                    for _, column in self.columns for radius, top, bottom in column)
+
+
+def read_stl(path) -> tuple[np.ndarray, np.ndarray]:
+    """The triangles of an STL file, ASCII or binary: (vertices (n, 3), triangles (m, 3)
+    indices), coincident corners merged (to 1e-9 of the model's size).  Raises ValueError
+    for a file that is neither."""
+    data = Path(path).read_bytes()
+    corners = None
+    if len(data) >= 84:
+        count = int(np.frombuffer(data[80:84], "<u4")[0])
+        if len(data) == 84 + 50 * count:
+            records = np.frombuffer(data[84:], np.dtype([("normal", "<f4", 3), ("corners", "<f4", (3, 3)),
+                                                         ("attribute", "<u2")]), count)
+            corners = records["corners"].astype(float)
+    if corners is None:
+        text = data.decode("ascii", errors="replace")
+        if not text.lstrip().lower().startswith("solid"):
+            raise ValueError(f"{path}: not an STL file (neither binary nor ASCII 'solid ...')")
+        values = [line.split()[1:4] for line in text.splitlines() if line.strip().lower().startswith("vertex")]
+        if not values or len(values) % 3:
+            raise ValueError(f"{path}: an ASCII STL needs three 'vertex x y z' lines per facet, "
+                             f"found {len(values)} vertex lines")
+        corners = np.array(values, float).reshape(-1, 3, 3)
+    if len(corners) < 4:
+        raise ValueError(f"{path}: {len(corners)} triangles cannot close a solid")
+    points = corners.reshape(-1, 3)
+    size = float(np.ptp(points, axis=0).max()) or 1.0
+    keys = np.round(points / (1e-9 * size)).astype(np.int64)
+    _, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+    return points[first], inverse.reshape(-1, 3)
+
+
+@dataclass(frozen=True)
+class SolidFile:
+    """A closed body surface read from ``path``: STL (its triangles become the solid's faces)
+    or STEP/IGES/BREP (the CAD solid), its coordinates times ``scale`` (to m) and moved by
+    ``centre`` (m: the file's origin goes there)."""
+
+    path: str
+    centre: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    scale: float = 1.0
+    dim = 3
+
+    def shape(self):
+        path = Path(self.path)
+        if path.suffix.lower() == ".stl":
+            vertices, triangles = read_stl(path)
+            triangles = triangles[[len(set(triangle)) == 3 for triangle in triangles]]
+            edges = np.sort(triangles[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
+            _, uses = np.unique(edges, axis=0, return_counts=True)
+            if np.any(uses != 2):
+                raise ValueError(f"{path}: the surface is not closed ({int(np.sum(uses == 1))} edges belong to "
+                                 f"one triangle only, {int(np.sum(uses > 2))} to more than two); a body needs "
+                                 "a watertight surface")
+            points = [occ.Pnt(*(self.scale * vertex + np.asarray(self.centre, float))) for vertex in vertices]
+            faces = [occ.Face(occ.Wire([occ.Segment(points[a], points[b]), occ.Segment(points[b], points[c]),
+                                        occ.Segment(points[c], points[a])]))
+                     for a, b, c in triangles]
+            shell = occ.Sew(faces)
+            if shell.type != occ.SHELL:
+                raise ValueError(f"{path}: the triangles do not sew into one closed surface "
+                                 f"(got a {shell.type.name.lower()}; holes or loose triangles?)")
+            solid = occ.Solid(shell)
+            if solid.mass < 0:             # an inward-oriented surface
+                solid = occ.Solid(shell.Reversed())
+            return solid
+        if path.suffix.lower() in (".step", ".stp", ".iges", ".igs", ".brep"):
+            shape = occ.OCCGeometry(str(path)).shape
+            if not shape.solids:
+                raise ValueError(f"{path}: no solid in the file")
+            solid = shape.solids[0] if len(shape.solids) == 1 else occ.Fuse(list(shape.solids))
+            if self.scale != 1.0:
+                solid = solid.Scale(occ.Pnt(0, 0, 0), self.scale)
+            return solid.Move(occ.Vec(*self.centre))
+        raise ValueError(f"{path}: a body file is .stl, .step/.stp, .iges/.igs or .brep, got {path.suffix!r}")
 
 
 @dataclass(frozen=True)

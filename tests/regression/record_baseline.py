@@ -105,7 +105,7 @@ FLUID = {"run/fluid_sloshing-short", "run/fluid_wave_tank-short", "validate/stil
          "run/fluid_box_in_waves-short", "validate/added-mass-cluster", "run/fluid_roll_rao-short",
          "run/fluid_focused_wave-short", "run/fluid_heave_decay_iss-short", "run/fluid_sloshing_bdf2-short",
          "run/fluid_standing_wave-short", "run/fluid_box_heave_3d-short",
-         "run/fluid_moored_box_3d-short", "run/fluid_oc4_3d-short"}
+         "run/fluid_moored_box_3d-short", "run/fluid_oc4_3d-short", "run/fluid_stl_buoy_3d-short"}
 
 
 def rtol_for(name: str) -> float:
@@ -152,6 +152,8 @@ MODIFY = {
     "fluid_box_heave_3d": {"fluid.duration": 0.02, "fluid.threads": 1},
     # the same box moored by two chains (issue 16): 2 s -> 6 steps
     "fluid_moored_box_3d": {"fluid.duration": 0.02, "fluid.threads": 1},
+    # a buoy from an STL file (issue 16: bodies from STL): 1 s -> 6 steps
+    "fluid_stl_buoy_3d": {"fluid.duration": 0.02, "fluid.threads": 1},
     # OC4-DeepCwind in the CFD tank (issue 16 item 4): 17.1 s on 497k tetrahedra -> 2 steps
     # of 10 ms on a tank meshed 3-5 times coarser (the platform's wall as in the case)
     "fluid_oc4_3d": {"fluid.duration": 0.02, "fluid.threads": 1, "fluid.tank.h_surface": 0.3,
@@ -178,7 +180,7 @@ SLOW = {
     "run/fluid_roll_rao-short", "run/fluid_focused_wave-short", "run/fluid_heave_decay_iss-short",
     "run/fluid_sloshing_bdf2-short", "run/fluid_standing_wave-short",
     "validate/oc4-uncoupled", "run/mooring_uncoupled_oc4", "run/fluid_box_heave_3d-short",
-    "run/fluid_moored_box_3d-short", "run/fluid_oc4_3d-short",
+    "run/fluid_moored_box_3d-short", "run/fluid_oc4_3d-short", "run/fluid_stl_buoy_3d-short",
 }
 
 
