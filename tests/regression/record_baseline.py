@@ -273,12 +273,17 @@ def modify_moordyn(text: str, changes: dict) -> str:
 
 
 def write_modified_case(case: Path, changes: dict, folder: Path) -> Path:
-    """A copy of ``case`` (same file name) in ``folder`` with ``changes`` applied."""
+    """A copy of ``case`` (same file name) in ``folder`` with ``changes`` applied; the
+    case's sibling folders (``cases/bodies``: files a case names relative to itself) are
+    linked beside it."""
     folder.mkdir(parents=True, exist_ok=True)
     text = case.read_text()
     new = modify_moordyn(text, changes) if case.suffix == ".dat" else modify_toml(text, changes)
     target = folder / case.name
     target.write_text(new)
+    for sibling in case.resolve().parent.iterdir():
+        if sibling.is_dir() and not (folder / sibling.name).exists():
+            (folder / sibling.name).symlink_to(sibling, target_is_directory=True)
     return target
 
 
