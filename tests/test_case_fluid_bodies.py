@@ -331,3 +331,22 @@ def test_the_stl_buoy_first_load_is_the_buoyancy_of_its_facets(tmp_path):
     polygon = 12 * 0.1**2 * math.sin(2 * math.pi / 24)
     buoyancy = 998.2 * 9.81 * polygon * (0.06 + 0.1 / 3)
     assert first[header.index("buoy_force_z_N")] == pytest.approx(buoyancy, rel=5e-3)
+    # the README quotes +0.12 %: it must not move by more than 0.05 percentage points unnoticed
+    assert 100 * (first[header.index("buoy_force_z_N")] / buoyancy - 1) == pytest.approx(0.12, abs=0.05)
+
+
+@pytest.mark.parametrize("suffix", [".step", ".brep"])
+def test_a_cad_solid_is_scaled_then_moved(tmp_path, suffix):
+    """A 0.4 x 0.4 x 0.2 box written as STEP / BREP, read with scale 0.5 and centre (1, 2, 3):
+    0.004 m^3 with its centre of volume at (1.1, 2.1, 3.05) (scaled about the file's origin,
+    then moved)."""
+    from netgen import occ
+
+    from moorfsi.fluid.body_mesh import SolidFile
+
+    box = occ.Box(occ.Pnt(0, 0, 0), occ.Pnt(0.4, 0.4, 0.2))
+    path = tmp_path / f"box{suffix}"
+    (box.WriteStep if suffix == ".step" else box.WriteBrep)(str(path))
+    solid = SolidFile(str(path), centre=(1.0, 2.0, 3.0), scale=0.5).shape()
+    assert solid.mass == pytest.approx(0.004, rel=1e-9)
+    assert tuple(solid.center) == pytest.approx((1.1, 2.1, 3.05), abs=1e-12)
