@@ -21,6 +21,7 @@ Shapes (all lengths in m, centre = (x, z) in 2D, (x, y, z) in 3D):
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -122,8 +123,6 @@ class Columns:
     def volume_below(self, level: float = 0.0) -> float:
         """m^3: the volume of the columns below z = ``level`` (fluid coordinates), the
         sections of a column taken as stacked, the columns as not overlapping."""
-        import math
-
         z0 = self.centre[2]
         return sum(math.pi * radius**2 * max(0.0, min(z0 + top, level) - (z0 + bottom))
                    for _, column in self.columns for radius, top, bottom in column)
