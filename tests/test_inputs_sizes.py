@@ -71,10 +71,17 @@ def test_a_large_case_that_fits_is_warned_about():
     assert errors and "1 GB" in errors[0]
 
 
+#: example cases that are large runs by design: warned about, not refused, on 8 GB
+LARGE_CASES = {"fluid_oc4_3d.toml"}   # OC4 in the thesis's tank: 497k tetrahedra, 3.7 GB resident
+
+
 def test_the_example_cases_pass_quietly():
     for path in sorted((ROOT / "cases").glob("*.toml")):
         errors, warnings = size_problems(load_case(path), memory=8e9)
-        assert not errors and not warnings, (path, errors, warnings)
+        if path.name in LARGE_CASES:
+            assert not errors and len(warnings) == 1 and "a large run" in warnings[0], (path, errors, warnings)
+        else:
+            assert not errors and not warnings, (path, errors, warnings)
 
 
 def test_ctrl_c_ends_the_process_while_meshing(tmp_path, monkeypatch):
