@@ -275,13 +275,15 @@ def test_an_stl_box_is_cut_out_with_its_exact_volume(tmp_path, binary, inward):
     area are the box's to roundoff (the facets are the box's faces: nothing to approximate)."""
     import ngsolve
 
-    from moorfsi.fluid.body_mesh import BodyWall, SolidFile, box_domain_with_bodies, read_stl
+    from moorfsi.fluid.body_mesh import BodyWall, SolidFile, box_domain_with_bodies, planar_loops, read_stl
 
     vertices, triangles = _box_triangles(0.2, 0.2, 0.1)
     path = tmp_path / "box.stl"
     _write_stl(path, vertices, triangles[:, ::-1] if inward else triangles, binary)
     read_vertices, read_triangles = read_stl(path)
     assert read_vertices.shape == (8, 3) and read_triangles.shape == (12, 3)   # corners merged
+    # coplanar neighbours merge: the box's 12 triangles are its 6 rectangles
+    assert sorted(len(loop) for loop in planar_loops(read_vertices, read_triangles)) == [4] * 6
     hull = SolidFile(str(path), centre=(-0.1, -0.1, -0.05))
     assert hull.shape().mass == pytest.approx(0.004, rel=1e-6)
     mesh = box_domain_with_bodies((-0.5, -0.5, -0.5), (0.5, 0.5, 0.5), [BodyWall(hull, name="hull", h_wall=0.05)],
@@ -289,6 +291,15 @@ def test_an_stl_box_is_cut_out_with_its_exact_volume(tmp_path, binary, inward):
     assert 1.0 - ngsolve.Integrate(ngsolve.CF(1.0), mesh) == pytest.approx(0.004, rel=1e-6)
     area = ngsolve.Integrate(ngsolve.CF(1.0), mesh, definedon=mesh.Boundaries("hull"))
     assert area == pytest.approx(2 * (0.04 + 0.02 + 0.02), rel=1e-6)
+
+
+def test_the_buoy_stl_merges_into_its_flat_faces():
+    """cases/bodies/buoy.stl: 96 triangles (lid fan, side quads split in two, cone fan)
+    become 49 faces: the 24-gon lid, 24 side rectangles, 24 cone triangles."""
+    from moorfsi.fluid.body_mesh import planar_loops, read_stl
+
+    loops = planar_loops(*read_stl(CASES / "bodies" / "buoy.stl"))
+    assert sorted(len(loop) for loop in loops) == [3] * 24 + [4] * 24 + [24]
 
 
 def test_a_body_file_must_be_a_closed_surface_that_exists(tmp_path):

@@ -15,8 +15,9 @@ Shapes (all lengths in m, centre = (x, z) in 2D, (x, y, z) in 3D):
 - ``Columns(centre, columns)`` (3D): vertical stepped columns joined into one body (a
   semi-submersible's hull; pieces that do not touch stay separate solids of the one wall);
 - ``SolidFile(path, centre, scale)`` (3D): a closed surface from a file, STL (ASCII or
-  binary: each triangle becomes a face of the solid, so the wall mesh follows the facets)
-  or a CAD solid (STEP, IGES, BREP), scaled and moved to ``centre``.
+  binary: coplanar neighbouring triangles merge into one face, the others stay faces of
+  their own, so the wall is the facets exactly) or a CAD solid (STEP, IGES, BREP), scaled
+  and moved to ``centre``.
 """
 
 from __future__ import annotations
@@ -158,10 +159,58 @@ def read_stl(path) -> tuple[np.ndarray, np.ndarray]:
     return points[first], inverse.reshape(-1, 3)
 
 
+def planar_loops(vertices: np.ndarray, triangles: np.ndarray, tolerance: float = 1e-9) -> list[list[int]]:
+    """The faces of a closed triangulated surface with coplanar neighbours merged: each
+    face's boundary as a vertex loop.  Triangles sharing an edge whose planes agree (unit
+    normals and offsets to ``tolerance`` relative to the model's size) join one face; a face
+    whose boundary is not a single loop (a hole in it) stays as its triangles.  Fewer, larger
+    faces let the wall mesh ignore the file's triangulation of flat parts."""
+    corners = vertices[triangles]
+    normals = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
+    normals /= np.linalg.norm(normals, axis=1)[:, None]
+    size = float(np.ptp(vertices, axis=0).max()) or 1.0
+    offsets = np.einsum("ij,ij->i", normals, corners[:, 0]) / size
+    parent = list(range(len(triangles)))
+
+    def root(k):
+        while parent[k] != k:
+            parent[k] = parent[parent[k]]
+            k = parent[k]
+        return k
+
+    by_edge: dict[tuple[int, int], list[int]] = {}
+    for k, triangle in enumerate(triangles):
+        for a, b in ((0, 1), (1, 2), (2, 0)):
+            by_edge.setdefault(tuple(sorted((triangle[a], triangle[b]))), []).append(k)
+    for first, second in by_edge.values():
+        if (np.abs(normals[first] - normals[second]).max() < tolerance
+                and abs(offsets[first] - offsets[second]) < tolerance):
+            parent[root(first)] = root(second)
+    groups: dict[int, list[int]] = {}
+    for k in range(len(triangles)):
+        groups.setdefault(root(k), []).append(k)
+    loops = []
+    for members in groups.values():
+        # the group's boundary: its directed edges whose reverse is not in the group
+        directed = {(int(triangles[k][a]), int(triangles[k][b])) for k in members
+                    for a, b in ((0, 1), (1, 2), (2, 0))}
+        following = {a: b for a, b in directed if (b, a) not in directed}
+        start = next(iter(following))
+        loop, vertex = [start], following[start]
+        while vertex != start and len(loop) <= len(following):
+            loop.append(vertex)
+            vertex = following[vertex]
+        if len(members) > 1 and vertex == start and len(loop) == len(following):
+            loops.append(loop)
+        else:
+            loops += [[int(v) for v in triangles[k]] for k in members]
+    return loops
+
+
 @dataclass(frozen=True)
 class SolidFile:
-    """A closed body surface read from ``path``: STL (its triangles become the solid's faces)
-    or STEP/IGES/BREP (the CAD solid), its coordinates times ``scale`` (to m) and moved by
+    """A closed body surface read from ``path``: STL (its triangles, coplanar neighbours
+    merged, become the solid's faces: ``planar_loops``) or STEP/IGES/BREP (the CAD solid), its coordinates times ``scale`` (to m) and moved by
     ``centre`` (m: the file's origin goes there)."""
 
     path: str
@@ -181,9 +230,8 @@ class SolidFile:
                                  f"one triangle only, {int(np.sum(uses > 2))} to more than two); a body needs "
                                  "a watertight surface")
             points = [occ.Pnt(*(self.scale * vertex + np.asarray(self.centre, float))) for vertex in vertices]
-            faces = [occ.Face(occ.Wire([occ.Segment(points[a], points[b]), occ.Segment(points[b], points[c]),
-                                        occ.Segment(points[c], points[a])]))
-                     for a, b, c in triangles]
+            faces = [occ.Face(occ.Wire([occ.Segment(points[a], points[b]) for a, b in zip(loop, loop[1:] + loop[:1])]))
+                     for loop in planar_loops(vertices, triangles)]
             shell = occ.Sew(faces)
             if shell.type != occ.SHELL:
                 raise ValueError(f"{path}: the triangles do not sew into one closed surface "
