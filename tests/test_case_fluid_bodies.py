@@ -192,7 +192,8 @@ def test_column_hull_keys_give_clear_errors(replacements, message):
 
 
 def test_the_column_hull_is_cut_out_with_its_volume():
-    """The OC4 hull's four stepped columns (two of them separate solids) cut out of a box of
+    """The OC4 hull's four stepped columns (four separate solids: nothing joins them without
+    the braces) cut out of a box of
     water: the hole's volume and the submerged volume from the wall's pressure integral
     (the divergence theorem: -int_wall z n_z over z < 0) against the analytic cylinders'.
     The wall is faceted (straight chords of the circles), so the mesh's volumes are short;
