@@ -113,6 +113,26 @@ def test_first_harmonic_of_a_clean_sinusoid_is_exact(resample):
     assert h.complex_amplitude == pytest.approx(amplitude * np.exp(1j * phase), abs=1e-12)
 
 
+
+def test_first_harmonic_when_the_sampling_does_not_divide_the_period():
+    """Samples every 0.02 s of a 1.71 s period (85.5 per period), a window starting between
+    samples: the window's ends are interpolated, so a large mean does not leak into the
+    harmonic.  Without them (the samples' own span, 0.02 s short of 3 periods) the
+    constant 8.3 gave an amplitude of about 0.1 (found on a mooring tension,
+    tests/test_line_wave_kinematics.py).  Bounds: the trapezoid error of the uneven end
+    intervals (measured 2.3e-6 of the constant; bound 1e-5)."""
+    period, amplitude, phase, mean = 1.71, 0.02, 0.4, 8.3
+    omega = 2 * math.pi / period
+    t = np.arange(0.0, 10.0, 0.02)
+    y = mean + amplitude * np.cos(omega * t - phase)
+    h = analysis.first_harmonic(t, y, period, 1.005, 3)
+    # measured: 1.9e-5 (0.1 % of the amplitude), the constant's leak of 2.3e-6 x the mean
+    assert abs(h.complex_amplitude - amplitude * np.exp(1j * phase)) < 1e-5 * mean
+    assert h.mean == pytest.approx(mean, rel=1e-6)
+    constant = analysis.first_harmonic(t, np.full_like(t, mean), period, 1.005, 3)
+    assert constant.amplitude < 1e-5 * mean
+    assert constant.mean == pytest.approx(mean, rel=1e-12)
+
 def test_first_harmonic_of_a_noisy_sinusoid():
     """White noise of std sigma = 0.2 a on n = 4000 samples: the standard error of the
     amplitude and mean is sigma sqrt(2 / n) = 0.0045 a (phase: 0.0045 rad); bounds 0.025."""

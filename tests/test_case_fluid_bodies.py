@@ -173,6 +173,30 @@ def test_the_moored_box_lines_start_at_their_catenary_tension(tmp_path):
     assert np.abs(rows[:, column["box_surge_m"]]).max() < 1e-6
 
 
+@pytest.mark.parametrize("line_kinematics", ["waves", "still"])
+def test_the_moored_box_lines_see_the_cfd_unless_told_still_water(line_kinematics):
+    """[mooring] line_kinematics: "waves" (default) gives each line the CFD's kinematics
+    (moorfsi.coupling.CfdKinematics, told of every fluid step); "still" water at rest."""
+    from moorfsi.build.fluid import build_coupling
+    from moorfsi.coupling.mooring_kinematics import CfdKinematics
+    from moorfsi.mooring.morison import still_water
+
+    text = _moored(**{"cfl_max = 0.3": "cfl_max = 0.3\nthreads = 1"})
+    if line_kinematics == "still":
+        text = text.replace("[mooring]\n", '[mooring]\nline_kinematics = "still"\n')
+    case = load_case_text(text, source="moored")
+    assert case.mooring.line_kinematics == line_kinematics
+    coupled = build_coupling(case.fluid, case.waves, case.environment, CASES, case=case)
+    cables = [component.cable for component in coupled.multibody.components]
+    assert len(cables) == 2
+    if line_kinematics == "waves":
+        assert all(isinstance(cable.kinematics, CfdKinematics) for cable in cables)
+        assert coupled.cable_kinematics == [cable.kinematics for cable in cables]
+    else:
+        assert all(cable.kinematics is still_water for cable in cables)
+        assert coupled.cable_kinematics == []
+
+
 # --- a hull of vertical columns (shape = "columns"; the OC4-DeepCwind CFD case) -----------
 
 def _oc4_cfd(**replacements):

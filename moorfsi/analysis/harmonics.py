@@ -22,6 +22,20 @@ def analysis_window(time, start: float, period: float, n_periods: int) -> np.nda
     return (time >= start - 1e-9) & (time <= end + 1e-9)
 
 
+def _window_samples(time: np.ndarray, signal: np.ndarray, mask: np.ndarray, start: float,
+                    end: float) -> tuple[np.ndarray, np.ndarray]:
+    """The samples in ``mask`` with the window's ``start`` and ``end`` (s) added, linearly
+    interpolated, where the first or last sample is more than 1e-9 s inside them."""
+    t, y = time[mask], signal[mask]
+    if t[0] > start + 1e-9:
+        t = np.concatenate(([start], t))
+        y = np.concatenate(([np.interp(start, time, signal)], y))
+    if t[-1] < end - 1e-9:
+        t = np.concatenate((t, [end]))
+        y = np.concatenate((y, [np.interp(end, time, signal)]))
+    return t, y
+
+
 @dataclass(frozen=True)
 class Harmonic:
     """First harmonic of a signal y over a window: y(t) ~ mean + Re(A e^{-i omega t})
@@ -53,7 +67,10 @@ def first_harmonic(time, signal, period: float, start: float, n_periods: int,
     T_w = n_periods period.
 
     resample None: trapezoid rule on the record's own samples in the window (need not be
-    uniform; T_w is then the span of those samples).  resample N: the record is linearly
+    uniform), the window's ends added by linear interpolation where no sample falls on
+    them (to 1e-9 s), so that T_w is whole periods even when the sampling interval does not
+    divide the period (without the ends a constant signal would leak into A by about
+    two sampling intervals over T_w).  resample N: the record is linearly
     interpolated at N equally spaced times start + j T_w / N, j = 0 .. N-1, and the
     integrals are their means (the rectangle rule, exact for the harmonics below N/2
     of a periodic signal).  Raises ValueError when the record does not cover the window.
@@ -61,8 +78,8 @@ def first_harmonic(time, signal, period: float, start: float, n_periods: int,
     mask = analysis_window(time, start, period, n_periods)
     omega = 2 * math.pi / period
     if resample is None:
-        t = np.asarray(time, dtype=float)[mask]
-        y = np.asarray(signal, dtype=float)[mask]
+        t, y = _window_samples(np.asarray(time, dtype=float), np.asarray(signal, dtype=float),
+                               mask, start, start + n_periods * period)
         span = t[-1] - t[0]
         amplitude = 2.0 / span * np.trapezoid(y * np.exp(1j * omega * t), t)
         mean = np.trapezoid(y, t) / span

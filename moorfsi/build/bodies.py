@@ -86,17 +86,15 @@ def build_moored_body(case, base_dir=None, log=None) -> MultibodyModel:
     if np.any(external):
         forces.append(lambda body, t: external)
     hydro = coefficients = added_mass = None
+    wave = _case_wave(case, base_dir)
     if case.hydrodynamics == "potential":
         from moorfsi.build.hydro import build_coefficients, build_potential_loads
-        from moorfsi.build.waves import build_wave
 
         coefficients = build_coefficients(case, base_dir, log)
         if case.potential.restoring == "mesh":
             forces[0] = LinearHydrostatics(coefficients.stiffness, rest_cog,
                                            displaced_volume=coefficients.volume,
                                            density=env.water_density, gravity=env.gravity)
-        wave = None if case.waves is None else build_wave(case.waves, env.depth, env.gravity,
-                                                          base_dir)
         # the RAOs of the mean drift: the hydrostatics in use and the lines' linearised
         # stiffness at the equilibrium, about the CoG
         from moorfsi.build.hydro import stiffness_about_cog
@@ -112,7 +110,7 @@ def build_moored_body(case, base_dir=None, log=None) -> MultibodyModel:
                      forces=forces, added_mass=added_mass, added_mass_frame="global")
     components, joints, line_joints = [], [], []
     for line in case.mooring.lines:
-        cable = build_cable(case, line)
+        cable = build_cable(case, line, wave)
         anchor = np.array(line.anchor, dtype=float)
         fairlead_rel_cog = np.array(line.fairlead, dtype=float) - cog_body
         q0, _ = catenary_state(cable, anchor, body.position + R @ fairlead_rel_cog)
@@ -129,6 +127,16 @@ def build_moored_body(case, base_dir=None, log=None) -> MultibodyModel:
                              gravity=(0, 0, -env.gravity))
     return MultibodyModel(system, {"body": body}, {"body": -cog_body}, line_joints,
                           hydro=hydro, coefficients=coefficients)
+
+
+def _case_wave(case, base_dir=None):
+    """The wave of the case's ``[waves]`` (with its ramp), or None without one."""
+    if case.waves is None:
+        return None
+    from moorfsi.build.waves import build_wave
+
+    env = case.environment
+    return build_wave(case.waves, env.depth, env.gravity, base_dir)
 
 
 def linear_stiffness(spec, mass: float, environment) -> np.ndarray:
@@ -277,8 +285,9 @@ def build_multibody(case, base_dir=None, log=None) -> MultibodyModel:
                 f"{hinge_misalignment(joint):.3g} rad relative to each other "
                 "about an axis normal to the hinge axis; offset them about the hinge axis only")
     components, line_joints, line_constraints = [], [], []
+    wave = _case_wave(case, base_dir) if lines else None
     for line, (anchor, fairlead) in zip(lines, ends):
-        cable = build_cable(case, line)
+        cable = build_cable(case, line, wave)
         q0, _ = catenary_state(cable, anchor.position(0.0), fairlead.position(0.0))
         component = CableComponent(f"line {line.name}", cable, q0, sparse=True)
         components.append(component)

@@ -225,12 +225,13 @@ def build_coupling(fluid: Fluid, waves=None, environment=None, base_dir=None, ca
         wave = None if waves is None else build_wave(waves, environment.depth, environment.gravity)
         for line in lines:
             cable = build_cable(case, line)
-            # the line's Morison loads from the CFD where its nodes are in the tank's water,
-            # from the inlet's wave theory outside the tank, still water elsewhere
-            kinematics = CfdKinematics(solver, wave=wave, deformation=motion.deformation,
-                                       mesh_velocity=motion.mesh_velocity)
-            cable.kinematics = kinematics
-            cable_kinematics.append(kinematics)
+            if case.mooring.line_kinematics == "waves":
+                # the line's Morison loads from the CFD where its nodes are in the tank's
+                # water, from the inlet's wave theory outside the tank, still water elsewhere
+                kinematics = CfdKinematics(solver, wave=wave, deformation=motion.deformation,
+                                           mesh_velocity=motion.mesh_velocity)
+                cable.kinematics = kinematics
+                cable_kinematics.append(kinematics)
             anchor, fairlead = GroundPoint(np.array(line.anchor, dtype=float)), fairleads[line.name]
             q0, _ = catenary_state(cable, anchor.position(0.0), fairlead.position(0.0))
             component = CableComponent(f"line {line.name}", cable, q0, sparse=True)

@@ -69,8 +69,10 @@ def body_pose_function(case):
     return pose
 
 
-def build_cable(case, spec) -> Cable:
-    """The ANCF cable of one ``[[mooring.lines]]`` entry, anchor = node 0."""
+def build_cable(case, spec, wave=None) -> Cable:
+    """The ANCF cable of one ``[[mooring.lines]]`` entry, anchor = node 0; its Morison loads
+    see the kinematics of ``wave`` (a ``moorfsi.waves`` wave, the case's ``[waves]``) unless
+    ``mooring.line_kinematics = "still"``, still water without a wave."""
     env, dyn = case.environment, case.dynamics
     types = {t.name: t for t in case.mooring.line_types}
     segments = []
@@ -87,7 +89,12 @@ def build_cable(case, spec) -> Cable:
         mu = case.mooring.seabed_friction
         seabed = Seabed(depth=env.depth, stiffness=dyn.seabed_stiffness,
                         damping=dyn.seabed_damping, friction_axial=mu, friction_transverse=mu)
-    return Cable(segments, seabed=seabed, fluid_density=env.water_density, gravity=env.gravity)
+    cable = Cable(segments, seabed=seabed, fluid_density=env.water_density, gravity=env.gravity)
+    if wave is not None and case.mooring.line_kinematics == "waves":
+        from moorfsi.mooring.morison import as_kinematics
+
+        cable.kinematics = as_kinematics(wave)
+    return cable
 
 
 def seabed_contact_period(case) -> float:

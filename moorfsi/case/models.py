@@ -92,6 +92,11 @@ class LineSpec(Strict):
 
 class Mooring(Strict):
     seabed_friction: NonNegativeFloat = 0.0
+    #: the water the lines' Morison loads (drag, added mass, Froude-Krylov) see: "waves",
+    #: the kinematics of the case's [waves] at the nodes (none above the wave's surface;
+    #: in a CFD run the CFD's own where a node is in the tank's water, the wave theory
+    #: outside the tank), or "still", water at rest (as MoorDyn without wave kinematics)
+    line_kinematics: Literal["waves", "still"] = "waves"
     line_types: Annotated[list[LineTypeSpec], Field(min_length=1)]
     lines: Annotated[list[LineSpec], Field(min_length=1)]
 

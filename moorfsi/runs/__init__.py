@@ -108,7 +108,7 @@ def simulation_of(case, case_path: Path, threads: int = 1):
     if kind == "mooring-dynamics":
         from moorfsi.runs.mooring_dynamics import MooringDynamicsRun
 
-        return MooringDynamicsRun(case)
+        return MooringDynamicsRun(case, Path(case_path).parent)
     if kind == "moored-body":
         from moorfsi.runs.moored_body import MooredBodyRun
 

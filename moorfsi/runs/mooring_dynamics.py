@@ -25,7 +25,7 @@ class MooringDynamicsRun:
     """The lines of a ``[dynamics]`` case with prescribed body motion (a simulation of
     ``moorfsi.runs.driver``)."""
 
-    def __init__(self, case):
+    def __init__(self, case, base_dir=None):
         dyn = case.dynamics
         self.case = case
         self.duration = dyn.duration
@@ -43,8 +43,14 @@ class MooringDynamicsRun:
         pose = body_pose_function(case)
         self.names = [spec.name for spec in case.mooring.lines]
         self.simulations = {}
+        wave = None
+        if case.waves is not None:
+            from moorfsi.build.waves import build_wave
+
+            wave = build_wave(case.waves, case.environment.depth, case.environment.gravity,
+                              base_dir)
         for spec in case.mooring.lines:
-            cable = build_cable(case, spec)
+            cable = build_cable(case, spec, wave)
             anchor = np.array(spec.anchor, dtype=float)
             fairlead_body = np.array(spec.fairlead, dtype=float)
 
