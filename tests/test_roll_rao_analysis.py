@@ -103,6 +103,32 @@ def test_side_by_side_resume_skips_complete_runs(tmp_path):
     assert not (folder / "run.log").exists()
 
 
+def test_side_by_side_resume_continues_a_stopped_run_from_its_checkpoint(tmp_path):
+    """A run stopped half-way (its run.json not complete, checkpoints there) is continued
+    with ``moorfsi run --resume`` rather than started again, and its series end as those of
+    the uninterrupted run, byte for byte.  The run: one OC4 chain held still in a wave
+    (tests/test_line_wave_kinematics.py; a mooring case, so it takes seconds), checkpointed
+    every 0.5 s of simulated time; "stopped" by marking it incomplete and cutting its
+    series at 3.25 s, past its last checkpoint at 3 s (what a kill at 3.25 s leaves)."""
+    from test_line_wave_kinematics import _case_text
+
+    text = _case_text(None, duration=3.42).replace(
+        "[dynamics]", '[output]\ncheckpoint_every = 0.5\ncheckpoint_clock = "simulated"\n\n[dynamics]')
+    assert run_side_by_side({"line": text}, tmp_path, max_parallel=1) == {"line": 0}
+    run = tmp_path / "line" / "run"
+    whole = (run / "fairlead_tension.csv").read_bytes()
+    rows = whole.decode().splitlines(keepends=True)
+    kept = [row for row in rows[1:] if float(row.split(",")[0]) <= 3.25]
+    (run / "fairlead_tension.csv").write_text(rows[0] + "".join(kept))
+    (run / "run.json").write_text(json.dumps({"complete": False}))
+    resumed, skipped = [], []
+    assert run_side_by_side({"line": text}, tmp_path, max_parallel=1, resume=True,
+                            resumed=resumed, skipped=skipped) == {"line": 0}
+    assert resumed == ["line"] and skipped == []
+    assert (run / "fairlead_tension.csv").read_bytes() == whole
+    assert json.loads((run / "run.json").read_text())["complete"] is True
+
+
 @pytest.mark.slow
 def test_roll_rao_quick_runs_and_is_scored(tmp_path):
     """The quick validation (rows 6 and 10, both C_d, 12 periods each): every run finishes,

@@ -12,7 +12,8 @@ from pathlib import Path
 
 
 def run_side_by_side(case_texts: dict[str, str], out_dir: Path, max_parallel: int | None = None,
-                     resume: bool = False, skipped: list | None = None) -> dict[str, int]:
+                     resume: bool = False, skipped: list | None = None,
+                     resumed: list | None = None) -> dict[str, int]:
     """Write each case text to ``out_dir/<label>/case.toml``, run them (output in
     ``out_dir/<label>/run``, log in ``run.log``) and return each run's exit status.
 
@@ -20,8 +21,11 @@ def run_side_by_side(case_texts: dict[str, str], out_dir: Path, max_parallel: in
     all at once).  ``resume``: a run whose folder already holds a finished run of the same
     case text is not run again (status 0 if it completed, 1 if it diverged: a serial run
     of the same case diverges again), so a validation stopped half-way and restarted only
-    runs what is missing; the labels not run again are appended to ``skipped``."""
-    pending, status = [], {}
+    runs what is missing; the labels not run again are appended to ``skipped``.  A run of
+    the same case text that was stopped (a kill, the end of a session) with a checkpoint is
+    continued from it (``moorfsi run --resume``: the same series as an uninterrupted run),
+    not started again; its label goes to ``resumed`` if given."""
+    pending, status, continue_from_checkpoint = [], {}, set()
     for label, text in case_texts.items():
         folder = Path(out_dir) / label
         folder.mkdir(parents=True, exist_ok=True)
@@ -36,7 +40,13 @@ def run_side_by_side(case_texts: dict[str, str], out_dir: Path, max_parallel: in
             if skipped is not None:
                 skipped.append(label)
             continue
-        case_file.write_text(text)
+        if (resume and case_file.exists() and case_file.read_text() == text
+                and _has_checkpoint(folder / "run")):
+            continue_from_checkpoint.add(label)
+            if resumed is not None:
+                resumed.append(label)
+        else:
+            case_file.write_text(text)
         pending.append(label)
     limit = len(pending) if max_parallel is None else max(1, int(max_parallel))
     running = {}
@@ -45,9 +55,11 @@ def run_side_by_side(case_texts: dict[str, str], out_dir: Path, max_parallel: in
             while pending and len(running) < limit:
                 label = pending.pop(0)
                 folder = Path(out_dir) / label
-                log = open(folder / "run.log", "w")
+                log = open(folder / "run.log", "a" if label in continue_from_checkpoint else "w")
                 command = [sys.executable, "-c", "import sys; from moorfsi.cli import main; sys.exit(main())",
                            "run", str(folder / "case.toml"), "--out", str(folder / "run")]
+                if label in continue_from_checkpoint:
+                    command.append("--resume")
                 running[label] = (subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT), log)
             for label, (process, log) in list(running.items()):
                 if process.poll() is not None:
@@ -63,6 +75,13 @@ def run_side_by_side(case_texts: dict[str, str], out_dir: Path, max_parallel: in
                 process.wait()
             log.close()
     return {label: status[label] for label in case_texts}
+
+
+def _has_checkpoint(run_folder: Path) -> bool:
+    """Whether ``run_folder`` holds a checkpoint of a run to continue."""
+    from moorfsi.runs.driver import latest_checkpoint
+
+    return run_folder.is_dir() and latest_checkpoint(run_folder) is not None
 
 
 def _finished(run_folder: Path) -> int | None:
@@ -112,9 +131,14 @@ def replace_keys(text: str, changes: dict[str, str]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def wall_text(wall: float | None, skipped: list) -> str:
+def wall_text(wall: float | None, skipped: list, resumed: list = ()) -> str:
     """How long a validation's runs took (s), or which of them an earlier invocation had
-    finished (``wall`` None: they were not rerun, so this invocation did not time them)."""
+    finished or begun (``wall`` None: this invocation did not time them whole)."""
     if wall is not None:
         return f"{wall:.0f} s wall"
-    return f"runs {skipped} finished by an earlier invocation (not rerun), so no wall time here"
+    parts = []
+    if skipped:
+        parts.append(f"runs {skipped} finished by an earlier invocation (not rerun)")
+    if resumed:
+        parts.append(f"runs {list(resumed)} continued from an earlier invocation's checkpoints")
+    return "; ".join(parts) + ", so no wall time here"

@@ -95,9 +95,9 @@ def focused_wave(ctx: ValidationContext) -> dict[str, Metric]:
     text = ctx.case_path("fluid_focused_wave.toml").read_text()
     start = time.perf_counter()
     status = run_side_by_side(_texts(text, ctx.quick), Path(ctx.out_dir), max_parallel=2, resume=True,
-                              skipped=(skipped := []))
+                              skipped=(skipped := []), resumed=(resumed := []))
     # runs finished by an earlier invocation are not rerun: their time is not this one's
-    wall = None if skipped else time.perf_counter() - start
+    wall = None if skipped or resumed else time.perf_counter() - start
     ctx.processes = 2
     out = Path(ctx.out_dir)
     runs = {label: np.genfromtxt(out / label / "run" / "motions.csv", delimiter=",", names=True, ndmin=1)
@@ -137,7 +137,7 @@ def focused_wave(ctx: ValidationContext) -> dict[str, Metric]:
     ctx.note("\n".join(lines))
     crest_text = ", ".join(f"{name}: {value:.4f} m at t = {when:.2f} s (experiment's {when + EXPERIMENT_TIME_SHIFT:.2f} s)"
                            for name, (value, when) in crests.items())
-    ctx.note(f"Largest crests at the gauges: {crest_text}.  Both runs side by side: {wall_text(wall, skipped)}; the "
+    ctx.note(f"Largest crests at the gauges: {crest_text}.  Both runs side by side: {wall_text(wall, skipped, resumed)}; the "
              f"unstabilised one ran {UNSTABILISED_DURATION} s at most ({unstabilised_json.get('diverged', 'no divergence')}).  "
              + ("The stabilised run completed." if stable else
                 f"The stabilised run diverged at t = {reached:.4g} s (the experiment's {reached + EXPERIMENT_TIME_SHIFT:.4g} s): "

@@ -137,9 +137,9 @@ def roll_rao(ctx: ValidationContext) -> dict[str, Metric]:
     start = time.perf_counter()
     # two at a time (one core each); a restarted validation only runs what is missing
     status = run_side_by_side(texts, Path(ctx.out_dir), max_parallel=2, resume=True,
-                              skipped=(skipped := []))
+                              skipped=(skipped := []), resumed=(resumed := []))
     # runs finished by an earlier invocation are not rerun: their time is not this one's
-    wall = None if skipped else time.perf_counter() - start
+    wall = None if skipped or resumed else time.perf_counter() - start
     ctx.processes = 2
     failed = [label for label, code in status.items() if code != 0]
     if failed:
@@ -171,7 +171,7 @@ def roll_rao(ctx: ValidationContext) -> dict[str, Metric]:
                      f"{2 * r['incident'] / r['height']:.3f} | {r['reflected'] / r['incident']:.3f} | "
                      f"{100 * r['drift']:+.1f} % |")
     ctx.note("\n".join(lines))
-    ctx.note(f"{len(runs)} runs, two at a time on two cores, {wall_text(wall, skipped)} ({n_periods} periods "
+    ctx.note(f"{len(runs)} runs, two at a time on two cores, {wall_text(wall, skipped, resumed)} ({n_periods} periods "
              f"each, the last {n_analysed} analysed).  RAO ours: our phi over the nominal ka (the thesis's "
              "definition); the incident height is the gauges' least-squares incident wave over the same "
              "window (Mansard & Funke, gauges at 1.2, 1.3 and 1.45 lambda).")
