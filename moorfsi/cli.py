@@ -275,7 +275,8 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("case", nargs="?", help="case file (TOML); omitted: the default case")
     run.add_argument("--out", help="output folder (default results/<case name>)")
     run.add_argument("--resume", action="store_true",
-                     help="continue the run in --out from its latest checkpoint")
+                     help="continue the run in --out from its latest checkpoint; with a "
+                          "longer duration in the case file, extend a run (even a complete one)")
     run.add_argument("--checkpoint-every", type=float, metavar="WALL_SECONDS",
                      help="checkpoint interval in wall-clock seconds (overrides the case's "
                           "[output] checkpoint_every)")

@@ -21,6 +21,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -170,6 +171,90 @@ def test_resume_with_a_changed_case_is_refused(tmp_path):
     status, output = finished(moorfsi("run", changed, "--out", out, "--resume"))
     assert status == 2, output
     assert "dynamics.time_step" in output and "refused" in output, output
+    assert "Traceback" not in output
+
+
+@pytest.mark.parametrize("name, short, long", [("mooring_dynamics_oc4.toml", "0.4", "0.8"),
+                                               ("moored_decay_oc4.toml", "2.0", "4.0")])
+def test_a_complete_run_is_extended_by_resuming_with_a_longer_duration(tmp_path, name, short, long):
+    """Run to ``short`` s, then ``--resume`` the same folder with ``long``: it continues
+    from the final state and every series equals that of a run straight to ``long``: the
+    same rows and times, the values to the Newton tolerance (not bit for bit: the short
+    run's last step lands on its end time exactly, where the straight run's clock carries
+    the rounding of its sum of steps, ~1e-16 s, which Newton's stopping test then
+    amplifies to the 10th digit; measured 2026-12-25: 1.3e-10 of the largest anchor
+    tension, 0 elsewhere; tolerance 1e-8 of each series' largest value); the stored
+    case becomes the longer one (a further resume compares with it)."""
+    straight = tmp_path / "straight"
+    case_long = shortened(tmp_path, name, {"duration": long})
+    status, output = finished(moorfsi("run", case_long, "--out", straight))
+    assert status == 0, output
+    (tmp_path / "short").mkdir()
+    case_short = shortened(tmp_path / "short", name, {"duration": short})
+    out = tmp_path / "extended"
+    status, output = finished(moorfsi("run", case_short, "--out", out))
+    assert status == 0, output
+    status, output = finished(moorfsi("run", case_long, "--out", out, "--resume"))
+    assert status == 0, output
+    assert "extending the run" in output and "Traceback" not in output, output
+    assert json.loads((out / "run.json").read_text())["complete"] is True
+    expected, extended = series(straight), series(out)
+    assert extended.keys() == expected.keys()
+    for series_name in expected:
+        assert extended[series_name][0] == expected[series_name][0]          # header
+        assert len(extended[series_name]) == len(expected[series_name]), series_name
+        assert extended[series_name][:len(expected[series_name]) // 2] == \
+            expected[series_name][:len(expected[series_name]) // 2]           # the short run
+        got = np.array([line.split(",") for line in extended[series_name][1:]], dtype=float)
+        want = np.array([line.split(",") for line in expected[series_name][1:]], dtype=float)
+        np.testing.assert_array_equal(got[:, 0], want[:, 0])                  # times
+        scale = np.nanmax(np.abs(want[:, 1:]), axis=0)
+        np.testing.assert_allclose(got[:, 1:], want[:, 1:], rtol=0, atol=1e-8 * scale.max(),
+                                   err_msg=f"{series_name}: the extended series differs")
+    assert (out / "case.toml").read_text() == case_long.read_text()
+    # complete at the new duration: a resume with it again does nothing
+    status, output = finished(moorfsi("run", case_long, "--out", out, "--resume"))
+    assert status == 0 and "already complete" in output, output
+
+
+@pytest.mark.slow
+def test_a_complete_fluid_run_is_extended(tmp_path):
+    """A sloshing tank run to 0.04 s, then resumed with 0.08 s: it continues from its end;
+    the rows of the short run are kept as they were, the times keep rising to 0.08 s, and
+    the water volume stays that of the start (the extension is the same flow, not a
+    restart from rest)."""
+    case_short = shortened(tmp_path, "fluid_sloshing.toml", {"duration": "0.04"},
+                           added={"[fluid]": "threads = 1"})
+    out = tmp_path / "extended"
+    status, output = finished(moorfsi("run", case_short, "--out", out), 1800)
+    assert status == 0, output
+    short = series(out)["gauges.csv"]
+    (tmp_path / "long").mkdir()
+    case_long = shortened(tmp_path / "long", "fluid_sloshing.toml", {"duration": "0.08"},
+                          added={"[fluid]": "threads = 1"})
+    status, output = finished(moorfsi("run", case_long, "--out", out, "--resume"), 1800)
+    assert status == 0, output
+    assert "extending the run" in output, output
+    extended = series(out)["gauges.csv"]
+    assert extended[:len(short)] == short
+    header = extended[0].split(",")
+    rows = np.array([line.split(",") for line in extended[1:]], dtype=float)
+    times = rows[:, header.index("t_s")]
+    assert np.all(np.diff(times) > 0) and times[-1] == pytest.approx(0.08, abs=1e-12)
+    volume = rows[:, header.index("water_volume_m3")]
+    assert np.abs(volume / volume[0] - 1).max() < 1e-10
+
+
+def test_resume_with_a_shorter_duration_is_refused(tmp_path):
+    case = shortened(tmp_path, "mooring_dynamics_oc4.toml", {"duration": "0.2"})
+    out = tmp_path / "run"
+    status, output = finished(moorfsi("run", case, "--out", out))
+    assert status == 0, output
+    (tmp_path / "shorter").mkdir()
+    shorter = shortened(tmp_path / "shorter", "mooring_dynamics_oc4.toml", {"duration": "0.1"})
+    status, output = finished(moorfsi("run", shorter, "--out", out, "--resume"))
+    assert status == 2, output
+    assert "dynamics.duration = 0.1 s is shorter than the 0.2 s" in output.replace("\n", " "), output
     assert "Traceback" not in output
 
 

@@ -82,8 +82,21 @@ def case_differences(old, new, prefix: str = "") -> list[str]:
     return changed
 
 
-def check_resume(case, out_dir: Path) -> None:
-    """Refuse (``ResumeRefused``) a resume of a folder that holds another case."""
+#: the duration key of each time-stepped kind: a resume may lengthen it (extend the run)
+DURATION_KEYS = {"fluid": "fluid.duration", "mooring-dynamics": "dynamics.duration",
+                 "moored-body": "dynamics.duration"}
+
+
+def _value_at(dumped: dict, key: str):
+    for part in key.split("."):
+        dumped = dumped[part]
+    return dumped
+
+
+def check_resume(case, out_dir: Path) -> bool:
+    """Refuse (``ResumeRefused``) a resume of a folder that holds another case.  The one
+    change allowed is a longer duration (``DURATION_KEYS``): the run is then extended from
+    its last checkpoint (a complete run from its end), and True is returned."""
     from moorfsi.case import CaseError, load_case
 
     stored = Path(out_dir) / "case.toml"
@@ -93,13 +106,25 @@ def check_resume(case, out_dir: Path) -> None:
         before = load_case(stored)
     except CaseError as error:
         raise ResumeRefused(f"--resume: the case stored in {stored} no longer loads: {error}") from None
-    changed = case_differences(before.model_dump(), case.model_dump())
+    old_dump, new_dump = before.model_dump(), case.model_dump()
+    changed = case_differences(old_dump, new_dump)
     # the checkpoint interval may change between a run and its resume
     changed = [key for key in changed if not key.startswith("output.")]
+    duration_key = DURATION_KEYS.get(case.run_kind())
+    extends = duration_key in changed
+    if extends:
+        old, new = _value_at(old_dump, duration_key), _value_at(new_dump, duration_key)
+        if new < old:
+            raise ResumeRefused(f"--resume refused: {duration_key} = {new:g} s is shorter than the "
+                                f"{old:g} s of the run in {out_dir}; a resume can only lengthen a "
+                                "run (to stop earlier, run it in a new folder)")
+        changed.remove(duration_key)
     if changed:
         raise ResumeRefused(f"--resume refused: the case differs from the one run in {out_dir} "
                             f"at {', '.join(changed)}; run it in a new folder, or restore those "
-                            "values")
+                            "values" + (f" (a longer {duration_key} alone extends the run)"
+                                        if duration_key else ""))
+    return extends
 
 
 def simulation_of(case, case_path: Path, threads: int = 1):
@@ -129,15 +154,16 @@ def run_case(case, case_path: Path, out_dir: Path, *, console=None, resume: bool
     out = Path(out_dir)
     if kind == "fluid":
         return _run_fluid(case, case_path, out, console, resume, checkpoint_every)
+    extends = False
     if resume:
-        check_resume(case, out)
-        if read_run_json(out).get("complete"):
+        extends = check_resume(case, out)
+        if read_run_json(out).get("complete") and not extends:
             if console is not None:
                 console.print(f"{out}: the run is already complete")
             return EXIT_COMPLETE
     out.mkdir(parents=True, exist_ok=True)
-    if not resume:
-        shutil.copyfile(case_path, out / "case.toml")
+    if not resume or extends:
+        _store_case(case_path, out, extends, console)
     from moorfsi.runs.statics import run_mooring_statics
 
     if not case.bodies:     # the quasi-static system has one body: not for [[bodies]]
@@ -150,6 +176,14 @@ def run_case(case, case_path: Path, out_dir: Path, *, console=None, resume: bool
         write_run_json(out, complete=True, series=[], kind=kind)
         return EXIT_COMPLETE
     return _drive(simulation, case, case_path, out, console, resume, checkpoint_every, kind)
+
+
+def _store_case(case_path, out: Path, extends: bool, console) -> None:
+    """The case as run, in ``out/case.toml`` (a later resume compares with it); when a
+    resume lengthens the run, the new duration replaces the stored case."""
+    shutil.copyfile(case_path, out / "case.toml")
+    if extends and console is not None:
+        console.print(f"{out}: extending the run to the new duration (from its last checkpoint)")
 
 
 def _stopped_while_building(signum, out, console, write=True) -> int:
@@ -182,9 +216,10 @@ def _run_fluid(case, case_path, out, console, resume, checkpoint_every) -> int:
     from moorfsi.fluid import parallel
 
     root = parallel.is_root()
+    extends = False
     if resume:
-        check_resume(case, out)
-        if read_run_json(out).get("complete"):
+        extends = check_resume(case, out)
+        if read_run_json(out).get("complete") and not extends:
             if console is not None and root:
                 console.print(f"{out}: the run is already complete")
             return EXIT_COMPLETE
@@ -210,8 +245,8 @@ def _run_fluid(case, case_path, out, console, resume, checkpoint_every) -> int:
         # outside the tank, a wave that cannot be made) leaves nothing under --out
         if root:
             out.mkdir(parents=True, exist_ok=True)
-            if not resume:
-                shutil.copyfile(case_path, out / "case.toml")
+            if not resume or extends:
+                _store_case(case_path, out, extends, console)
         mpi = {}
         if parallel.is_distributed(simulation.solver.mesh):
             comm = simulation.solver.mesh.comm

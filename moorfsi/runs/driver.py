@@ -14,8 +14,9 @@ A *simulation* (``moorfsi.runs.mooring_dynamics``, ``.moored_body``, ``.fluid``)
 
 :func:`drive` consumes the generator: it appends and flushes the rows, shows a progress
 bar, writes checkpoints (every ``checkpoint_every`` wall seconds, or simulated seconds),
-keeps the last two, and stops cleanly on SIGINT and SIGTERM at the end of the current
-step with a checkpoint and the command that resumes.  A step that diverges
+keeps the last two (the last of a complete run is its final state, so that a resume with
+a longer duration extends it), and stops cleanly on SIGINT and SIGTERM at the end of the
+current step with a checkpoint and the command that resumes.  A step that diverges
 (:class:`~moorfsi.errors.DivergenceError`) stops the run with its diagnosis; the rows
 written so far stay and the last good state is written to ``checkpoints/diverged.npz``.
 
@@ -195,6 +196,9 @@ def drive(simulation, out_dir: Path, *, resume: bool = False,
                 if due:
                     checkpoint()
                     last_wall, last_simulated = wall_clock.monotonic(), simulation.time
+            if status == EXIT_COMPLETE:
+                # the final state, from which a resume with a longer duration extends the run
+                checkpoint()
         except DivergenceError as error:
             status = EXIT_DIVERGED
             if error.state is not None:
