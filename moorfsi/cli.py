@@ -226,6 +226,9 @@ def command_validate(args) -> int:
     if problem:
         print(f"error: {problem}", file=sys.stderr)
         return 1
+    from moorfsi.validation import registry
+
+    registry.PROGRESS_CONSOLE = console        # long in-process loops show their progress
     failed = 0
     for name in names:
         console.print(f"[bold]{name}[/bold]: running{' (quick)' if args.quick else ''} ...")

@@ -108,8 +108,9 @@ def test_side_by_side_resume_continues_a_stopped_run_from_its_checkpoint(tmp_pat
     with ``moorfsi run --resume`` rather than started again, and its series end as those of
     the uninterrupted run, byte for byte.  The run: one OC4 chain held still in a wave
     (tests/test_line_wave_kinematics.py; a mooring case, so it takes seconds), checkpointed
-    every 0.5 s of simulated time; "stopped" by marking it incomplete and cutting its
-    series at 3.25 s, past its last checkpoint at 3 s (what a kill at 3.25 s leaves)."""
+    every 0.5 s of simulated time; "stopped" by marking it incomplete, removing its final
+    checkpoint and cutting its series at 3.25 s, past its checkpoint at 3 s (what a kill at
+    3.25 s leaves)."""
     from test_line_wave_kinematics import _case_text
 
     text = _case_text(None, duration=3.42).replace(
@@ -121,6 +122,9 @@ def test_side_by_side_resume_continues_a_stopped_run_from_its_checkpoint(tmp_pat
     kept = [row for row in rows[1:] if float(row.split(",")[0]) <= 3.25]
     (run / "fairlead_tension.csv").write_text(rows[0] + "".join(kept))
     (run / "run.json").write_text(json.dumps({"complete": False}))
+    from moorfsi.runs.driver import checkpoint_paths
+    final = checkpoint_paths(run)[-1]            # a complete run's final state (t = 3.42 s)
+    final.unlink()
     resumed, skipped = [], []
     assert run_side_by_side({"line": text}, tmp_path, max_parallel=1, resume=True,
                             resumed=resumed, skipped=skipped) == {"line": 0}

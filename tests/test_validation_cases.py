@@ -160,3 +160,31 @@ def test_the_mpi_consistency_moored_box_is_the_example_case():
     validation = load_case(ValidationContext.case_path("fluid_moored_box_3d.toml")).model_dump()
     example = load_case(CASES / "fluid_moored_box_3d.toml").model_dump()
     assert_same(validation, example)
+
+
+def test_in_process_fluid_steps_show_progress_under_the_validate_command(monkeypatch):
+    """``fixed_steps`` (the fluid validations' loop) draws a progress bar on the console the
+    ``moorfsi validate`` command sets, and nothing without one."""
+    import io
+
+    from rich.console import Console
+
+    from moorfsi.validation import registry
+    from moorfsi.validation.fluid import fixed_steps
+
+    class Solver:
+        def steps(self, dt_of):
+            t = 0.0
+            while True:
+                t += dt_of(self)
+                yield t
+
+    recorded = []
+    assert fixed_steps(Solver(), 0.01, 5, recorded.append) is None
+    assert recorded == pytest.approx([0.01, 0.02, 0.03, 0.04, 0.05])
+    screen = io.StringIO()
+    monkeypatch.setattr(registry, "PROGRESS_CONSOLE", Console(file=screen, force_terminal=True, width=100))
+    recorded.clear()
+    assert fixed_steps(Solver(), 0.01, 5, recorded.append) is None
+    assert len(recorded) == 5
+    assert "5 fluid steps of 0.01 s" in screen.getvalue() and "5/5" in screen.getvalue()

@@ -10,6 +10,8 @@ import sys
 import time
 from pathlib import Path
 
+from moorfsi.validation.registry import progress
+
 
 def run_side_by_side(case_texts: dict[str, str], out_dir: Path, max_parallel: int | None = None,
                      resume: bool = False, skipped: list | None = None,
@@ -50,6 +52,14 @@ def run_side_by_side(case_texts: dict[str, str], out_dir: Path, max_parallel: in
         pending.append(label)
     limit = len(pending) if max_parallel is None else max(1, int(max_parallel))
     running = {}
+    with progress(f"{len(pending)} runs ({limit} at a time; each one's progress in its "
+                  "run.log)", len(pending)) as advance:
+        _run_pending(pending, running, status, limit, out_dir, continue_from_checkpoint, advance)
+    return {label: status[label] for label in case_texts}
+
+
+def _run_pending(pending, running, status, limit, out_dir, continue_from_checkpoint, advance) -> None:
+    """Start the ``pending`` runs, at most ``limit`` at a time, until all have ended."""
     try:
         while pending or running:
             while pending and len(running) < limit:
@@ -66,6 +76,7 @@ def run_side_by_side(case_texts: dict[str, str], out_dir: Path, max_parallel: in
                     status[label] = process.returncode
                     log.close()
                     del running[label]
+                    advance()
             if running:
                 time.sleep(0.5)
     finally:        # stopped (Ctrl-C, a kill): the runs stop too, not left running alone
@@ -74,7 +85,6 @@ def run_side_by_side(case_texts: dict[str, str], out_dir: Path, max_parallel: in
                 process.terminate()
                 process.wait()
             log.close()
-    return {label: status[label] for label in case_texts}
 
 
 def _has_checkpoint(run_folder: Path) -> bool:

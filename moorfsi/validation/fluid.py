@@ -36,7 +36,8 @@ def build(case, **keywords):
 
 
 def fixed_steps(solver, dt: float, n_steps: int, record) -> str | None:
-    """``n_steps`` steps of ``dt`` (s) through ``solver.steps``, ``record(info)`` after each.
+    """``n_steps`` steps of ``dt`` (s) through ``solver.steps``, ``record(info)`` after each
+    (a progress bar under ``moorfsi validate``).
 
     Returns None, or the message of the ``FluidDivergenceError`` that stopped the run (the
     solver is back at its last good step; the records end there).  No ``t_end``: ``steps``
@@ -46,12 +47,15 @@ def fixed_steps(solver, dt: float, n_steps: int, record) -> str | None:
     from itertools import islice
 
     from moorfsi.fluid.twophase import FluidDivergenceError
+    from moorfsi.validation.registry import progress
 
-    try:
-        for info in islice(solver.steps(lambda s: dt), n_steps):
-            record(info)
-    except FluidDivergenceError as error:
-        return str(error)
+    with progress(f"{n_steps} fluid steps of {dt:.3g} s", n_steps) as advance:
+        try:
+            for info in islice(solver.steps(lambda s: dt), n_steps):
+                record(info)
+                advance()
+        except FluidDivergenceError as error:
+            return str(error)
     return None
 
 

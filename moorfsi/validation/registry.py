@@ -8,6 +8,7 @@ files into ``ctx.out_dir`` and returns its metrics; the runner adds ``report.md`
 
 from __future__ import annotations
 
+import contextlib
 import importlib
 import json
 import math
@@ -19,6 +20,26 @@ from pathlib import Path
 from typing import Any, Callable
 
 import moorfsi
+
+
+#: the console of ``moorfsi validate`` (set by the command): a validation's long loops show
+#: a progress bar on it (``progress``); None (tests, ``run_validation`` from Python): none
+PROGRESS_CONSOLE = None
+
+
+@contextlib.contextmanager
+def progress(description: str, total: float):
+    """A progress bar of ``total`` units (steps) on ``PROGRESS_CONSOLE``; yields
+    ``advance(n=1)``.  Without a console, ``advance`` does nothing."""
+    if PROGRESS_CONSOLE is None:
+        yield lambda n=1: None
+        return
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+    with Progress(TextColumn(f"  {description}"), BarColumn(), MofNCompleteColumn(), TimeRemainingColumn(),
+                  console=PROGRESS_CONSOLE, transient=True) as bar:
+        task = bar.add_task(description, total=total)
+        yield lambda n=1: bar.advance(task, n)
 
 
 @dataclass
