@@ -89,7 +89,11 @@ def _sizes_refused(case, case_path) -> bool:
     """Print the size estimates' errors and warnings (before any meshing); True to refuse."""
     from moorfsi.build.estimate import size_problems
 
-    errors, warnings = size_problems(case)
+    try:
+        errors, warnings = size_problems(case, base_dir=Path(case_path).parent if case_path else None)
+    except (ValueError, OSError) as error:      # a body's file missing or unreadable
+        print(f"error: {case_path}: {error}", file=sys.stderr)
+        return True
     for warning in warnings:
         print(f"warning: {case_path}: {warning}", file=sys.stderr)
     for error in errors:

@@ -25,6 +25,38 @@ def test_the_estimate_matches_netgen_on_the_sloshing_case():
     assert estimate.elements == pytest.approx(5756, rel=0.05)
 
 
+def _meshed_elements(name: str) -> int:
+    """Netgen's element count of the tank of ``cases/NAME`` with its bodies cut out (the
+    mesh ``moorfsi run`` builds)."""
+    from moorfsi.build.fluid import body_shape
+    from moorfsi.fluid.body_mesh import BodyWall, tank_mesh_with_bodies
+    from moorfsi.fluid.mesh import Tank
+
+    fluid = load_case(ROOT / "cases" / name).fluid
+    t = fluid.tank
+    tank = Tank(length=t.length, height=t.height, depth=t.depth, width=t.width, h_far=t.h_far,
+                h_surface=t.h_surface, band_half_width=t.band_half_width, h_transition=t.h_transition,
+                transition_half_width=t.transition_half_width,
+                zones=[(z.name, z.x_start, z.x_end) for z in fluid.zones])
+    walls = [BodyWall(body_shape(b, ROOT / "cases"), name=b.name, h_wall=b.h_wall) for b in fluid.bodies]
+    return tank_mesh_with_bodies(tank, walls, grading=fluid.coupling.grading).ne
+
+
+@pytest.mark.parametrize("name, meshed", [
+    ("fluid_heave_decay.toml", None),      # 2D, graded band, a circle cut out (15,905)
+    ("fluid_box_heave_3d.toml", None),     # 3D, graded band, a box cut out (23,794)
+    # the OC4 tank (3D, band and transition slabs, the column hull): meshed 2026-12-24, 123 s
+    ("fluid_oc4_3d.toml", 496_962),
+])
+def test_the_estimate_is_within_ten_percent_of_the_graded_tanks_with_bodies(name, meshed):
+    """The graded layers between the slabs and the 3D bodies' surfaces are counted
+    (moorfsi.build.estimate); without them these came out 24-47 % low.  Measured ratios
+    0.991, 1.094, 0.943."""
+    (estimate,) = case_estimates(load_case(ROOT / "cases" / name), ROOT / "cases")
+    meshed = _meshed_elements(name) if meshed is None else meshed
+    assert estimate.elements == pytest.approx(meshed, rel=0.10)
+
+
 def test_the_estimate_matches_the_layered_wave_tank():
     """4,160 triangles (cases/fluid_wave_tank.toml header)."""
     (estimate,) = case_estimates(load_case(ROOT / "cases" / "fluid_wave_tank.toml"))
@@ -77,7 +109,7 @@ LARGE_CASES = {"fluid_oc4_3d.toml"}   # OC4 in the thesis's tank: 497k tetrahedr
 
 def test_the_example_cases_pass_quietly():
     for path in sorted((ROOT / "cases").glob("*.toml")):
-        errors, warnings = size_problems(load_case(path), memory=8e9)
+        errors, warnings = size_problems(load_case(path), memory=8e9, base_dir=path.parent)
         if path.name in LARGE_CASES:
             assert not errors and len(warnings) == 1 and "a large run" in warnings[0], (path, errors, warnings)
         else:
@@ -114,3 +146,16 @@ def test_a_fluid_case_refused_while_building_leaves_nothing(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "fluid.pressure_gauges.0" in err and "Traceback" not in err
     assert not out.exists()
+
+
+def test_check_names_a_missing_body_file_before_meshing(tmp_path, capsys):
+    """The estimate reads each 3D body's surface, so ``check`` reports a missing STL (the key,
+    the value, where a relative path is taken from) with exit 2, not a traceback."""
+    text = (ROOT / "cases" / "fluid_stl_buoy_3d.toml").read_text()
+    assert 'file = "bodies/buoy.stl"' in text
+    case = tmp_path / "buoy.toml"
+    case.write_text(text.replace('file = "bodies/buoy.stl"', 'file = "bodies/missing.stl"'))
+    assert main(["check", str(case)]) == 2
+    err = capsys.readouterr().err
+    assert "fluid.bodies['buoy'].file = 'bodies/missing.stl': no such file" in err
+    assert "Traceback" not in err
