@@ -5,11 +5,13 @@
     moorfsi check CASE.toml               validate a case file only
     moorfsi validate NAME [--quick]       run a thesis validation case (``--list`` names them)
     moorfsi waves CASE.toml [--out DIR]   plot the [waves] of a case: gauges, spectrum, profiles
+    moorfsi rao CASE.toml [--periods A:B:N]  RAOs and natural periods of a potential-flow body
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from importlib import resources
 from pathlib import Path
@@ -209,6 +211,51 @@ def command_waves(args) -> int:
     return 0
 
 
+def command_rao(args) -> int:
+    from moorfsi.case import CaseError
+
+    try:
+        case_path, case = _load(args.case)
+    except CaseError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    if case.hydrodynamics != "potential" or case.body is None or case.bodies:
+        print(f"error: {case_path}: rao needs hydrodynamics = \"potential\" and a single [body] "
+              f"(the case has hydrodynamics = {case.hydrodynamics!r}"
+              f"{', [[bodies]]' if case.bodies else ''}{'' if case.body is not None else ', no [body]'})",
+              file=sys.stderr)
+        return 2
+    out_dir = Path(args.out) if args.out else Path("results") / f"{case.name}-rao"
+    from moorfsi.runs import check_output_folder
+    from moorfsi.runs.rao import parse_periods, rao_command
+
+    problem = check_output_folder(out_dir)
+    if problem:
+        print(f"error: {problem}", file=sys.stderr)
+        return 2
+    if args.periods:
+        try:
+            parse_periods(args.periods)
+        except ValueError as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return 2
+    console = _console()
+    try:
+        with console.status("potential-flow coefficients (Capytaine, cached) ..."):
+            paths = rao_command(case, case_path, out_dir, args.periods,
+                                log=lambda text: console.print(text, markup=False))
+    except ValueError as exc:
+        print(f"error: {case_path}: {exc}", file=sys.stderr)
+        return 2
+    summary = json.loads(paths[1].read_text())
+    for mode in summary["natural_modes"]:
+        console.print(f"natural period ({mode['dof']}): {mode['period_s']:.4g} s, damping ratio "
+                      f"{mode['damping_ratio']:.3g}")
+    for path in paths:
+        console.print(f"wrote {path}")
+    return 0
+
+
 def command_validate(args) -> int:
     from moorfsi.validation.registry import available_cases, run_validation
 
@@ -297,6 +344,14 @@ def build_parser() -> argparse.ArgumentParser:
     waves.add_argument("case", help="case file (TOML) with a [waves] table")
     waves.add_argument("--out", help="output folder (default results/<case name>)")
     waves.set_defaults(func=command_waves)
+
+    rao = sub.add_parser("rao", help="frequency-domain response (RAOs, natural periods) of a "
+                                     "potential-flow case's body")
+    rao.add_argument("case", help="case file (TOML) with hydrodynamics = \"potential\" and a [body]")
+    rao.add_argument("--out", help="output folder (default results/<case name>-rao)")
+    rao.add_argument("--periods", metavar="START:STOP:N",
+                     help="wave periods (s): N evenly spaced in frequency (default: the BEM's frequencies)")
+    rao.set_defaults(func=command_rao)
 
     validate = sub.add_parser("validate", help="run thesis validation cases")
     validate.add_argument("names", nargs="*", help="case names, or 'all'")

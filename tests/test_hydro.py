@@ -309,3 +309,64 @@ def test_ogilvie_infinite_frequency_added_mass_matches_capytaine(cylinder):
     # the band must reach where B vanishes for this estimate
     assert estimate[0, 0] == pytest.approx(c.added_mass_infinite[0, 0], rel=0.06)
     assert estimate[4, 4] == pytest.approx(c.added_mass_infinite[4, 4], rel=0.12)
+
+
+# ------------------------------------------------------------------ moorfsi rao
+def test_the_rao_command_gives_the_hydrostatic_limit_and_the_measured_natural_periods(tmp_path, capsys):
+    """``moorfsi rao`` on the OC4 case (coarse BEM: 0.2 m panels, 8 frequencies; the
+    restoring of the same mesh).  References that could disagree: in waves much longer than
+    the platform the body follows the surface, heave RAO 1 in phase with the wave, less the
+    lines' share of the vertical stiffness (K_lines / C_h = 0.6 %, from the quasi-static
+    mooring) and the wave's decay down to the heave plates (about 1 % at 20 s in 4 m of
+    water); measured 0.995 and -0.0 deg at 20 s, tolerance 2 % and 1 deg.  (With the case's
+    own restoring table on this coarse mesh it is 0.895: the mesh's waterplane is smaller
+    than the table's, which this check would catch.)  The natural periods against the MARIN
+    free decays of the 1:50 model (heave 2.47, pitch 3.79, surge 15.13 s; measured 2.54 /
+    4.05 / 16.04 s on this mesh, tolerance 10 %, the oc4-potential goal)."""
+    import csv
+    import json
+
+    from moorfsi.build import system_from_case
+    from moorfsi.build.hydro import build_coefficients
+    from moorfsi.case.loader import load_case_text
+    from moorfsi.cli import main
+    from moorfsi.validation.potential import OC4_EXPERIMENT_PERIODS
+
+    text = _case_text(panel_size="0.2", omega_max="5.0", n_frequencies="8", restoring='"mesh"')
+    text = text.replace('\nrestoring = "mesh"\n', f'\nrestoring = "mesh"\ncache = "{tmp_path / "bem"}"\n')
+    case = tmp_path / "oc4.toml"
+    case.write_text(text)
+    out = tmp_path / "rao"
+    assert main(["rao", str(case), "--out", str(out), "--periods", "1.5:20:12"]) == 0
+    rows = list(csv.DictReader(open(out / "rao.csv")))
+    assert len(rows) == 12
+    longest = max(rows, key=lambda row: float(row["period_s"]))
+    assert float(longest["period_s"]) == pytest.approx(20.0)
+    loaded = load_case_text(text)
+    hydrostatic = build_coefficients(loaded, tmp_path).stiffness[2, 2]          # from the cache
+    quasi_static, hydrostatics = system_from_case(loaded)
+    lines = quasi_static.stiffness(quasi_static.equilibrium(hydrostatics, initial_pose=np.zeros(6)))[2, 2]
+    assert 0.0 < lines / hydrostatic < 0.01
+    assert float(longest["heave_amplitude_m_per_m"]) == pytest.approx(1.0, rel=0.02)
+    assert abs(float(longest["heave_phase_deg"])) < 1.0
+    assert set(json.loads((out / "rao.json").read_text())["free_dofs"]) == {"surge", "sway", "heave", "roll", "pitch", "yaw"}
+    periods = {mode["dof"]: mode["period_s"] for mode in json.loads((out / "rao.json").read_text())["natural_modes"]}
+    for dof in ("heave", "pitch", "surge"):
+        assert periods[dof] == pytest.approx(OC4_EXPERIMENT_PERIODS[dof], rel=0.10), dof
+    assert (out / "rao.png").stat().st_size > 0
+    assert "natural period (heave)" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("args, message", [
+    (["cases/moored_decay_oc4.toml"], 'rao needs hydrodynamics = "potential"'),
+    (["cases/oc4_potential.toml", "--periods", "2:1"], "--periods '2:1': expected START:STOP:N"),
+    (["cases/oc4_potential.toml", "--periods", "2:2:10"], "START and STOP must be positive and different"),
+    (["cases/oc4_potential.toml", "--periods", "1.5:40:12"], "outside the periods the BEM solved, 0.6981 to 20.94 s"),
+])
+def test_the_rao_command_refuses_what_it_cannot_do(tmp_path, capsys, args, message):
+    from moorfsi.cli import main
+
+    assert main(["rao", str(ROOT / args[0]), "--out", str(tmp_path / "out"), *args[1:]]) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err
+    assert not (tmp_path / "out").exists()

@@ -97,10 +97,7 @@ def build_moored_body(case, base_dir=None, log=None) -> MultibodyModel:
                                            density=env.water_density, gravity=env.gravity)
         # the RAOs of the mean drift: the hydrostatics in use and the lines' linearised
         # stiffness at the equilibrium, about the CoG
-        from moorfsi.build.hydro import stiffness_about_cog
-        lines = (stiffness_about_cog(quasi_static.stiffness(equilibrium),
-                                     -rotation_matrix(*equilibrium[3:]) @ cog_body)
-                 if case.mooring.lines else np.zeros((6, 6)))
+        lines = lines_stiffness_about_cog(case, quasi_static, equilibrium)
         hydro = build_potential_loads(case, coefficients, wave,
                                       stiffness=forces[0].stiffness + lines)
         forces.append(hydro)
@@ -127,6 +124,45 @@ def build_moored_body(case, base_dir=None, log=None) -> MultibodyModel:
                              gravity=(0, 0, -env.gravity))
     return MultibodyModel(system, {"body": body}, {"body": -cog_body}, line_joints,
                           hydro=hydro, coefficients=coefficients)
+
+
+def lines_stiffness_about_cog(case, quasi_static, equilibrium) -> np.ndarray:
+    """The 6x6 stiffness (N/m, N/rad, N m/rad) of the case's lines linearised at the
+    quasi-static ``equilibrium`` pose of ``[body]``, about its CoG in global axes (zero
+    without lines)."""
+    if not case.mooring.lines:
+        return np.zeros((6, 6))
+    from moorfsi.build.hydro import stiffness_about_cog
+
+    cog_body = np.array(case.body.centre_of_gravity, dtype=float)
+    return stiffness_about_cog(quasi_static.stiffness(equilibrium),
+                               -rotation_matrix(*equilibrium[3:]) @ cog_body)
+
+
+def frequency_domain_model(case, base_dir=None, log=None) -> dict:
+    """The linear model of a potential-flow ``[body]`` about its quasi-static equilibrium,
+    the one the time-domain run uses: ``coefficients`` (A, B, excitation of the BEM, cached),
+    ``mass`` (6x6 about the CoG, global axes), ``stiffness`` (the hydrostatics in use,
+    ``[potential] restoring``, plus the lines linearised at the equilibrium), ``damping``
+    (the body's linear DOF dampers, diagonal), ``free_dofs`` (indices), ``heading`` (deg),
+    ``equilibrium`` (the pose, m and rad)."""
+    from moorfsi.build.hydro import body_mass_matrix, build_coefficients, headings
+    from moorfsi.rotations import DOF_NAMES
+
+    if case.hydrodynamics != "potential" or case.body is None or case.bodies:
+        raise ValueError("a frequency-domain model needs hydrodynamics = \"potential\" and a single "
+                         "[body] ([[bodies]] are not supported yet)")
+    spec = case.body
+    quasi_static, hydrostatics = system_from_case(case)
+    equilibrium = quasi_static.equilibrium(hydrostatics, external_force=spec.external_force,
+                                           initial_pose=spec.pose)
+    coefficients = build_coefficients(case, base_dir, log)
+    restoring = coefficients.stiffness if case.potential.restoring == "mesh" else hydrostatics.stiffness
+    damping = np.diag(np.array(spec.damping, dtype=float)) if spec.damping is not None else np.zeros((6, 6))
+    return {"coefficients": coefficients, "mass": body_mass_matrix(case),
+            "stiffness": restoring + lines_stiffness_about_cog(case, quasi_static, equilibrium),
+            "damping": damping, "free_dofs": [DOF_NAMES.index(d) for d in spec.free_dofs],
+            "heading": headings(case)[0], "equilibrium": equilibrium}
 
 
 def _case_wave(case, base_dir=None):
