@@ -266,3 +266,64 @@ def test_the_oc4_hull_added_mass_agrees_with_capytaine(tmp_path):
     # 0.2 percentage points unnoticed
     assert 100 * (fem[2] / bem[2] - 1) == pytest.approx(-1.1, abs=0.2)
     assert 100 * (fem[0] / bem[0] - 1) == pytest.approx(-4.7, abs=0.2)
+
+
+def _vertical_cylinders_added_mass(centres_x, wall_size=0.01, panel_size=0.02, tmp_path=None):
+    """(FEM, BEM) 6N x 6N infinite-frequency added mass (kg, kg m, kg m^2; about each
+    cylinder's centre of buoyancy) of N vertical surface-piercing cylinders (radius 0.1 m,
+    draft 0.2 m) at x = ``centres_x``, y = 0: the added-mass PDE in a 5 m x 5 m x 2 m box
+    (p~ = 0 on the still-water plane) and Capytaine on the same cylinders, deep and unbounded."""
+    from moorfsi.fluid.body_mesh import Cylinder
+    from moorfsi.hydro import geometry
+    from moorfsi.hydro.coefficients import capytaine_coefficients, capytaine_multibody_coefficients
+
+    radius, draft, density = 0.1, 0.2, 1000.0
+    names = [f"cylinder{k}" for k in range(len(centres_x))]
+    walls = [BodyWall(Cylinder((x, 0.0, 0.0), radius, 2 * draft, axis="z"), name=name, h_wall=wall_size)
+             for name, x in zip(names, centres_x)]
+    mesh = box_domain_with_bodies((-2.5, -2.5, -2.0), (2.5, 2.5, 0.0), walls, h_far=0.4, grading=0.3,
+                                  top="surface")
+    centres = [(x, 0.0, -draft / 2) for x in centres_x]
+    fem = AddedMassSolver(mesh, [AddedMassBody(name, centre) for name, centre in zip(names, centres)],
+                          zero_pressure_boundaries="surface").matrix(density)
+    mass = density * math.pi * radius**2 * draft
+    parts = [(name, *geometry.wetted_mesh([geometry.Column(((radius, 0.1, -draft),), x, 0.0)], panel_size),
+              centre, mass) for name, x, centre in zip(names, centres_x, centres)]
+    if len(parts) == 1:
+        _, vertices, faces, centre, _ = parts[0]
+        bem = capytaine_coefficients(vertices, faces, [5.0], reference=centre, mass=mass, density=density,
+                                     cache_dir=tmp_path, lid=False).added_mass_infinite
+    else:
+        bem = capytaine_multibody_coefficients(parts, [5.0], density=density, cache_dir=tmp_path,
+                                               lid=False).added_mass_infinite
+    return fem, bem
+
+
+def test_the_coupled_added_mass_of_two_3d_cylinders_agrees_with_capytaine(tmp_path):
+    """Issue 15 item 10 in 3D, against a BEM: two vertical cylinders (D = 0.2 m, draft 0.2 m)
+    half a diameter apart, the coupled 12 x 12 added mass of the PDE (49k tetrahedra, wall
+    h = D/20) against Capytaine's solution of the same pair (2 x 480 panels, both solved
+    together).  Measured 2026-12-25, FEM / BEM: surge of one body 2.977 / 3.118 kg (-4.5 %),
+    heave 1.915 / 1.941 (-1.3 %), the mutual surge-surge block -0.3738 / -0.3936 (-5.0 %),
+    sway-sway 0.1152 / 0.1213 (-5.1 %), heave-heave 0.1661 / 0.1650 (+0.7 %); on finer
+    meshes (86k tetrahedra at D/27, 2 x 1,920 panels) -2.3, -0.7, -2.9, -2.9, +0.6 %, the two
+    converging towards each other (BEM surge 3.118 -> 3.050, FEM 2.977 -> 2.980).
+    Tolerances 7 % on the surge and sway terms (the faceted wall and the waterline converge
+    slowly in both), 2.5 % on the heave terms.  Then 1.2 m apart (6 D): the mutual surge
+    block falls to 1e-4 of the diagonal and each diagonal is the single cylinder's
+    (measured within 0.01 %, tolerance 0.2 %)."""
+    pytest.importorskip("capytaine", reason="the `potential` extra")
+    fem, bem = _vertical_cylinders_added_mass((-0.15, 0.15), tmp_path=tmp_path)
+    assert fem.shape == bem.shape == (12, 12)
+    for (i, j), tolerance in {(0, 0): 0.07, (1, 1): 0.07, (2, 2): 0.025, (0, 6): 0.07, (1, 7): 0.07,
+                              (2, 8): 0.025}.items():
+        assert fem[i, j] == pytest.approx(bem[i, j], rel=tolerance), (i, j, fem[i, j], bem[i, j])
+    # the mutual blocks have the physical signs: pushed apart in surge, dragged along in sway
+    assert fem[0, 6] < 0 < fem[1, 7] and bem[0, 6] < 0 < bem[1, 7]
+    # symmetric, and the two bodies mirror each other
+    assert np.allclose(fem, fem.T, atol=1e-6 * np.abs(fem).max())
+    np.testing.assert_allclose(np.diag(fem)[:3], np.diag(fem)[6:9], rtol=1e-3)
+    apart, _ = _vertical_cylinders_added_mass((-0.7, 0.7), tmp_path=tmp_path)
+    single, _ = _vertical_cylinders_added_mass((0.0,), tmp_path=tmp_path)
+    assert abs(apart[0, 6]) < 1e-3 * apart[0, 0] < abs(fem[0, 6])
+    np.testing.assert_allclose(np.diag(apart)[:3], np.diag(single)[:3], rtol=2e-3)
