@@ -309,9 +309,8 @@ def test_the_coupled_added_mass_of_two_3d_cylinders_agrees_with_capytaine(tmp_pa
     meshes (86k tetrahedra at D/27, 2 x 1,920 panels) -2.3, -0.7, -2.9, -2.9, +0.6 %, the two
     converging towards each other (BEM surge 3.118 -> 3.050, FEM 2.977 -> 2.980).
     Tolerances 7 % on the surge and sway terms (the faceted wall and the waterline converge
-    slowly in both), 2.5 % on the heave terms.  Then 1.2 m apart (6 D): the mutual surge
-    block falls to 1e-4 of the diagonal and each diagonal is the single cylinder's
-    (measured within 0.01 %, tolerance 0.2 %)."""
+    slowly in both), 2.5 % on the heave terms.  (Apart, the pair tends to one cylinder: the
+    slow test below.)"""
     pytest.importorskip("capytaine", reason="the `potential` extra")
     fem, bem = _vertical_cylinders_added_mass((-0.15, 0.15), tmp_path=tmp_path)
     assert fem.shape == bem.shape == (12, 12)
@@ -323,7 +322,16 @@ def test_the_coupled_added_mass_of_two_3d_cylinders_agrees_with_capytaine(tmp_pa
     # symmetric, and the two bodies mirror each other
     assert np.allclose(fem, fem.T, atol=1e-6 * np.abs(fem).max())
     np.testing.assert_allclose(np.diag(fem)[:3], np.diag(fem)[6:9], rtol=1e-3)
+
+
+@pytest.mark.slow
+def test_the_3d_cylinder_pair_tends_to_one_cylinder_as_the_gap_grows(tmp_path):
+    """The pair of the test above half a diameter and six diameters apart: the mutual surge
+    block falls from -0.374 kg to 1e-4 of the diagonal, and each diagonal is then the
+    single cylinder's (measured 2026-12-25 within 0.01 %, tolerance 0.2 %)."""
+    pytest.importorskip("capytaine", reason="the `potential` extra")
+    close, _ = _vertical_cylinders_added_mass((-0.15, 0.15), tmp_path=tmp_path)
     apart, _ = _vertical_cylinders_added_mass((-0.7, 0.7), tmp_path=tmp_path)
     single, _ = _vertical_cylinders_added_mass((0.0,), tmp_path=tmp_path)
-    assert abs(apart[0, 6]) < 1e-3 * apart[0, 0] < abs(fem[0, 6])
+    assert abs(apart[0, 6]) < 1e-3 * apart[0, 0] < abs(close[0, 6])
     np.testing.assert_allclose(np.diag(apart)[:3], np.diag(single)[:3], rtol=2e-3)

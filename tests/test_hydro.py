@@ -370,3 +370,77 @@ def test_the_rao_command_refuses_what_it_cannot_do(tmp_path, capsys, args, messa
     err = capsys.readouterr().err
     assert message in err and "Traceback" not in err
     assert not (tmp_path / "out").exists()
+
+
+# ------------------------------------------------------------------ slow drift in a run
+_JONSWAP = """[waves]
+type = "jonswap"
+hs = 0.08
+tp = 1.7
+gamma = 3.3
+n_components = 60
+f_min = 0.3
+f_max = 0.9
+seed = 11
+ramp_time = 3.4
+"""
+
+
+def _irregular_case(tmp_path, slow_drift: str) -> str:
+    text = _case_text(panel_size="0.2", omega_max="6.0", n_frequencies="10", duration="12.0",
+                      element_length="3.4")
+    start = text.index("[waves]")
+    end = text.index("\n[", start + 1) + 1
+    text = text[:start] + _JONSWAP + "\n" + text[end:]
+    return text.replace('\nrestoring = "case"\n',
+                        f'\nrestoring = "case"\ncache = "{tmp_path / "bem"}"\nslow_drift = "{slow_drift}"\n')
+
+
+@pytest.mark.parametrize("slow_drift", ["newman", "none"])
+def test_slow_drift_varies_in_an_irregular_sea_and_keeps_the_mean(tmp_path, slow_drift):
+    """OC4 1:50 (coarse BEM) in a JONSWAP sea, 12 s: with slow_drift = "newman" the drift
+    force of potential_loads.csv varies with the wave groups (over the last 6 s; over the
+    last 10 s of a 20 s run, measured 2026-12-25: mean 0.054 N, standard deviation 0.065 N;
+    tolerance: a deviation of at least 0.2 of the mean), with "none" it is the constant mean
+    drift (0.044 N there: the two means differ by the groups of one window, which average
+    out only over many)."""
+    import io
+
+    from rich.console import Console
+
+    from moorfsi.case.loader import load_case_text
+    from moorfsi.io.series import read_series
+    from moorfsi.runs import run_case
+
+    case_path = tmp_path / "oc4.toml"
+    case_path.write_text(_irregular_case(tmp_path, slow_drift))
+    case = load_case_text(case_path.read_text())
+    assert case.potential.slow_drift == slow_drift
+    assert run_case(case, case_path, tmp_path / "out", console=Console(file=io.StringIO())) == 0
+    header = (tmp_path / "out" / "potential_loads.csv").read_text().splitlines()[0].split(",")
+    loads = read_series(tmp_path / "out" / "potential_loads.csv")
+    late = loads[:, 0] >= 6.0
+    drift = loads[late, header.index("drift_surge")]
+    if slow_drift == "newman":
+        assert drift.std() > 0.2 * abs(drift.mean())
+    else:
+        assert drift.std() < 1e-12 * abs(drift.mean())
+    assert drift.mean() > 0       # along the waves
+
+
+def test_slow_drift_needs_the_mean_drift_and_free_components(tmp_path):
+    import io
+
+    from rich.console import Console
+
+    from moorfsi.case.loader import CaseError, load_case_text
+    from moorfsi.runs import run_case
+
+    with pytest.raises(CaseError, match="slow_drift = 'newman' is built on the mean drift"):
+        load_case_text(_irregular_case(tmp_path, "newman").replace('\nslow_drift = "newman"', '\nmean_drift = "none"\nslow_drift = "newman"'))
+    text = _case_text(panel_size="0.2", omega_max="6.0", n_frequencies="10", duration="0.1")
+    text = text.replace('\nrestoring = "case"\n', f'\nrestoring = "case"\ncache = "{tmp_path / "bem"}"\nslow_drift = "newman"\n')
+    case_path = tmp_path / "fenton.toml"
+    case_path.write_text(text)
+    with pytest.raises(ValueError, match="slow_drift = 'newman' needs a wave of free linear components"):
+        run_case(load_case_text(text), case_path, tmp_path / "out", console=Console(file=io.StringIO()))

@@ -157,3 +157,43 @@ def test_mean_drift_load_sums_components_and_ramps_with_the_square():
     assert load(None, 0.0)[0] == 0.0
     outside = MeanDriftLoad(omegas, drift, omegas=[5.0], amplitudes=[1.0])
     assert outside(None, 0.0)[0] == 0.0
+
+
+# ------------------------------------------------------------------ slow drift (Newman)
+def test_newman_slow_drift_of_two_components_is_the_textbook_bichromatic_force():
+    """Two components c_j = a_j e^{i phi_j}: Newman's approximation with the arithmetic-mean
+    QTF gives a1^2 D1 + a2^2 D2 + a1 a2 (D1 + D2) cos((w1 - w2) t - (phi1 - phi2)), the
+    mean plus a beat at the difference frequency (the formula written out by hand: a check
+    of the implementation's O(n) product form against the double sum)."""
+    omegas = np.array([0.5, 1.0, 1.5])
+    drift = np.array([[3.0, 0.3, 0.1], [5.0, -0.2, 0.2], [9.0, 0.1, -0.1]])
+    a, phi, w = np.array([0.3, 0.2]), np.array([0.4, -1.1]), np.array([0.9, 1.1])
+    load = MeanDriftLoad(omegas, drift, omegas=w, amplitudes=a * np.exp(1j * phi), slow_drift=True)
+    coefficients = np.stack([np.interp(w, omegas, drift[:, c]) for c in range(3)], axis=1)
+    for t in (0.0, 3.7, 12.5, 31.4):
+        beat = math.cos((w[0] - w[1]) * t - (phi[0] - phi[1]))
+        expected = (a[0] ** 2 * coefficients[0] + a[1] ** 2 * coefficients[1]
+                    + a[0] * a[1] * (coefficients[0] + coefficients[1]) * beat)
+        assert load(None, t)[[0, 1, 5]] == pytest.approx(expected, rel=1e-12)
+        assert load(None, t)[2:5] == pytest.approx([0, 0, 0])
+
+
+def test_newman_slow_drift_averages_to_the_mean_drift_and_is_it_for_one_component():
+    """An irregular sea of 50 components at a common spacing dw: over the record's repeat
+    period 2 pi / dw every difference frequency averages out, so the time average is the
+    mean drift (to the quadrature's round-off); one component alone is its mean drift at
+    every instant (identity checks of the construction)."""
+    rng = np.random.default_rng(7)
+    omegas = np.linspace(0.2, 3.0, 30)
+    drift = np.stack([5 * omegas ** 2, 0.2 * omegas, 0.05 * omegas], axis=1)
+    w = 0.5 + 0.02 * np.arange(50)
+    c = 0.05 * rng.random(50) * np.exp(2j * math.pi * rng.random(50))
+    slow = MeanDriftLoad(omegas, drift, omegas=w, amplitudes=c, slow_drift=True)
+    mean = MeanDriftLoad(omegas, drift, omegas=w, amplitudes=c)
+    times = np.arange(4000) * (2 * math.pi / 0.02) / 4000
+    series = np.array([slow(None, t) for t in times])
+    np.testing.assert_allclose(series.mean(axis=0), mean(None, 0.0), rtol=1e-9, atol=1e-15)
+    assert series[:, 0].std() > 0.3 * mean(None, 0.0)[0]          # it does vary, slowly
+    single = MeanDriftLoad(omegas, drift, omegas=[1.2], amplitudes=[0.1 * np.exp(0.7j)], slow_drift=True)
+    for t in (0.0, 1.0, 17.0):
+        assert single(None, t) == pytest.approx(MeanDriftLoad(omegas, drift, omegas=[1.2], amplitudes=[0.1])(None, 0.0))

@@ -168,8 +168,13 @@ def mean_drift_load(case, coefficients: HydroCoefficients, wave, stiffness) -> M
     _, rao = response_amplitude_operators(coefficients, body_mass_matrix(case), heading=heading,
                                           free_dofs=free, stiffness=stiffness)
     drift = far_field_mean_drift(coefficients, rao, heading)
-    omegas, amplitudes, _, ramp, _ = wave_components(wave, coefficients.gravity, coefficients.depth)
-    return MeanDriftLoad(coefficients.omegas, drift, omegas, amplitudes, ramp=ramp)
+    omegas, amplitudes, _, ramp, kind = wave_components(wave, coefficients.gravity, coefficients.depth)
+    slow = case.potential.slow_drift == "newman"
+    if slow and kind != "linear components":
+        raise ValueError(f"[potential] slow_drift = 'newman' needs a wave of free linear components "
+                         f"(irregular, focused, airy); this [waves] gives {kind}, bound to one "
+                         "another: use slow_drift = 'none' (its mean drift is kept)")
+    return MeanDriftLoad(coefficients.omegas, drift, omegas, amplitudes, ramp=ramp, slow_drift=slow)
 
 
 def build_potential_loads(case, coefficients: HydroCoefficients, wave=None,

@@ -110,6 +110,11 @@ class Potential(Strict):
     #: the Kochin functions, moorfsi.hydro.drift), "none"; default: far-field with
     #: Capytaine, none with WAMIT files (which give no far-field data here)
     mean_drift: Literal["far-field", "none"] | None = None
+    #: the slowly varying drift of waves of several components (irregular, focused):
+    #: "newman", the difference-frequency force of Newman's approximation, its QTF
+    #: T(w_j, w_k) = (D(w_j) + D(w_k)) / 2 from the mean drift coefficients D (its time
+    #: average is the mean drift); "none" (default), the mean drift alone
+    slow_drift: Literal["newman", "none"] = "none"
 
     @model_validator(mode="after")
     def _source(self):
@@ -122,6 +127,9 @@ class Potential(Strict):
             raise ValueError("mean_drift = 'far-field' needs the Kochin functions of a "
                              "Capytaine solve ([[potential.shapes]]); with wamit = ... allowed: "
                              "mean_drift = 'none'")
+        if self.slow_drift == "newman" and (self.mean_drift == "none" or self.wamit is not None):
+            raise ValueError("slow_drift = 'newman' is built on the mean drift coefficients: it needs "
+                             "mean_drift = 'far-field' (Capytaine, [[potential.shapes]])")
         if self.omega_max <= self.omega_min:
             raise ValueError(f"omega_max = {self.omega_max} must exceed omega_min = "
                              f"{self.omega_min} (rad/s)")

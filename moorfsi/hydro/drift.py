@@ -109,30 +109,50 @@ def drift_factors(omega: float, wavenumber: float, depth: float, density: float)
 
 
 class MeanDriftLoad:
-    """The mean drift force of a wave on the body, a ``(body, t) -> 6-vector`` callback
-    (N, N m, global axes, moment about the CoG): ``ramp(t)^2 sum_j |c_j|^2 D(omega_j)``
-    for the wave's components ``c_j`` (complex amplitudes, m) at ``omegas`` (rad/s);
-    ``drift`` the ``(n, 3)`` coefficients of :func:`far_field_mean_drift` at
-    ``coefficient_omegas``, interpolated linearly in frequency (zero outside the band)."""
+    """The drift force of a wave on the body, a ``(body, t) -> 6-vector`` callback (N, N m,
+    global axes, moment about the CoG; surge, sway and yaw), for the wave's components
+    ``c_j`` (complex amplitudes, m, ``Re(c_j e^{-i omega_j t})`` at x = y = 0) at ``omegas``
+    (rad/s); ``drift`` the ``(n, 3)`` coefficients D of :func:`far_field_mean_drift` at
+    ``coefficient_omegas``, interpolated linearly in frequency (zero outside the band).
 
-    def __init__(self, coefficient_omegas, drift, omegas, amplitudes, ramp=None):
+    - ``slow_drift=False``: the mean, ``ramp(t)^2 sum_j |c_j|^2 D(omega_j)``.
+    - ``slow_drift=True``: Newman's approximation of the difference-frequency force,
+      ``ramp(t)^2 Re sum_j sum_k c_j conj(c_k) (D_j + D_k) / 2 e^{-i (omega_j - omega_k) t}``
+      ``= ramp(t)^2 Re(Z_D(t) conj(Z(t)))`` with ``Z = sum_j c_j e^{-i omega_j t}``,
+      ``Z_D = sum_j D_j c_j e^{-i omega_j t}`` (O(n) a step); its time average is the
+      mean, and for one component it is the mean.  Meant for free linear components
+      (irregular, focused waves), not for the bound harmonics of a periodic wave."""
+
+    def __init__(self, coefficient_omegas, drift, omegas, amplitudes, ramp=None, slow_drift: bool = False):
         coefficient_omegas = np.asarray(coefficient_omegas, float)
         drift = np.asarray(drift, float)
-        omegas = np.atleast_1d(np.asarray(omegas, float))
-        power = np.abs(np.atleast_1d(np.asarray(amplitudes, complex))) ** 2
-        self.per_component = np.stack(
-            [np.interp(omegas, coefficient_omegas, drift[:, c], left=0.0, right=0.0)
-             for c in range(3)], axis=1) * power[:, None]
+        self.omegas = np.atleast_1d(np.asarray(omegas, float))
+        self.amplitudes = np.atleast_1d(np.asarray(amplitudes, complex))
+        #: D(omega_j), (n, 3): surge, sway, yaw per m^2 of wave amplitude
+        self.coefficients = np.stack(
+            [np.interp(self.omegas, coefficient_omegas, drift[:, c], left=0.0, right=0.0)
+             for c in range(3)], axis=1)
+        self.per_component = self.coefficients * np.abs(self.amplitudes)[:, None] ** 2
         mean = self.per_component.sum(axis=0)
         self.mean = np.array([mean[0], mean[1], 0.0, 0.0, 0.0, mean[2]])
         self.ramp = ramp
+        self.slow_drift = bool(slow_drift)
+
+    def force(self, t: float) -> np.ndarray:
+        """The 6-vector at time ``t`` (s) without the ramp."""
+        if not self.slow_drift:
+            return self.mean.copy()
+        components = self.amplitudes * np.exp(-1j * self.omegas * t)
+        surge, sway, yaw = np.real((self.coefficients * components[:, None]).sum(axis=0)
+                                   * np.conj(components.sum()))
+        return np.array([surge, sway, 0.0, 0.0, 0.0, yaw])
 
     def __call__(self, body, t: float) -> np.ndarray:
         if self.ramp is None:
-            return self.mean.copy()
+            return self.force(t)
         ramp_time, start = self.ramp
         s = min(max((t - start) / ramp_time, 0.0), 1.0)
-        return self.mean * (0.5 * (1 - math.cos(math.pi * s))) ** 2
+        return self.force(t) * (0.5 * (1 - math.cos(math.pi * s))) ** 2
 
 
 def bottom_mounted_cylinder_drift(radius: float, depth: float, omega: float,
