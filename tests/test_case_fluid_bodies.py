@@ -181,7 +181,9 @@ def test_the_moored_box_lines_see_the_cfd_unless_told_still_water(line_kinematic
     from moorfsi.coupling.mooring_kinematics import CfdKinematics
     from moorfsi.mooring.morison import still_water
 
-    text = _moored(**{"cfl_max = 0.3": "cfl_max = 0.3\nthreads = 1"})
+    # a coarse tank (about 4k tetrahedra instead of 24k): only the wiring is checked
+    text = _moored(**{"cfl_max = 0.3": "cfl_max = 0.3\nthreads = 1", "h_far = 0.08": "h_far = 0.15",
+                      "h_surface = 0.03": "h_surface = 0.06", "h_wall = 0.025": "h_wall = 0.05"})
     if line_kinematics == "still":
         text = text.replace("[mooring]\n", '[mooring]\nline_kinematics = "still"\n')
     case = load_case_text(text, source="moored")

@@ -396,7 +396,7 @@ def _irregular_case(tmp_path, slow_drift: str) -> str:
                         f'\nrestoring = "case"\ncache = "{tmp_path / "bem"}"\nslow_drift = "{slow_drift}"\n')
 
 
-@pytest.mark.parametrize("slow_drift", ["newman", "none"])
+@pytest.mark.parametrize("slow_drift", ["newman", pytest.param("none", marks=pytest.mark.slow)])
 def test_slow_drift_varies_in_an_irregular_sea_and_keeps_the_mean(tmp_path, slow_drift):
     """OC4 1:50 (coarse BEM) in a JONSWAP sea, 12 s: with slow_drift = "newman" the drift
     force of potential_loads.csv varies with the wave groups (over the last 6 s; over the

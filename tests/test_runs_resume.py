@@ -174,8 +174,10 @@ def test_resume_with_a_changed_case_is_refused(tmp_path):
     assert "Traceback" not in output
 
 
-@pytest.mark.parametrize("name, short, long", [("mooring_dynamics_oc4.toml", "0.4", "0.8"),
-                                               ("moored_decay_oc4.toml", "2.0", "4.0")])
+@pytest.mark.parametrize("name, short, long", [
+    ("mooring_dynamics_oc4.toml", "0.4", "0.8"),
+    pytest.param("moored_decay_oc4.toml", "2.0", "4.0", marks=pytest.mark.slow),   # the same driver
+])
 def test_a_complete_run_is_extended_by_resuming_with_a_longer_duration(tmp_path, name, short, long):
     """Run to ``short`` s, then ``--resume`` the same folder with ``long``: it continues
     from the final state and every series equals that of a run straight to ``long``: the
