@@ -144,7 +144,7 @@ def frequency_domain_model(case, base_dir=None, log=None) -> dict:
     the one the time-domain run uses: ``coefficients`` (A, B, excitation of the BEM, cached),
     ``mass`` (6x6 about the CoG, global axes), ``stiffness`` (the hydrostatics in use,
     ``[potential] restoring``, plus the lines linearised at the equilibrium), ``damping``
-    (the body's linear DOF dampers, diagonal), ``free_dofs`` (indices), ``heading`` (deg),
+    (the body's linear DOF dampers, diagonal), ``free_dofs`` (indices), ``heading`` (rad),
     ``equilibrium`` (the pose, m and rad)."""
     from moorfsi.build.hydro import body_mass_matrix, build_coefficients, headings
     from moorfsi.rotations import DOF_NAMES

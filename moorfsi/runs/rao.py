@@ -94,7 +94,7 @@ def rao_command(case, case_path: Path, out_dir: Path, periods: str | None = None
     paths = [write_csv(out / "rao.csv", header, rows)]
     modes = [{"dof": DOF_NAMES[mode["dof"]], "period_s": mode["period"], "damped_period_s": mode["damped_period"],
               "damping_ratio": mode["zeta"]} for mode in table["modes"]]
-    summary = {"case": str(case_path), "free_dofs": [DOF_NAMES[d] for d in free], "heading_deg": model["heading"],
+    summary = {"case": str(case_path), "free_dofs": [DOF_NAMES[d] for d in free], "heading_rad": model["heading"],
                "equilibrium": [float(v) for v in model["equilibrium"]], "natural_modes": modes,
                "mass": model["mass"].tolist(), "stiffness": model["stiffness"].tolist(),
                "linear_damping": model["damping"].tolist(),
