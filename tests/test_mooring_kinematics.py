@@ -4,7 +4,7 @@ inside the water of the mesh, the wave theory outside, still water elsewhere."""
 import numpy as np
 import ngsolve
 import pytest
-from ngsolve import CF, x, y
+from ngsolve import CF, exp, x, y
 
 from moorfsi.coupling.mooring_kinematics import SOURCE_CFD, SOURCE_STILL, SOURCE_WAVE, CfdKinematics
 from moorfsi.fluid.mesh import Tank, tank_mesh
@@ -45,6 +45,45 @@ def test_cfd_velocity_and_material_acceleration_at_nodes():
     np.testing.assert_allclose(velocity[:, [0, 2]], 2 * u_exact, atol=1e-12)
     expected = (2 * u_exact - u_exact) / dt + (2 * u_exact) @ (2 * gradient).T
     np.testing.assert_allclose(acceleration[:, [0, 2]], expected, atol=1e-9)
+
+
+def test_recovered_gradient_is_exact_for_quadratic_fields_and_filters_element_noise():
+    """The convective term's grad u recovered into continuous P2.  Reference: the analytic
+    (grad u) u of the field set.  (a) A quadratic divergence-free field is in P2 and its
+    gradient is linear, so both gradients give (grad u) u to round-off.  (b) A deep-water
+    wave's velocity u = grad(A e^{kz} cos kx), interpolated on h = 2 cm: both within 1 % rms
+    (measured 0.27 % each).  (c) The same with random noise of 0.2 % of its largest value
+    added to every degree of freedom (element-scale noise, as a CFD field carries): the
+    element gradient's rms error was 9.4 %, the recovered one's 3.3 %; asked: the recovered
+    below 5 % and at most half the element one's."""
+    solver = _solver()
+    solver.velocity.Set(CF((0.2 * x * y, -0.1 * y * y + 0.3 * x * x)))
+    nodes = np.array([[0.3, 0.0, -0.1], [0.55, 0.0, -0.25], [0.8, 0.0, -0.05]])
+    X, Z = nodes[:, 0], nodes[:, 2]
+    u = np.column_stack([0.2 * X * Z, -0.1 * Z ** 2 + 0.3 * X ** 2])
+    gradient = np.stack([np.column_stack([0.2 * Z, 0.2 * X]), np.column_stack([0.6 * X, -0.2 * Z])], axis=1)
+    for recovered in (True, False):
+        _, acceleration = CfdKinematics(solver, recovered_gradient=recovered)(nodes, 0.0)
+        np.testing.assert_allclose(acceleration[:, [0, 2]], np.einsum("nij,nj->ni", gradient, u), atol=1e-12)
+
+    k, amplitude = 2 * np.pi / 0.6, 0.1
+    solver.velocity.Set(CF((-amplitude * k * exp(k * y) * ngsolve.sin(k * x),
+                            amplitude * k * exp(k * y) * ngsolve.cos(k * x))))
+    rng = np.random.default_rng(1)
+    nodes = np.column_stack([rng.uniform(0.05, 0.95, 400), np.zeros(400), rng.uniform(-0.28, -0.02, 400)])
+    X, Z = nodes[:, 0], nodes[:, 2]
+    # (grad u) u of the potential flow = grad(|u|^2 / 2) = (0, A^2 k^3 e^{2kz})
+    exact = np.column_stack([np.zeros(400), amplitude ** 2 * k ** 3 * np.exp(2 * k * Z)])
+
+    def rms_error(recovered):
+        _, acceleration = CfdKinematics(solver, recovered_gradient=recovered)(nodes, 0.0)
+        return np.sqrt(((acceleration[:, [0, 2]] - exact) ** 2).mean() / (exact ** 2).mean())
+
+    assert rms_error(True) < 0.01 and rms_error(False) < 0.01
+    values = solver.velocity.vec.FV().NumPy()
+    values += 0.002 * np.abs(values).max() * np.random.default_rng(2).standard_normal(len(values))
+    recovered, element = rms_error(True), rms_error(False)
+    assert recovered < 0.05 and recovered < 0.5 * element, (recovered, element)
 
 
 def test_wave_theory_outside_the_mesh_and_rest_in_air():

@@ -11,6 +11,16 @@ node's element of the last call, and the material acceleration
 
 the time derivative from the velocity field of the last two fluid steps at the same
 physical point (a copy of the previous field is kept by :meth:`CfdKinematics.fluid_stepped`).
+The gradient in the convective term is the recovered one: grad u of the P2 field (piecewise
+linear, discontinuous between elements) projected back into continuous P2 (``Set``, which
+averages the element values at shared degrees of freedom), once after each fluid step
+that a node asks for.  The element gradient of the CFD field carries the field's
+element-scale noise: in the full ``cfd-mooring-loads`` case the convective term's first
+harmonic at the suspended nodes near the fairlead was 0.066 of the acceleration where the
+wave theory's is 0.004, and the material acceleration 0.076 from the theory's; recovered,
+the quick case's acceleration goes from 0.100 to 0.044 from the theory's and its Morison
+load from 0.074 to 0.049 (docs/fluid.md).  ``recovered_gradient=False`` keeps the element
+gradient.
 u~ and not the predictor's u*: in the quick wave tank the step-to-step noise of the
 difference quotient is 3-5 times smaller with u~ (0.006-0.03 against 0.02-0.075 m/s^2 on
 wave accelerations of 0.25-0.94 m/s^2), the first harmonics are the same.
@@ -49,10 +59,13 @@ class CfdKinematics:
     ``mesh_velocity``: the ALE mesh velocity w (m/s; None: a fixed mesh), so the convective
     part is (grad u)(u - w) beside the time derivative along the moving nodes.
     ``floor_tolerance`` (m): how far below the mesh's floor a node is still taken as on it.
+    ``recovered_gradient``: the convective term's grad u projected into continuous P2
+    (default) or the P2 field's own element gradient.
     """
 
     def __init__(self, fluid, wave=None, deformation: ngsolve.GridFunction | None = None,
-                 floor_tolerance: float = 1e-3, mesh_velocity: ngsolve.GridFunction | None = None):
+                 floor_tolerance: float = 1e-3, mesh_velocity: ngsolve.GridFunction | None = None,
+                 recovered_gradient: bool = True):
         if not floor_tolerance >= 0:
             raise ValueError(f"CfdKinematics: floor_tolerance must be >= 0 m, got {floor_tolerance!r}")
         self.fluid, self.wave, self.mesh_velocity = fluid, wave, mesh_velocity
@@ -66,6 +79,10 @@ class CfdKinematics:
         self._current = ngsolve.GridFunction(fluid.velocity.space)
         self._current_time: float | None = None
         self._elements: np.ndarray | None = None
+        self.recovered_gradient = bool(recovered_gradient)
+        self._gradient = ngsolve.GridFunction(ngsolve.H1(fluid.mesh, order=2, dim=self.dim * self.dim)) \
+            if self.recovered_gradient else None
+        self._gradient_stale = True
         #: per node of the last call: SOURCE_CFD, SOURCE_WAVE or SOURCE_STILL
         self.sources = np.zeros(0, dtype=int)
 
@@ -76,6 +93,17 @@ class CfdKinematics:
             self._previous_time = self._current_time
         self._current.Set(self.fluid.corrected_velocity)
         self._current_time = float(self.fluid.time)
+        self._gradient_stale = True
+
+    def _velocity_gradient(self):
+        """grad u of the recorded velocity (1/s): recovered into continuous P2 (computed
+        at most once per recorded field) or the element gradient."""
+        if not self.recovered_gradient:
+            return ngsolve.grad(self._current)
+        if self._gradient_stale:
+            self._gradient.Set(ngsolve.grad(self._current))
+            self._gradient_stale = False
+        return self._gradient
 
     def snapshot(self) -> dict:
         """The recorded fields and times, and the nodes' last elements (checkpoints)."""
@@ -91,6 +119,7 @@ class CfdKinematics:
         self._previous_time = None if np.isnan(state["previous_time"]) else float(state["previous_time"])
         self._current_time = None if np.isnan(state["current_time"]) else float(state["current_time"])
         self._elements = None if len(state["elements"]) == 0 else np.array(state["elements"], dtype=np.int64)
+        self._gradient_stale = True
 
     def __call__(self, points, t: float) -> tuple[np.ndarray, np.ndarray]:
         points = np.atleast_2d(np.asarray(points, dtype=float))
@@ -114,7 +143,7 @@ class CfdKinematics:
         if held.any():
             phi = self.locator.evaluate(self.fluid.phi, location)[held]
             u = self.locator.evaluate(self._current, location)[held].reshape(-1, self.dim)
-            gradient = self.locator.evaluate(ngsolve.grad(self._current), location)[held].reshape(-1, self.dim, self.dim)
+            gradient = self.locator.evaluate(self._velocity_gradient(), location)[held].reshape(-1, self.dim, self.dim)
             # (grad u)(u - w): the time derivative below follows the mesh nodes, which move
             # at w on an ALE mesh (IV.39's convective velocity)
             convective = u if self.mesh_velocity is None else \
