@@ -42,6 +42,14 @@ def test_wave_case_scales_the_tank_with_the_wavelength(tmp_path):
         assert fluid.duration == pytest.approx(20 * entry["T_s"])
         assert case.waves.height == entry["H_m"] and case.waves.period == entry["T_s"]
         assert fluid.elevation_gauges == pytest.approx([g * wavelength for g in (1.2, 1.3, 1.45)], abs=1e-3)
+        # the surface cells: the example case's 1.5 cm for the short wave; for row 19 as
+        # coarse as keeps row 10's cells per wavelength (90.4) and per wave height (2.13)
+        if row == 2:
+            assert fluid.tank.h_surface == 0.015
+        else:
+            assert wavelength / fluid.tank.h_surface >= 1.3554 / 0.015 - 0.1
+            assert entry["H_m"] / fluid.tank.h_surface == pytest.approx(0.032 / 0.015, rel=1e-3)
+            assert fluid.tank.h_surface == pytest.approx(0.015 * 0.062 / 0.032, rel=1e-3)
 
 
 def test_replace_in_table_names_what_is_missing():

@@ -34,6 +34,7 @@ from __future__ import annotations
 
 import csv
 import math
+import tomllib
 import time
 from pathlib import Path
 
@@ -79,11 +80,26 @@ def wave_geometry(height: float, period: float) -> dict:
     return {"wavelength": wave.wavelength, "wavenumber": wave.wavenumber}
 
 
+def surface_cell_scale(text: str, height: float, period: float) -> float:
+    """How much coarser the surface band's cells may be for this wave than the case file's
+    (>= 1): the example case's wave (Table V.5 row 10) sets the resolution per wavelength
+    and per wave height, and a longer, higher wave keeps at least both,
+    min(lambda / lambda_case, H / H_case); never finer than the case's cells.  The cells
+    near the caisson (its wall size, graded out) and the step are not changed.  Without it
+    the cost of a run grows as T^3 (tank length times steps); rows 12, 15 and 19 are coarsened
+    (1.16, 1.64 and 1.94 times the case's 1.5 cm), the others keep 1.5 cm."""
+    case = tomllib.loads(text)["waves"]
+    reference = wave_geometry(case["height"], case["period"])["wavelength"]
+    wavelength = wave_geometry(height, period)["wavelength"]
+    return max(1.0, min(wavelength / reference, height / case["height"]))
+
+
 def wave_case_text(text: str, height: float, period: float, coefficient: float, n_periods: int,
                    quick: bool) -> str:
     """The case text for one wave (H m, T s) and hinge damping C_d (N m s/rad on the whole
     caisson), the tank scaled with the wavelength as in thesis V.4.3, ``n_periods`` long."""
     wavelength = wave_geometry(height, period)["wavelength"]
+    scale = surface_cell_scale(text, height, period)
     gauges = ", ".join(f"{g * wavelength:.4f}" for g in GAUGES_PER_LAMBDA)
     text = replace_in_table(text, "[waves]", {"height": f"{height:g}", "period": f"{period:g}",
                                               "ramp_time": f"{2 * period:.6g}"})
@@ -98,6 +114,9 @@ def wave_case_text(text: str, height: float, period: float, coefficient: float, 
                                                        "pitch_damping": f"{hinge_damping(coefficient):.6g}"})
     if quick:      # the coarser mesh and step of roll-decay --quick
         text = replace_keys(text, {"h_surface": "0.02", "h_wall": "0.01", "h_far": "0.2", "dt_max": "4e-3"})
+    if scale > 1:
+        h_surface = tomllib.loads(text)["fluid"]["tank"]["h_surface"]
+        text = replace_in_table(text, "[fluid.tank]", {"h_surface": f"{scale * h_surface:.4g}"})
     return text
 
 
