@@ -79,11 +79,56 @@ class PointJoint:
     """Spherical joint: two points coincide (3 position-level rows); rotation free.
 
     ``reaction`` is the force (N, global axes) the joint applies on ``point_a``.
+
+    A joint can fail (a mooring line's fairlead or anchor connection letting go): it is
+    released at the end of the first sub-step after which its reaction exceeds
+    ``breaking_load`` (N), or at the first sub-step end at or after ``release_time`` (s),
+    whichever comes first.  A released joint has no rows and no reaction; its two points
+    move apart freely (a cable's end node becomes a free end).  ``broken_time`` (s) and
+    ``broken_tension`` (N, the reaction of the sub-step that broke it) are None while it
+    holds.  ``name`` labels it in :meth:`MultibodySystem.failures`.
     """
 
-    def __init__(self, point_a, point_b):
+    def __init__(self, point_a, point_b, breaking_load: float | None = None,
+                 release_time: float | None = None, name: str | None = None):
+        if breaking_load is not None and not breaking_load > 0:
+            raise ValueError(f"PointJoint: breaking_load must be > 0 N, got {breaking_load!r}")
+        if release_time is not None and not release_time >= 0:
+            raise ValueError(f"PointJoint: release_time must be >= 0 s, got {release_time!r}")
         self.points = (point_a, point_b)
         self.reaction = np.zeros(3)
+        self.breaking_load, self.release_time, self.name = breaking_load, release_time, name
+        self.broken_time: float | None = None
+        self.broken_tension: float | None = None
+        self.broken_cause: str | None = None
+
+    @property
+    def broken(self) -> bool:
+        return self.broken_time is not None
+
+    def check_failure(self, t: float, h: float) -> bool:
+        """Release the joint if its criterion is met at the end of a sub-step ending at
+        ``t`` (s) of length ``h`` (s); True if it broke now."""
+        if self.broken or (self.breaking_load is None and self.release_time is None):
+            return False
+        tension = float(np.linalg.norm(self.reaction))
+        overloaded = self.breaking_load is not None and tension > self.breaking_load
+        timed = self.release_time is not None and t >= self.release_time - 1e-9 * h
+        if not (overloaded or timed):
+            return False
+        self.broken_time, self.broken_tension = float(t), tension
+        self.broken_cause = "breaking_load" if overloaded else "failure_time"
+        self.reaction = np.zeros(3)
+        return True
+
+    def failure(self) -> dict | None:
+        """What broke it (None while it holds): name, time (s), tension (N), cause
+        ("breaking_load" or "failure_time")."""
+        if not self.broken:
+            return None
+        return {"name": self.name, "time_s": self.broken_time, "tension_N": self.broken_tension,
+                "cause": self.broken_cause, "breaking_load_N": self.breaking_load,
+                "failure_time_s": self.release_time}
 
     def rows(self, t):
         a, b = self.points
@@ -371,6 +416,9 @@ class MultibodySystem:
             for _ in range(self.substeps):
                 self._substep(h, external, correction)
                 self.time += h
+                for joint in self.joints:
+                    if hasattr(joint, "check_failure"):
+                        joint.check_failure(self.time, h)
                 if not self._state_is_finite():
                     raise FloatingPointError(f"non-finite body or component state at t = {self.time:.6g} s")
         except (RuntimeError, FloatingPointError, np.linalg.LinAlgError) as error:
@@ -415,6 +463,10 @@ class MultibodySystem:
         joints = {str(k): {name: np.array(getattr(joint, name), dtype=float)
                            for name in ("reaction", "reaction_moment") if hasattr(joint, name)}
                   for k, joint in enumerate(self.joints)}
+        for k, joint in enumerate(self.joints):
+            if getattr(joint, "broken", False):
+                joints[str(k)]["broken"] = np.array([joint.broken_time, joint.broken_tension,
+                                                     float(joint.broken_cause == "breaking_load")])
         return {"time": float(self.time), "newton_iterations": int(self.newton_iterations),
                 "bodies": bodies, "components": components, "joints": joints}
 
@@ -432,8 +484,19 @@ class MultibodySystem:
             component.positions = np.array(saved["positions"], dtype=float)
             component.velocities = np.array(saved["velocities"], dtype=float)
         for k, joint in enumerate(self.joints):
-            for name, value in snapshot["joints"][str(k)].items():
+            saved = dict(snapshot["joints"][str(k)])
+            broken = saved.pop("broken", None)
+            for name, value in saved.items():
                 setattr(joint, name, np.array(value, dtype=float))
+            if hasattr(joint, "broken_time"):
+                joint.broken_time, joint.broken_tension, joint.broken_cause = (None, None, None) \
+                    if broken is None else (float(broken[0]), float(broken[1]),
+                                            "breaking_load" if broken[2] else "failure_time")
+
+    def failures(self) -> list[dict]:
+        """The joints released so far (:meth:`PointJoint.failure`), in order of time."""
+        found = [joint.failure() for joint in self.joints if getattr(joint, "broken", False)]
+        return sorted(found, key=lambda failure: failure["time_s"])
 
     def _state_is_finite(self) -> bool:
         return (all(np.all(np.isfinite(b.position)) and np.all(np.isfinite(b.velocity))
@@ -622,6 +685,8 @@ class MultibodySystem:
                 e[0, 3 + i] = 1.0
                 add([(body, e, 1.0)], np.zeros(1), "velocity")
         for joint in self.joints:
+            if getattr(joint, "broken", False):
+                continue
             first = sum(len(v) for v in values)
             entries, gap, kind = joint.rows(t)
             add(entries, gap, kind)

@@ -63,6 +63,18 @@ class MultibodyModel:
         return np.array([np.linalg.norm(joint.reaction) for _, joint in self.line_joints])
 
 
+
+def line_end_joints(line, component, anchor_point, fairlead_point):
+    """The anchor and fairlead joints of one mooring line (``LineSpec``) whose cable is
+    ``component`` (node 0 at the anchor, node -1 at the fairlead); the end named by the
+    line's ``failure_end`` carries its ``breaking_load`` (N) and ``failure_time`` (s)."""
+    failure = dict(breaking_load=line.breaking_load, release_time=line.failure_time)
+    ends = {"anchor": (component.point(0), anchor_point), "fairlead": (component.point(-1), fairlead_point)}
+    return tuple(PointJoint(*ends[end], name=f"line {line.name} {end}",
+                            **(failure if end == line.failure_end else {}))
+                 for end in ("anchor", "fairlead"))
+
+
 def build_moored_body(case, base_dir=None, log=None) -> MultibodyModel:
     """The single ``[body]`` of a case with ``[dynamics]`` and ``body.inertia``; with
     ``hydrodynamics = "potential"`` also its radiation-diffraction loads (A_inf in the mass
@@ -113,9 +125,9 @@ def build_moored_body(case, base_dir=None, log=None) -> MultibodyModel:
         q0, _ = catenary_state(cable, anchor, body.position + R @ fairlead_rel_cog)
         component = CableComponent(f"line {line.name}", cable, q0, sparse=True)
         components.append(component)
-        joints.append(PointJoint(component.point(0), GroundPoint(anchor)))
-        fairlead = PointJoint(component.point(-1), BodyPoint(body, fairlead_rel_cog))
-        joints.append(fairlead)
+        anchor_joint, fairlead = line_end_joints(line, component, GroundPoint(anchor),
+                                                 BodyPoint(body, fairlead_rel_cog))
+        joints += [anchor_joint, fairlead]
         line_joints.append((line.name, fairlead))
     elements = []
     if spec.damping is not None:
@@ -327,9 +339,8 @@ def build_multibody(case, base_dir=None, log=None) -> MultibodyModel:
         q0, _ = catenary_state(cable, anchor.position(0.0), fairlead.position(0.0))
         component = CableComponent(f"line {line.name}", cable, q0, sparse=True)
         components.append(component)
-        line_constraints.append(PointJoint(component.point(0), anchor))
-        fairlead_joint = PointJoint(component.point(-1), fairlead)
-        line_constraints.append(fairlead_joint)
+        anchor_joint, fairlead_joint = line_end_joints(line, component, anchor, fairlead)
+        line_constraints += [anchor_joint, fairlead_joint]
         line_joints.append((line.name, fairlead_joint))
     system = MultibodySystem(list(bodies.values()), components=components,
                              joints=list(joints.values()) + line_constraints, elements=elements,

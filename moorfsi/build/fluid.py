@@ -216,7 +216,7 @@ def build_coupling(fluid: Fluid, waves=None, environment=None, base_dir=None, ca
     components, line_joints, cable_kinematics = [], [], []
     if lines:
         from moorfsi.bodies.cable_component import CableComponent
-        from moorfsi.bodies import PointJoint
+        from moorfsi.build.bodies import line_end_joints
         from moorfsi.build.mooring import build_cable
         from moorfsi.build.waves import build_wave
         from moorfsi.coupling.mooring_kinematics import CfdKinematics
@@ -236,8 +236,8 @@ def build_coupling(fluid: Fluid, waves=None, environment=None, base_dir=None, ca
             q0, _ = catenary_state(cable, anchor.position(0.0), fairlead.position(0.0))
             component = CableComponent(f"line {line.name}", cable, q0, sparse=True)
             components.append(component)
-            fairlead_joint = PointJoint(component.point(-1), fairlead)
-            line_joints += [PointJoint(component.point(0), anchor), fairlead_joint]
+            anchor_joint, fairlead_joint = line_end_joints(line, component, anchor, fairlead)
+            line_joints += [anchor_joint, fairlead_joint]
     multibody = MultibodySystem(bodies, components=components, joints=line_joints, elements=dampers,
                                 gravity=(0.0, 0.0, -solver.props.gravity))
     coupling = fluid.coupling

@@ -88,6 +88,24 @@ class LineSpec(Strict):
     # only one) and, for a line between two bodies, the anchor end's body (default ground)
     body: Annotated[str, Field(min_length=1)] | None = None
     anchor_body: Annotated[str, Field(min_length=1)] | None = None
+    # line failure, in runs with moored bodies ([body], [[bodies]], [fluid.bodies]): the
+    # connection at ``failure_end`` lets go when its tension exceeds ``breaking_load`` (N)
+    # or at ``failure_time`` (s), whichever comes first; the line stays in the run with
+    # that end free (its weight, drag and seabed contact), its pull on the body gone
+    breaking_load: PositiveFloat | None = None
+    failure_time: NonNegativeFloat | None = None
+    failure_end: Literal["fairlead", "anchor"] = "fairlead"
+
+    @model_validator(mode="after")
+    def _failure_end_needs_a_criterion(self):
+        if "failure_end" in self.model_fields_set and self.breaking_load is None and self.failure_time is None:
+            raise ValueError(f"line {self.name!r}: failure_end = {self.failure_end!r} has no effect "
+                             "without breaking_load (N) or failure_time (s)")
+        return self
+
+    @property
+    def can_fail(self) -> bool:
+        return self.breaking_load is not None or self.failure_time is not None
 
 
 class Mooring(Strict):

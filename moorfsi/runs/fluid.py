@@ -240,6 +240,10 @@ class FluidRun:
                    "threads_reason": getattr(self, "threads_reason", None)}
         if self.distributed:
             summary["mpi_processes"] = self.solver.mesh.comm.size
+        if self.coupling is not None and getattr(self.coupling, "fairlead_joints", None):
+            from moorfsi.runs.moored_body import line_failures
+
+            summary["line_failures"] = line_failures(self.coupling.multibody)
         write_json(out / "fluid.json", summary)
         if self.gauges and len(data):
             plt = pyplot()
@@ -258,4 +262,8 @@ class FluidRun:
             console.print(f"{summary['steps']} steps to t = {summary['end_time_s']:.6g} s; water "
                           f"volume change {summary['water_volume_change_rel']:.2e}; wrote "
                           f"{out / 'gauges.csv'}")
+            from moorfsi.runs.moored_body import failure_text
+
+            for failure in summary.get("line_failures", []):
+                console.print(failure_text(failure))
         return summary

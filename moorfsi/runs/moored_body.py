@@ -19,6 +19,25 @@ from moorfsi.io.results import pyplot, write_json
 from moorfsi.mooring.system import DOF_NAMES
 
 
+def line_failures(system) -> list[dict]:
+    """The mooring lines released in a run (``MultibodySystem.failures`` of the joints
+    named "line <name> <end>"): line, end, time (s), tension (N) when released, cause."""
+    found = []
+    for failure in system.failures():
+        prefix, _, end = (failure["name"] or "").rpartition(" ")
+        if prefix.startswith("line ") and end in ("fairlead", "anchor"):
+            found.append({"line": prefix[len("line "):], "end": end,
+                          **{key: value for key, value in failure.items() if key != "name"}})
+    return found
+
+
+def failure_text(failure: dict) -> str:
+    reason = (f"tension {failure['tension_N']:.4g} N > breaking load {failure['breaking_load_N']:.4g} N"
+              if failure["cause"] == "breaking_load" else
+              f"failure_time {failure['failure_time_s']:.4g} s; tension then {failure['tension_N']:.4g} N")
+    return f"line {failure['line']}: its {failure['end']} let go at t = {failure['time_s']:.6g} s ({reason})"
+
+
 class MooredBodyRun:
     """A simulation of ``moorfsi.runs.driver``: the multibody model of the case, stepped
     by ``dynamics.time_step`` (backward Euler, L-stable: unlike the generalised-alpha cable
@@ -147,6 +166,7 @@ class MooredBodyRun:
             summary["hinge_misalignment_max_rad"] = {
                 name: value for name, value in zip(self.joint_names, self.joint_extrema[:, 1])
                 if hasattr(self.model.joints[name], "misalignment")}
+        summary["line_failures"] = line_failures(self.model.system)
         write_json(out / "moored_body.json", summary)
         plt = pyplot()
         fig, axes = plt.subplots(3, 1, figsize=(8, 7), sharex=True)
@@ -177,5 +197,7 @@ class MooredBodyRun:
                 label = f"final pose of {body}: " if self.multibody else "final pose: "
                 console.print(label + ", ".join(f"{name} {v:.5g}" for name, v
                                                 in zip(DOF_NAMES, poses[-1, 6 * k:6 * k + 6])))
+            for failure in summary["line_failures"]:
+                console.print(failure_text(failure))
             console.print(f"wrote {out / 'body_motion.csv'}, {out / 'moored_body.png'}")
         return summary

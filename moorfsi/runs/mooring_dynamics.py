@@ -40,6 +40,12 @@ class MooringDynamicsRun:
                 f"contact period {contact_period:.3g} s (2 pi sqrt(m'/(k d))): lines that slap "
                 f"the seabed may end in a wrong state; use at most {contact_period / 3:.3g} s "
                 "or a softer seabed_stiffness")
+        failing = [spec.name for spec in case.mooring.lines if spec.can_fail]
+        if failing:
+            raise ValueError(f"[[mooring.lines]] {failing}: breaking_load / failure_time need a "
+                             "moored body ([body] with mass and inertia, [[bodies]] or "
+                             "[fluid.bodies]); a run with a prescribed fairlead motion does not "
+                             "release lines")
         pose = body_pose_function(case)
         self.names = [spec.name for spec in case.mooring.lines]
         self.simulations = {}
