@@ -122,6 +122,8 @@ MODIFY = {
     "mooring_dynamics_oc4": {"dynamics.duration": 1.0},
     # 30 s of 50 ms steps -> 3 s
     "moored_decay_oc4": {"dynamics.duration": 3.0},
+    # line 1 lets go at 2 s: 200 s of 50 ms steps -> 3 s, across the failure
+    "oc4_line_failure": {"dynamics.duration": 3.0},
     # 41 s of 2 ms steps (about 1 minute) -> 1 s
     "mooring_uncoupled_oc4": {"dynamics.duration": 1.0},
     # TMax 30 s of 0.1 s steps -> 3 s
@@ -170,6 +172,7 @@ SLOW = {
     "run/fluid_sloshing-short", "run/fluid_wave_tank-short",
     "run/fluid_sloshing_short-short", "run/fluid_wave_tank_short-short",
     "run/mooring_dynamics_oc4", "run/moored_decay_oc4", "run/oc4_moordyn", "run/two_bodies_hinged",
+    "run/oc4_line_failure",
     "run/oc4_potential",
     "validate/still-water", "validate/sloshing", "validate/wave-tank",
     "validate/fenton-raschii", "validate/floating-box", "validate/oc4-moored-static-consistency",
