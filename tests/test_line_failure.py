@@ -182,3 +182,21 @@ def test_failure_keys_are_checked(tmp_path):
 
     with pytest.raises(ValueError, match="prescribed fairlead"):
         MooringDynamicsRun(load_case(path), tmp_path)
+
+
+def test_the_damaged_oc4_equilibrium_quoted_in_the_readme(tmp_path):
+    """README: without line 1 the two other lines hold the OC4 1:50 platform 7.97 m
+    downstream (our quasi-static elastic-catenary statics, moorfsi.mooring.system; the
+    equilibrium the run of cases/oc4_line_failure.toml drifts towards)."""
+    from moorfsi.build.mooring import system_from_case
+
+    text = (CASES / "oc4_line_failure.toml").read_text()
+    start, end = text.index('[[mooring.lines]]\nname = "1"'), text.index('[[mooring.lines]]\nname = "2"')
+    path = tmp_path / "damaged_oc4.toml"
+    path.write_text(text[:start] + text[end:])
+    case = load_case(path)
+    quasi_static, hydrostatics = system_from_case(case)
+    pose = quasi_static.equilibrium(hydrostatics, external_force=case.body.external_force,
+                                    initial_pose=case.body.pose)
+    assert pose[0] == pytest.approx(7.97, abs=0.005)
+    assert abs(pose[1]) < 1e-9
