@@ -388,3 +388,29 @@ def test_a_cad_solid_is_scaled_then_moved(tmp_path, suffix):
     solid = SolidFile(str(path), centre=(1.0, 2.0, 3.0), scale=0.5).shape()
     assert solid.mass == pytest.approx(0.004, rel=1e-9)
     assert tuple(solid.center) == pytest.approx((1.1, 2.1, 3.05), abs=1e-12)
+
+
+def test_a_moored_fluid_body_loses_a_line_at_its_failure_time(tmp_path):
+    """Line failure in a CFD run (tests/test_line_failure.py has the physics): the upstream
+    line of the moored box (coarse tank, about 4k tetrahedra) lets go at the end of the
+    first step (failure_time 1 ms), so its fairlead tension is zero in every row, the
+    downstream line's is not, and fluid.json lists the failure."""
+    import json
+
+    from moorfsi.runs import run_case
+
+    text = _moored(**{"duration = 2.8\n": "duration = 0.007\n", "cfl_max = 0.3": "cfl_max = 0.3\nthreads = 1",
+                      "h_far = 0.08": "h_far = 0.15", "h_surface = 0.03": "h_surface = 0.06",
+                      "h_wall = 0.025": "h_wall = 0.05",
+                      'name = "upstream"\n': 'name = "upstream"\nfailure_time = 0.001\n'})
+    path = tmp_path / "moored.toml"
+    path.write_text(text)
+    assert run_case(load_case_text(text, source="moored"), path, tmp_path / "out") == 0
+    lines = (tmp_path / "out" / "motions.csv").read_text().splitlines()
+    header, rows = lines[0].split(","), np.array([line.split(",") for line in lines[1:]], dtype=float)
+    column = {name: k for k, name in enumerate(header)}
+    np.testing.assert_array_equal(rows[:, column["line_upstream_fairlead_tension_N"]], 0.0)
+    assert np.all(rows[:, column["line_downstream_fairlead_tension_N"]] > 0.04)
+    (failure,) = json.loads((tmp_path / "out" / "fluid.json").read_text())["line_failures"]
+    assert failure["line"] == "upstream" and failure["cause"] == "failure_time"
+    assert failure["time_s"] == pytest.approx(rows[0, column["t_s"]], abs=1e-12) and failure["tension_N"] > 0.04
