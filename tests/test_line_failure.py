@@ -200,3 +200,26 @@ def test_the_damaged_oc4_equilibrium_quoted_in_the_readme(tmp_path):
                                     initial_pose=case.body.pose)
     assert pose[0] == pytest.approx(7.97, abs=0.005)
     assert abs(pose[1]) < 1e-9
+
+
+def test_statics_report_the_safety_factor_of_a_line_with_a_breaking_load(tmp_path):
+    """The statics of a case give breaking_load / the line's largest tension at the pose
+    (at rest the top of a chain, its fairlead) for the lines that have one."""
+    import io
+    import json
+
+    from rich.console import Console
+
+    from moorfsi.runs.statics import run_mooring_statics
+
+    text = (CASES / "mooring_statics_oc4.toml").read_text().replace('name = "1"\n', 'name = "1"\nbreaking_load = 20.0\n', 1)
+    path = tmp_path / "case.toml"
+    path.write_text(text)
+    console = Console(file=io.StringIO(), width=200)
+    summary = run_mooring_statics(load_case(path), path, tmp_path / "out", console)
+    line = summary["lines"]["1"]
+    assert line["safety_factor"] == pytest.approx(20.0 / line["fairlead_tension_N"], rel=1e-12)
+    assert line["fairlead_tension_N"] >= line["anchor_tension_N"]
+    assert "safety_factor" not in summary["lines"]["2"]
+    assert "line 1: safety factor" in console.file.getvalue()
+    assert json.loads((tmp_path / "out" / "statics.json").read_text())["lines"]["1"]["safety_factor"] > 2

@@ -41,6 +41,13 @@ def run_mooring_statics(case, case_path: Path, out_dir: Path, console) -> dict:
                       f"{sol.anchor_tension_magnitude:.6g}", f"{sol.grounded_length:.6g}",
                       sol.configuration)
     console.print(table)
+    breaking = {line.name: line.breaking_load for line in case.mooring.lines if line.breaking_load is not None}
+    for name, load in breaking.items():
+        # the line's largest tension at rest is at its fairlead or its anchor
+        line = summary["lines"][name]
+        line["safety_factor"] = load / max(line["fairlead_tension_N"], line["anchor_tension_N"])
+        console.print(f"line {name}: safety factor {line['safety_factor']:.4g} at this pose "
+                      f"(breaking_load {load:.6g} N over the line's largest tension)")
     stiffness = system.stiffness(pose)
     summary["stiffness_6x6"] = stiffness
     console.print("mooring stiffness diagonal (N/m, N m/rad): "
