@@ -223,3 +223,15 @@ def test_statics_report_the_safety_factor_of_a_line_with_a_breaking_load(tmp_pat
     assert "safety_factor" not in summary["lines"]["2"]
     assert "line 1: safety factor" in console.file.getvalue()
     assert json.loads((tmp_path / "out" / "statics.json").read_text())["lines"]["1"]["safety_factor"] > 2
+
+
+def test_a_breaking_load_below_the_starting_tension_is_refused(tmp_path):
+    """Line 1 of the OC4 decay case starts at about 9.2 N (released 5 cm downstream): a
+    breaking load of 5 N would break it at the first step, which is refused with the
+    numbers; 20 N is accepted."""
+    from moorfsi.build import build_moored_body
+
+    with pytest.raises(ValueError, match=r"'1': its fairlead tension at the start, 9\.\d+ N, is above its breaking_load 5 N"):
+        build_moored_body(load_case(_oc4_case(tmp_path, "breaking_load = 5.0")))
+    model = build_moored_body(load_case(_oc4_case(tmp_path, "breaking_load = 20.0")))
+    assert dict(model.line_joints)["1"].breaking_load == 20.0

@@ -67,7 +67,15 @@ class MultibodyModel:
 def line_end_joints(line, component, anchor_point, fairlead_point):
     """The anchor and fairlead joints of one mooring line (``LineSpec``) whose cable is
     ``component`` (node 0 at the anchor, node -1 at the fairlead); the end named by the
-    line's ``failure_end`` carries its ``breaking_load`` (N) and ``failure_time`` (s)."""
+    line's ``failure_end`` carries its ``breaking_load`` (N) and ``failure_time`` (s).
+    A line whose starting tension at that end already exceeds its breaking load is refused."""
+    if line.breaking_load is not None:
+        start = float(component.tension()[0 if line.failure_end == "anchor" else -1])
+        if start > line.breaking_load:
+            raise ValueError(f"[[mooring.lines]] {line.name!r}: its {line.failure_end} tension at the "
+                             f"start, {start:.4g} N, is above its breaking_load {line.breaking_load:.4g} N, "
+                             "so it would break at the first step; raise breaking_load, or let it go "
+                             "at a time with failure_time")
     failure = dict(breaking_load=line.breaking_load, release_time=line.failure_time)
     ends = {"anchor": (component.point(0), anchor_point), "fairlead": (component.point(-1), fairlead_point)}
     return tuple(PointJoint(*ends[end], name=f"line {line.name} {end}",
