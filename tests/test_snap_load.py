@@ -56,7 +56,7 @@ def test_the_snap_load_of_a_mass_on_a_rope_matches_the_energy_balance():
     of the linear spring's motion (to one step)."""
     times, tension, heave, velocity = _fall("midpoint", 1.6e-3)
     reference = _snap_load()
-    assert reference > 6 * MASS * G                         # a snap, not a static load
+    assert reference / (MASS * G) == pytest.approx(6.2, abs=0.01)   # a snap (README: 6.2 times the weight)
     assert tension.max() == pytest.approx(reference, rel=5e-3)
     stretch = -LENGTH - heave.min()
     assert EA / LENGTH * stretch == pytest.approx(reference, rel=5e-3)
