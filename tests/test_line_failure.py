@@ -3,10 +3,12 @@ line's fairlead or anchor joint lets go at a time or when its tension exceeds a 
 load (moorfsi.bodies.multibody.PointJoint, case keys ``breaking_load``, ``failure_time``,
 ``failure_end`` of ``[[mooring.lines]]``)."""
 
+import io
 from pathlib import Path
 
 import numpy as np
 import pytest
+from rich.console import Console
 
 from moorfsi.bodies import BodyPoint, CableComponent, GroundPoint, MultibodySystem, PointJoint, RigidBody
 from moorfsi.bodies.hydrostatics import LinearHydrostatics
@@ -148,10 +150,7 @@ def test_the_oc4_platform_loses_line_1_at_its_failure_time(tmp_path):
     """``moorfsi run`` of the moored OC4 decay case with line 1 failing at 0.5 s (1 s run):
     its fairlead tension is zero from the step after, lines 2 and 3 keep theirs, and
     moored_body.json lists the failure."""
-    import io
     import json
-
-    from rich.console import Console
 
     from moorfsi.runs import run_case
 
@@ -205,10 +204,7 @@ def test_the_damaged_oc4_equilibrium_quoted_in_the_readme(tmp_path):
 def test_statics_report_the_safety_factor_of_a_line_with_a_breaking_load(tmp_path):
     """The statics of a case give breaking_load / the line's largest tension at the pose
     (at rest the top of a chain, its fairlead) for the lines that have one."""
-    import io
     import json
-
-    from rich.console import Console
 
     from moorfsi.runs.statics import run_mooring_statics
 
@@ -235,3 +231,25 @@ def test_a_breaking_load_below_the_starting_tension_is_refused(tmp_path):
         build_moored_body(load_case(_oc4_case(tmp_path, "breaking_load = 5.0")))
     model = build_moored_body(load_case(_oc4_case(tmp_path, "breaking_load = 20.0")))
     assert dict(model.line_joints)["1"].breaking_load == 20.0
+
+
+def test_an_anchor_that_lets_go_leaves_the_line_hanging_from_the_fairlead(tmp_path):
+    """failure_end = "anchor" (a dragged-out anchor): line 1 of the OC4 case lets its
+    anchor go at 0.5 s; its fairlead still carries the line (its submerged weight, at most
+    0.0466 kg/m x 16.7 m in air, 7.6 N) but no longer the anchor's pull, so its tension
+    falls below the intact value and stays above zero; the summary names the anchor."""
+    import json
+
+    from moorfsi.runs import run_case
+
+    path = _oc4_case(tmp_path, 'failure_time = 0.5\nfailure_end = "anchor"', duration=1.5)
+    out = tmp_path / "out"
+    assert run_case(load_case(path), path, out, console=Console(file=io.StringIO())) == 0
+    data = np.genfromtxt(out / "body_motion.csv", delimiter=",", names=True)
+    t, line_1 = data["t_s"], data["fairlead_tension_1_N"]
+    intact = line_1[(t > 0) & (t < 0.5 - 1e-9)]
+    after = line_1[t > 1.0]
+    assert np.all(after > 0.5) and after.max() < intact.min()
+    assert after.max() < 0.0466 * 16.71 * 9.81
+    (failure,) = json.loads((out / "moored_body.json").read_text())["line_failures"]
+    assert failure["end"] == "anchor" and failure["line"] == "1"
