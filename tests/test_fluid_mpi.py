@@ -252,3 +252,47 @@ def test_coupled_heave_decay_same_on_1_and_3_processes(tmp_path):
     # measured 2026-12-18: 0 for the motions, loads and added mass (10 written digits);
     # elevations of 2e-6 m differ by 2e-15 m, 7e-14 of the 3 cm surface elements
     assert max(differences.values()) <= 1e-8, differences
+
+
+_KINEMATICS = """
+import json, sys
+import numpy as np, ngsolve
+from moorfsi.coupling.mooring_kinematics import CfdKinematics
+from moorfsi.fluid import parallel
+from moorfsi.fluid.mesh import Tank, tank_mesh
+from moorfsi.fluid.twophase import TwoPhaseSolver
+mesh = tank_mesh(Tank(length=1.0, height=0.4, depth=0.3, h_far=0.03, h_surface=0.03))
+solver = TwoPhaseSolver(mesh, 0.03)
+solver.set_initial(ngsolve.y)
+solver.velocity.Set(ngsolve.CF((0.2 * ngsolve.x * ngsolve.y, -0.1 * ngsolve.y * ngsolve.y + 0.3 * ngsolve.x * ngsolve.x)))
+rng = np.random.default_rng(3)
+nodes = np.column_stack([rng.uniform(0.02, 0.98, 60), np.zeros(60), rng.uniform(-0.28, -0.02, 60)])
+velocity, acceleration = CfdKinematics(solver)(nodes, 0.0)
+if parallel.is_root():
+    json.dump({"nodes": nodes.tolist(), "velocity": velocity.tolist(), "acceleration": acceleration.tolist()},
+              open(sys.argv[1], "w"))
+"""
+
+
+@pytest.mark.skipif(shutil.which("mpirun") is None or importlib.util.find_spec("mpi4py") is None,
+                    reason="needs mpirun and mpi4py")
+def test_cfd_kinematics_recovered_gradient_on_a_distributed_mesh(tmp_path):
+    """The mooring nodes' CFD kinematics with the recovered gradient (a Set into continuous
+    P2, whose shared degrees of freedom meet at the pieces' borders): a quadratic velocity
+    field u = (0.2 x z, -0.1 z^2 + 0.3 x^2) gives u and (grad u) u exactly (analytic) at 60
+    nodes, on 1 process and on 3 (the mesh in two pieces)."""
+    script = tmp_path / "kinematics.py"
+    script.write_text(_KINEMATICS)
+    for processes in (1, 3):
+        out = tmp_path / f"kinematics_{processes}.json"
+        command = [shutil.which("mpirun"), "-n", str(processes), sys.executable, str(script), str(out)]
+        done = subprocess.run(command, env=_mpi_env(), capture_output=True, text=True, timeout=300)
+        assert done.returncode == 0, done.stderr[-3000:]
+        result = json.loads(out.read_text())
+        nodes = np.array(result["nodes"])
+        X, Z = nodes[:, 0], nodes[:, 2]
+        u = np.column_stack([0.2 * X * Z, -0.1 * Z ** 2 + 0.3 * X ** 2])
+        gradient = np.stack([np.column_stack([0.2 * Z, 0.2 * X]), np.column_stack([0.6 * X, -0.2 * Z])], axis=1)
+        np.testing.assert_allclose(np.array(result["velocity"])[:, [0, 2]], u, atol=1e-12)
+        np.testing.assert_allclose(np.array(result["acceleration"])[:, [0, 2]],
+                                   np.einsum("nij,nj->ni", gradient, u), atol=1e-11)
