@@ -18,8 +18,8 @@ that a node asks for.  The element gradient of the CFD field carries the field's
 element-scale noise: in the full ``cfd-mooring-loads`` case the convective term's first
 harmonic at the suspended nodes near the fairlead was 0.066 of the acceleration where the
 wave theory's is 0.004, and the material acceleration 0.076 from the theory's; recovered,
-the quick case's acceleration goes from 0.100 to 0.044 from the theory's and its Morison
-load from 0.074 to 0.049 (docs/fluid.md).  ``recovered_gradient=False`` keeps the element
+0.038 (the velocity's own 0.036), and the Morison loads 0.034 from the theory's instead of
+0.075 (docs/fluid.md).  ``recovered_gradient=False`` keeps the element
 gradient.
 u~ and not the predictor's u*: in the quick wave tank the step-to-step noise of the
 difference quotient is 3-5 times smaller with u~ (0.006-0.03 against 0.02-0.075 m/s^2 on
