@@ -10,6 +10,7 @@ import pytest
 
 from moorfsi.case import CaseError, load_case_text
 from moorfsi.fluid.mesh import Tank, tank_mesh
+from moorfsi.validation._side_by_side import replace_keys
 
 HEAVE_CASE = (Path(__file__).resolve().parents[1] / "cases" / "fluid_heave_decay.toml").read_text()
 
@@ -97,10 +98,9 @@ def test_the_fluid_own_damping_run_is_a_standing_wave_at_the_heave_period():
     wavelengths of the given period, no body, the case's vertical mesh.  On the quick
     validation's mesh (h_surface 2 cm) over one period: the amplitude at the antinodes starts at 5 mm and crosses zero at a
     quarter of the linear period (within 5 %: the standing wave is the intended mode)."""
-    from moorfsi.validation._side_by_side import replace_keys
     from moorfsi.validation.heave_decay import STANDING_AMPLITUDE, fluid_own_damping
 
-    text = replace_keys(HEAVE_CASE, {"h_surface": "0.02", "h_far": "0.2",
+    text = replace_keys(HEAVE_CASE, {"fluid.tank.h_surface": "0.02", "h_far": "0.2",
                                      "dt_max": "5e-3"})
     fluid = load_case_text(text).fluid
     own = fluid_own_damping(fluid, heave_period=0.6, periods=1)

@@ -28,16 +28,11 @@ def test_the_estimate_matches_netgen_on_the_sloshing_case():
 def _meshed_elements(name: str) -> int:
     """Netgen's element count of the tank of ``cases/NAME`` with its bodies cut out (the
     mesh ``moorfsi run`` builds)."""
-    from moorfsi.build.fluid import body_shape
+    from moorfsi.build.fluid import body_shape, case_tank
     from moorfsi.fluid.body_mesh import BodyWall, tank_mesh_with_bodies
-    from moorfsi.fluid.mesh import Tank
 
     fluid = load_case(ROOT / "cases" / name).fluid
-    t = fluid.tank
-    tank = Tank(length=t.length, height=t.height, depth=t.depth, width=t.width, h_far=t.h_far,
-                h_surface=t.h_surface, band_half_width=t.band_half_width, h_transition=t.h_transition,
-                transition_half_width=t.transition_half_width,
-                zones=[(z.name, z.x_start, z.x_end) for z in fluid.zones])
+    tank = case_tank(fluid)
     walls = [BodyWall(body_shape(b, ROOT / "cases"), name=b.name, h_wall=b.h_wall) for b in fluid.bodies]
     return tank_mesh_with_bodies(tank, walls, grading=fluid.coupling.grading).ne
 

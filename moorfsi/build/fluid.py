@@ -16,6 +16,17 @@ def wave_period(waves) -> float:
     raise ValueError(f"waves (type {waves.type!r}): give fluid.zones alpha_0, no period to derive 30/T from")
 
 
+def case_tank(fluid: Fluid):
+    """The ``moorfsi.fluid.mesh.Tank`` of a ``[fluid]`` table: its box, sizes and zones."""
+    from moorfsi.fluid.mesh import Tank
+
+    t = fluid.tank
+    return Tank(length=t.length, height=t.height, depth=t.depth, width=t.width, h_far=t.h_far,
+                h_surface=t.h_surface, band_half_width=t.band_half_width,
+                h_transition=t.h_transition, transition_half_width=t.transition_half_width,
+                zones=[(z.name, z.x_start, z.x_end) for z in fluid.zones])
+
+
 def build_solver(fluid: Fluid, waves=None, environment=None, base_dir=None, *,
                  compile_forms: bool | None = None, mesh=None, moving_walls=(), mesh_velocity=None,
                  wall_condition: str = "no-slip"):
@@ -31,7 +42,7 @@ def build_solver(fluid: Fluid, waves=None, environment=None, base_dir=None, *,
     import ngsolve
 
     from moorfsi.fluid.layered_mesh import layered_tank_mesh
-    from moorfsi.fluid.mesh import Tank, tank_mesh
+    from moorfsi.fluid.mesh import tank_mesh
     from moorfsi.fluid.twophase import FluidProperties, TwoPhaseSolver
     from moorfsi.fluid.wavemaker import WaveMaker, WaveZone
 
@@ -42,10 +53,7 @@ def build_solver(fluid: Fluid, waves=None, environment=None, base_dir=None, *,
     problems = fluid_wave_problems(fluid, waves, environment)
     if problems:
         raise ValueError("; ".join(problems))
-    tank = Tank(length=t.length, height=t.height, depth=t.depth, width=t.width, h_far=t.h_far,
-                h_surface=t.h_surface, band_half_width=t.band_half_width,
-                h_transition=t.h_transition, transition_half_width=t.transition_half_width,
-                zones=[(z.name, z.x_start, z.x_end) for z in fluid.zones])
+    tank = case_tank(fluid)
     if mesh is not None:
         pass
     elif t.mesh == "layered":
@@ -99,7 +107,7 @@ def _set_initial_state(solver, fluid: Fluid) -> None:
     t = fluid.tank
     vertical = ngsolve.y if solver.dim == 2 else ngsolve.z
     if fluid.initial.kind == "still":
-        solver.set_initial(vertical)
+        solver.set_initial(vertical - fluid.initial.level)
     elif fluid.initial.kind == "sloshing_third_order":
         from moorfsi.fluid.sloshing import ThirdOrderSloshingMode, third_order_initial_state
 
@@ -168,13 +176,8 @@ def build_coupling(fluid: Fluid, waves=None, environment=None, base_dir=None, ca
     from moorfsi.fluid.addedmass import AddedMassBody, AddedMassSolver
     from moorfsi.fluid.ale import MeshMotion
     from moorfsi.fluid.body_mesh import BodyWall, tank_mesh_with_bodies
-    from moorfsi.fluid.mesh import Tank
 
-    t = fluid.tank
-    tank = Tank(length=t.length, height=t.height, depth=t.depth, width=t.width, h_far=t.h_far,
-                h_surface=t.h_surface, band_half_width=t.band_half_width, h_transition=t.h_transition,
-                transition_half_width=t.transition_half_width,
-                zones=[(z.name, z.x_start, z.x_end) for z in fluid.zones])
+    tank = case_tank(fluid)
     walls = [BodyWall(body_shape(body, base_dir), name=body.name, h_wall=body.h_wall) for body in fluid.bodies]
     mesh = tank_mesh_with_bodies(tank, walls, grading=fluid.coupling.grading)
     centres = {body.name: tuple(body.centre_of_gravity or body.centre) for body in fluid.bodies}

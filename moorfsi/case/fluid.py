@@ -100,16 +100,24 @@ class FluidInitial(Strict):
     linear or third order (Tadjbakhsh & Keller 1960, fluid at rest at t = 0).  With
     ``kind = "sloshing_linear"``, ``mode`` n picks the standing wave of n half wavelengths
     across the tank, eta = amplitude cos(n pi x / length) (a short standing wave measures
-    the fluid's own damping at a chosen wavelength: docs/fsi.md, V.4.1)."""
+    the fluid's own damping at a chosen wavelength: docs/fsi.md, V.4.1).  ``level`` (m,
+    kind "still" only): the water surface at t = 0 above the still-water level z = 0.  A
+    body released below its rest position in a closed tank displaces water that the tank's
+    surface holds until it is let go: start the water that much higher and it settles at
+    z = 0, where the body's rest position and the zones' targets are (docs/fsi.md, V.4.1)."""
 
     kind: Literal["still", "sloshing_linear", "sloshing_third_order"] = "still"
     amplitude: NonNegativeFloat = 0.0
     mode: Count(1) = 1
+    level: FiniteFloat = 0.0
 
     @model_validator(mode="after")
     def _mode_is_linear(self):
         if self.mode != 1 and self.kind != "sloshing_linear":
             raise ValueError(f"fluid.initial.mode = {self.mode} applies to kind = 'sloshing_linear' only "
+                             f"(kind is {self.kind!r})")
+        if self.level != 0.0 and self.kind != "still":
+            raise ValueError(f"fluid.initial.level = {self.level} m applies to kind = 'still' only "
                              f"(kind is {self.kind!r})")
         return self
 

@@ -133,11 +133,20 @@ def replace_in_table(text: str, header: str, changes: dict[str, str], occurrence
 
 def replace_keys(text: str, changes: dict[str, str]) -> str:
     """The case text with each ``key = value`` line of a key in ``changes`` set to its new
-    value (every table's; the keys used are unique in the cases this serves)."""
-    lines = []
+    value: a plain key in every table, a dotted one (``"fluid.tank.h_surface"``) in that
+    table only (``[fluid.tank]``, or each ``[[...]]`` entry of that name)."""
+    lines, table = [], ""
     for line in text.splitlines():
+        stripped = line.strip()
+        if stripped.startswith("["):
+            table = stripped.strip("[]").strip()
         key = line.split("=")[0].strip()
-        lines.append(f"{key} = {changes[key]}" if "=" in line and key in changes else line)
+        qualified = f"{table}.{key}" if table else key
+        for name in (qualified, key):
+            if "=" in line and not stripped.startswith("#") and name in changes:
+                line = f"{key} = {changes[name]}"
+                break
+        lines.append(line)
     return "\n".join(lines) + "\n"
 
 

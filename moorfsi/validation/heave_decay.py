@@ -12,11 +12,15 @@ A(w) and B(w) per metre from ``moorfsi.hydro.section2d`` (frequency-domain FE), 
   (``decay_measures``);
 - the complex root of the Cummins equation, beside it.
 
-Metrics: ``period_s`` (mean interval between successive crests... measured as twice the
-mean interval between zero crossings of the heave about the last-second mean),
-``mean_crest_log_decrement`` (mean ln of successive crest ratios, per cycle),
-``period_rel_error``, ``decrement_rel_error`` (against the Cummins series).  The goals are
-the issue's: period within 2 %, decrement within 10 %.
+Metrics: ``period_s`` (twice the mean interval between zero crossings of the heave about
+its last-second mean) and ``mean_crest_log_decrement`` (mean ln of successive crest ratios,
+per cycle) over the cycles whose crests in the reference stand above the noise floor, 5 %
+of the release (``analysis_window``: the same number of crossings and crests in both
+series), and ``period_rel_error``, ``decrement_rel_error`` against the Cummins series over
+the same cycles.  The goals are the issue's: period within 2 %, decrement within 10 %.
+Beside them, the same analysis over the whole record (``*_whole_record``: after about 2 s
+the motion is at the fluid's own residual level, 0.3-0.5 mm, where linear theory has
+0.1-0.3 mm; docs/fsi.md, V.4.1) and over the first two periods.
 """
 
 from __future__ import annotations
@@ -67,6 +71,37 @@ def decay_measures(t, z) -> dict:
     decrement = float(np.mean(np.log(ratios))) if len(ratios) else float("nan")
     return {"period": period, "decrement": decrement, "crossings": crossings, "crests": crests,
             "level": level}
+
+
+#: crests below this fraction of the release are left out of the windowed measures: on the
+#: case's mesh the fluid's own residual motion is 0.3-0.5 mm (1-2 % of the release) after 2 s
+#: (docs/fsi.md, V.4.1), and a crest must stand well above it for its ratio to mean anything
+FLOOR_FRACTION = 0.05
+
+
+def analysis_window(reference: dict, release: float, floor_fraction: float = FLOOR_FRACTION) -> tuple[int, int]:
+    """(zero crossings, crests) of the reference decay ``reference`` (``decay_measures``)
+    above the floor: its crests while they exceed ``floor_fraction`` x |release| (m), and
+    the zero crossings around them (an up- and a down-crossing per crest, the motion
+    starting from a trough)."""
+    floor = floor_fraction * abs(release)
+    crests = 0
+    while crests < len(reference["crests"]) and reference["crests"][crests] > floor:
+        crests += 1
+    if crests < 2:
+        raise ValueError(f"the reference has {crests} crest(s) above {floor * 1000:.2f} mm: no decrement")
+    return min(2 * crests, len(reference["crossings"])), crests
+
+
+def window_measures(measures: dict, crossings: int, crests: int) -> dict:
+    """Period (s) from the first ``crossings`` zero crossings and crest log decrement from
+    the first ``crests`` crests of ``decay_measures``'s result (the same counts for both
+    series: the reference's, ``analysis_window``)."""
+    times, peaks = measures["crossings"][:crossings], measures["crests"][:crests]
+    if len(times) < crossings or len(peaks) < crests:
+        return {"period": float("nan"), "decrement": float("nan")}
+    return {"period": 2 * float(np.mean(np.diff(times))),
+            "decrement": float(np.mean(np.log(peaks[:-1] / peaks[1:])))}
 
 
 def linear_reference(quick: bool, duration: float, dt: float = 1e-3) -> dict:
@@ -156,7 +191,7 @@ def heave_decay(ctx: ValidationContext) -> dict[str, Metric]:
     text = case_path.read_text()
     duration = EARLY_WINDOW if ctx.quick else 4.0      # quick: two periods (two crests)
     if ctx.quick:      # a coarser mesh and a shorter record; the physics and case are the same
-        text = replace_keys(text, {"duration": str(duration), "h_surface": "0.02", "h_wall": "0.01",
+        text = replace_keys(text, {"duration": str(duration), "fluid.tank.h_surface": "0.02", "h_wall": "0.01",
                                    "h_far": "0.2", "added_mass_every": "5", "dt_max": "4e-3"})
     run_path = Path(ctx.out_dir) / "case.toml"
     run_path.write_text(text)
@@ -170,6 +205,9 @@ def heave_decay(ctx: ValidationContext) -> dict[str, Metric]:
     ours = decay_measures(data["t_s"], data["cylinder_heave_m"])
     linear = linear_reference(ctx.quick, duration)
     theirs = decay_measures(linear["time"], linear["heave"])
+    # the cycles above the noise floor (the reference's: crests over 5 % of the release)
+    crossings, crests = analysis_window(theirs, RELEASE)
+    ours_window, theirs_window = window_measures(ours, crossings, crests), window_measures(theirs, crossings, crests)
 
     with open(ctx.out_dir / "linear_coefficients.csv", "w", newline="") as f:
         writer = csv.writer(f)
@@ -199,12 +237,9 @@ def heave_decay(ctx: ValidationContext) -> dict[str, Metric]:
     axis.set_title(f"The fluid's own damping: standing wave, T = {own['period']:.3f} s, no body")
     finish_figure(figure, axis, ctx.out_dir / "fluid_own_damping.png")
 
-    period_error = ours["period"] / theirs["period"] - 1
-    decrement_error = ours["decrement"] / theirs["decrement"] - 1
-    # the same analysis over the first two periods only (the quick run's whole record),
-    # beside: in the 4 s record the motion after about 1.2 s is below the waves that
-    # gather at the absorption zones' entrances (docs/fsi.md), and it sets most of the
-    # whole-record period and decrement
+    period_error = ours_window["period"] / theirs_window["period"] - 1
+    decrement_error = ours_window["decrement"] / theirs_window["decrement"] - 1
+    # the same analysis over the first two periods only (the quick run's whole record), beside
     ours_early, theirs_early = data["t_s"] <= EARLY_WINDOW, linear["time"] <= EARLY_WINDOW
     early_ours = decay_measures(data["t_s"][ours_early], data["cylinder_heave_m"][ours_early])
     early_theirs = decay_measures(linear["time"][theirs_early], linear["heave"][theirs_early])
@@ -215,16 +250,32 @@ def heave_decay(ctx: ValidationContext) -> dict[str, Metric]:
              f"{ours['level'] * 1000:.2f} mm.  The fluid's own damping (item 8): a standing wave "
              f"of T = {own['period']:.3f} s in a closed {own['length']:.3f} m tank with the case's vertical "
              f"mesh ({own['elements']} triangles, {own_wall:.0f} s): crest log decrements per period "
-             + ", ".join(f"{d:+.3f}" for d in own["decrements"]) + " (negative: a gain).")
+             + ", ".join(f"{d:+.3f}" for d in own["decrements"]) + " (negative: a gain).  Zero crossings "
+             "(s), ours / linear theory: " + ", ".join(f"{a:.3f}/{b:.3f}" for a, b in zip(
+                 ours["crossings"][:crossings], theirs["crossings"][:crossings]))
+             + "; crests (mm): " + ", ".join(f"{1e3 * a:.2f}/{1e3 * b:.2f}" for a, b in zip(
+                 ours["crests"], theirs["crests"])) + ".")
+    window = (f"the first {crossings} zero crossings and {crests} crests (the reference's crests above "
+              f"{100 * FLOOR_FRACTION:.0f} % of the release)")
     return {
-        "period_s": Metric(ours["period"], reference=theirs["period"],
-                           source="linear potential theory: Cummins series from FE A(w), B(w)", unit="s"),
-        "mean_crest_log_decrement": Metric(ours["decrement"], reference=theirs["decrement"],
-                                           source="the same analysis of the Cummins series"),
+        "period_s": Metric(ours_window["period"], reference=theirs_window["period"],
+                           source="linear potential theory: Cummins series from FE A(w), B(w); over " + window,
+                           unit="s"),
+        "mean_crest_log_decrement": Metric(ours_window["decrement"], reference=theirs_window["decrement"],
+                                           source="the same analysis of the Cummins series, over " + window),
         "period_rel_error": Metric(period_error, reference=0.0, goal="|e| <= 2 % (issue 15)",
                                    met=abs(period_error) <= 0.02),
         "decrement_rel_error": Metric(decrement_error, reference=0.0, goal="|e| <= 10 % (issue 15)",
                                       met=abs(decrement_error) <= 0.10),
+        "analysis_crests": Metric(float(crests), source="crests in the analysis window (the reference's "
+                                  f"above {100 * FLOOR_FRACTION:.0f} % of the release)"),
+        "period_rel_error_whole_record": Metric(
+            ours["period"] / theirs["period"] - 1, reference=0.0,
+            source="every zero crossing of both series (reported beside: the late motion is at the "
+                   "fluid's own residual level)"),
+        "decrement_rel_error_whole_record": Metric(
+            ours["decrement"] / theirs["decrement"] - 1, reference=0.0,
+            source="every crest of both series (reported beside)"),
         "fluid_log_decrement_per_period": Metric(
             float(np.mean(own["decrements"])),
             source="the fluid alone (no body): a standing wave at the heave period in a closed tank with "
