@@ -38,7 +38,7 @@ def _meshed_elements(name: str) -> int:
 
 
 @pytest.mark.parametrize("name, meshed", [
-    ("fluid_heave_decay.toml", None),      # 2D, graded band, a circle cut out (15,905)
+    ("fluid_heave_decay.toml", None),      # 2D, graded band, a circle cut out (26,237)
     ("fluid_box_heave_3d.toml", None),     # 3D, graded band, a box cut out (23,794)
     # the OC4 tank (3D, band and transition slabs, the column hull): meshed 2026-12-24, 123 s
     ("fluid_oc4_3d.toml", 496_962),
@@ -46,7 +46,7 @@ def _meshed_elements(name: str) -> int:
 def test_the_estimate_is_within_ten_percent_of_the_graded_tanks_with_bodies(name, meshed):
     """The graded layers between the slabs and the 3D bodies' surfaces are counted
     (moorfsi.build.estimate); without them these came out 24-47 % low.  Measured ratios
-    0.991, 1.094, 0.943."""
+    1.001 (the heave-decay tank of 2026-12-25; the 6 m one 0.991), 1.094, 0.943."""
     (estimate,) = case_estimates(load_case(ROOT / "cases" / name), ROOT / "cases")
     meshed = _meshed_elements(name) if meshed is None else meshed
     assert estimate.elements == pytest.approx(meshed, rel=0.10)
