@@ -66,3 +66,14 @@ def test_replace_keys_sets_a_dotted_key_in_its_table_only():
         "0.012", "0.02").replace("4.0", "1.25")
     assert replace_keys(text, {"fluid.zones.h_surface": "0.06"}).count("h_surface = 0.06") == 2
     assert replace_keys(text, {"h_surface": "0.03"}).count("h_surface = 0.03") == 3
+
+
+def test_the_level_given_is_the_one_the_crossings_are_about():
+    """A decay about +0.5 mm: measured about +0.5 mm it is the clean decay; about z = 0
+    its crossings move (by 0.5 / (2 pi / 0.6 x crest) s each)."""
+    t = np.arange(0.0, 2.0, 1e-4)
+    shifted = damped(t, 0.6, 1.0) + 5e-4
+    about_level = decay_measures(t, shifted, level=5e-4)
+    clean = decay_measures(t, damped(t, 0.6, 1.0))
+    np.testing.assert_allclose(about_level["crossings"], clean["crossings"], atol=1e-6)
+    assert not np.allclose(decay_measures(t, shifted, level=0.0)["crossings"], clean["crossings"], atol=1e-3)

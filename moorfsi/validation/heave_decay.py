@@ -13,7 +13,7 @@ A(w) and B(w) per metre from ``moorfsi.hydro.section2d`` (frequency-domain FE), 
 - the complex root of the Cummins equation, beside it.
 
 Metrics: ``period_s`` (twice the mean interval between zero crossings of the heave about
-its last-second mean) and ``mean_crest_log_decrement`` (mean ln of successive crest ratios,
+the rest level z = 0, where the case's water settles) and ``mean_crest_log_decrement`` (mean ln of successive crest ratios,
 per cycle) over the cycles whose crests in the reference stand above the noise floor, 5 %
 of the release (``analysis_window``: the same number of crossings and crests in both
 series), and ``period_rel_error``, ``decrement_rel_error`` against the Cummins series over
@@ -48,13 +48,15 @@ RELEASE = -0.0254
 EARLY_WINDOW = 1.25
 
 
-def decay_measures(t, z) -> dict:
+def decay_measures(t, z, level: float | None = None) -> dict:
     """Period (s) and crest log decrement (per cycle) of a decaying heave record.
 
-    Zero crossings of z about the mean of its last second give the half periods; crests
-    are the maxima between an up- and a down-crossing."""
+    Zero crossings of z about ``level`` (m; default the mean of its last second, or 0 for
+    a record of 2 s or less) give the half periods; crests are the maxima between an up-
+    and a down-crossing."""
     t, z = np.asarray(t, float), np.asarray(z, float)
-    level = np.mean(z[t > t[-1] - 1.0]) if t[-1] > 2.0 else 0.0
+    if level is None:
+        level = np.mean(z[t > t[-1] - 1.0]) if t[-1] > 2.0 else 0.0
     x = z - level
     sign = np.sign(x)
     index = np.nonzero(sign[1:] * sign[:-1] < 0)[0]
@@ -205,9 +207,15 @@ def heave_decay(ctx: ValidationContext) -> dict[str, Metric]:
     ours = decay_measures(data["t_s"], data["cylinder_heave_m"])
     linear = linear_reference(ctx.quick, duration)
     theirs = decay_measures(linear["time"], linear["heave"])
-    # the cycles above the noise floor (the reference's: crests over 5 % of the release)
+    # the cycles above the noise floor (the reference's: crests over 5 % of the release),
+    # both about the rest level z = 0: the case starts the water at the held cylinder's
+    # level, so it settles there; the last second's mean (the whole record's level) carries
+    # the long wave back from the tank's ends (at 2.9 s in the 10 m tank; docs/fsi.md)
     crossings, crests = analysis_window(theirs, RELEASE)
-    ours_window, theirs_window = window_measures(ours, crossings, crests), window_measures(theirs, crossings, crests)
+    ours_window = window_measures(decay_measures(data["t_s"], data["cylinder_heave_m"], level=0.0),
+                                  crossings, crests)
+    theirs_window = window_measures(decay_measures(linear["time"], linear["heave"], level=0.0), crossings, crests)
+    ours_window_settled = window_measures(ours, crossings, crests)
 
     with open(ctx.out_dir / "linear_coefficients.csv", "w", newline="") as f:
         writer = csv.writer(f)
@@ -267,6 +275,13 @@ def heave_decay(ctx: ValidationContext) -> dict[str, Metric]:
                                    met=abs(period_error) <= 0.02),
         "decrement_rel_error": Metric(decrement_error, reference=0.0, goal="|e| <= 10 % (issue 15)",
                                       met=abs(decrement_error) <= 0.10),
+        "period_rel_error_about_last_second": Metric(
+            ours_window_settled["period"] / theirs_window["period"] - 1, reference=0.0,
+            source="the same cycles, our crossings about the mean of our last second instead of z = 0 "
+                   f"({1e3 * ours['level']:.2f} mm; reported beside)"),
+        "decrement_rel_error_about_last_second": Metric(
+            ours_window_settled["decrement"] / theirs_window["decrement"] - 1, reference=0.0,
+            source="the same cycles and crests about the mean of our last second (reported beside)"),
         "analysis_crests": Metric(float(crests), source="crests in the analysis window (the reference's "
                                   f"above {100 * FLOOR_FRACTION:.0f} % of the release)"),
         "period_rel_error_whole_record": Metric(
