@@ -13,9 +13,9 @@ A(w) and B(w) per metre from ``moorfsi.hydro.section2d`` (frequency-domain FE), 
 - the complex root of the Cummins equation, beside it.
 
 Metrics: ``period_s`` (twice the mean interval between zero crossings of the heave about
-the rest level z = 0, where the case's water settles) and ``mean_crest_log_decrement`` (mean ln of successive crest ratios,
-per cycle) over the cycles whose crests in the reference stand above the noise floor, 5 %
-of the release (``analysis_window``: the same number of crossings and crests in both
+the rest level z = 0, where the case's water settles) and ``mean_crest_log_decrement``
+(mean ln of successive crest ratios, per cycle) over the cycles whose crests in the
+reference stand above the noise floor, 5 % of the release (``analysis_window``: the same number of crossings and crests in both
 series), and ``period_rel_error``, ``decrement_rel_error`` against the Cummins series over
 the same cycles.  The goals are the issue's: period within 2 %, decrement within 10 %.
 Beside them, the same analysis over the whole record (``*_whole_record``: after about 2 s
