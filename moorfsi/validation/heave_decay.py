@@ -15,8 +15,8 @@ A(w) and B(w) per metre from ``moorfsi.hydro.section2d`` (frequency-domain FE), 
 Metrics: ``period_s`` (twice the mean interval between zero crossings of the heave about
 the rest level z = 0, where the case's water settles) and ``mean_crest_log_decrement``
 (mean ln of successive crest ratios, per cycle) over the cycles whose crests in the
-reference stand above the noise floor, 5 % of the release (``analysis_window``: the same number of crossings and crests in both
-series), and ``period_rel_error``, ``decrement_rel_error`` against the Cummins series over
+reference stand above the noise floor, 5 % of the release (``analysis_window``: the same
+number of crossings and crests in both series), and ``period_rel_error``, ``decrement_rel_error`` against the Cummins series over
 the same cycles.  The goals are the issue's: period within 2 %, decrement within 10 %.
 Beside them, the same analysis over the whole record (``*_whole_record``: after about 2 s
 the motion is at the fluid's own residual level, 0.3-0.5 mm, where linear theory has
@@ -211,10 +211,11 @@ def heave_decay(ctx: ValidationContext) -> dict[str, Metric]:
     # both about the rest level z = 0: the case starts the water at the held cylinder's
     # level, so it settles there; the last second's mean (the whole record's level) carries
     # the long wave back from the tank's ends (at 2.9 s in the 10 m tank; docs/fsi.md)
-    crossings, crests = analysis_window(theirs, RELEASE)
+    theirs_at_rest = decay_measures(linear["time"], linear["heave"], level=0.0)
+    crossings, crests = analysis_window(theirs_at_rest, RELEASE)
     ours_window = window_measures(decay_measures(data["t_s"], data["cylinder_heave_m"], level=0.0),
                                   crossings, crests)
-    theirs_window = window_measures(decay_measures(linear["time"], linear["heave"], level=0.0), crossings, crests)
+    theirs_window = window_measures(theirs_at_rest, crossings, crests)
     ours_window_settled = window_measures(ours, crossings, crests)
 
     with open(ctx.out_dir / "linear_coefficients.csv", "w", newline="") as f:
