@@ -408,6 +408,14 @@ def caisson_rao(panel_size=0.03, omegas=None, cache_dir=None):
             "fd": fd, "panels": len(faces), "bem_wall_s": wall, "mass": mass}
 
 
+def _moorfsi_cfd_rao(ctx: ValidationContext, name: str) -> np.ndarray:
+    """A ``roll_rao_moorfsi_cfd_*.csv`` of the data folder as a structured array (columns
+    row, T_s, H_m, omega_over_omega_n, cd, phi_rad, rao_phi_over_ka)."""
+    lines = [line for line in ctx.reference_path(name).read_text().splitlines()
+             if line and not line.startswith("#")]
+    return np.atleast_1d(np.genfromtxt(lines, delimiter=",", names=True))
+
+
 @validation_case("caisson-rao-potential",
                  "Hinged caisson of V.4.2/V.4.3 as a 3D body spanning the 0.9 m tank width: "
                  "linear (Capytaine) roll RAO vs the thesis's CFD (Table V.5)")
@@ -427,21 +435,24 @@ def caisson_rao_potential(ctx: ValidationContext) -> dict[str, Metric]:
     ours = {cd: np.interp(omega_t, r["omegas"], rao) for cd, rao in r["raos"].items()}
     omega_n = r["omega_n"]
     high = omega_t / CAISSON["omega_n_experiment"] > 1.1
-    # moorfsi's own CFD points (roll-rao --quick, first results; the file says which run)
-    cfd_lines = [line for line in ctx.reference_path("roll_rao_moorfsi_cfd_quick.csv").read_text().splitlines()
-                 if line and not line.startswith("#")]
-    cfd = np.genfromtxt(cfd_lines, delimiter=",", names=True)
-    cfd_rao = {(int(row), float(cd)): rao for row, cd, rao in zip(cfd["row"], cfd["cd"], cfd["rao_phi_over_ka"])}
+    # moorfsi's own CFD points: roll-rao --quick (2 waves, coarse mesh) and the full
+    # roll-rao's runs finished so far (the files say which runs)
+    cfd = {version: _moorfsi_cfd_rao(ctx, f"roll_rao_moorfsi_cfd_{version}.csv") for version in ("quick", "full")}
+    cfd_rao = {version: {(int(row), float(cd)): rao for row, cd, rao in
+                         zip(points["row"], points["cd"], points["rao_phi_over_ka"])}
+               for version, points in cfd.items()}
     with open(ctx.out_dir / "caisson_rao.csv", "w", newline="") as f:
         writer = csv.writer(f)
         writer.writerow(["case", "T_s", "omega_rad_s", "H_m", "rao_thesis_cfd_cd0",
                          "rao_potential_cd0", "rao_thesis_cfd_cd0275", "rao_potential_cd0275",
-                         "rao_moorfsi_cfd_cd0", "rao_moorfsi_cfd_cd0275"])
+                         "rao_moorfsi_cfd_quick_cd0", "rao_moorfsi_cfd_quick_cd0275",
+                         "rao_moorfsi_cfd_full_cd0", "rao_moorfsi_cfd_full_cd0275"])
         for i in range(len(omega_t)):
             row = int(table["case"][i])
             writer.writerow([row, table["T_s"][i], omega_t[i], table["H_m"][i],
-                             thesis[0.0][i], ours[0.0][i], thesis[0.275][i], ours[0.275][i],
-                             cfd_rao.get((row, 0.0), ""), cfd_rao.get((row, 0.275), "")])
+                             thesis[0.0][i], ours[0.0][i], thesis[0.275][i], ours[0.275][i]]
+                            + [cfd_rao[version].get((row, cd), "") for version in ("quick", "full")
+                               for cd in (0.0, 0.275)])
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 4.5))
     x = r["omegas"] / CAISSON["omega_n_experiment"]
@@ -450,10 +461,14 @@ def caisson_rao_potential(ctx: ValidationContext) -> dict[str, Metric]:
     xt = omega_t / CAISSON["omega_n_experiment"]
     ax.plot(xt, thesis[0.0], "bo", mfc="none", label="thesis CFD, C_d = 0 (Table V.5)")
     ax.plot(xt, thesis[0.275], "gs", mfc="none", label="thesis CFD, C_d = 0.275 (Table V.5)")
-    for cd, style in ((0.0, "b^"), (0.275, "gv")):
-        mask = cfd["cd"] == cd
-        ax.plot(cfd["omega_over_omega_n"][mask], cfd["rao_phi_over_ka"][mask], style, ms=8,
-                label=f"moorfsi CFD, C_d = {cd:g} (roll-rao --quick, 2 waves)")
+    for version, fill, label in (("quick", "none", "roll-rao --quick, coarse mesh"),
+                                 ("full", None, "roll-rao, case mesh")):
+        points = cfd[version]
+        for cd, style in ((0.0, "b^"), (0.275, "gv")):
+            mask = points["cd"] == cd
+            if mask.any():
+                ax.plot(points["omega_over_omega_n"][mask], points["rao_phi_over_ka"][mask], style, ms=8,
+                        mfc=fill, label=f"moorfsi CFD, C_d = {cd:g} ({label}, {int(mask.sum())} waves)")
     ax.set_xlabel("omega / omega_n (omega_n = 6.78 rad/s, experiment)")
     ax.set_ylabel("roll RAO phi / (k a)")
     ax.set_title("caisson roll RAO: linear potential flow against CFD (thesis and moorfsi)")
@@ -479,8 +494,9 @@ def caisson_rao_potential(ctx: ValidationContext) -> dict[str, Metric]:
         f"ends lowers the added mass and the damping relative to the 2D slice.  Linear "
         f"RAO phi/(k a) with only roll free and the hinge friction C_d as a linear damper "
         f"of C_d N m s/rad on the 0.9 m caisson (as the CFD roll-decay validation reads it).  Thesis values: phi/ka of Table "
-        f"V.5 (its CFD, both C_d).  The CFD of this project (the FSI issue) does not exist "
-        f"yet, so it is not on the plot.  Median |ours/thesis - 1| for omega/omega_n > 1.1 "
+        f"V.5 (its CFD, both C_d).  This project's CFD (the FSI issue's roll-rao) is on the "
+        f"plot and in caisson_rao.csv: the quick version's two waves and the full version's "
+        f"{len(cfd['full'])} finished runs.  Median |ours/thesis - 1| for omega/omega_n > 1.1 "
         f"(where the thesis says linear theory and experiment agree): C_d = 0: "
         f"{high_median[0.0]:.3f}, C_d = 0.275: {high_median[0.275]:.3f}.  Peak RAO, "
         f"C_d = 0.275: ours {peak_ours:.3f} vs thesis {peak_thesis:.3f}; with C_d = 0 linear "

@@ -140,6 +140,45 @@ def response(out: Path, period: float, wavenumber: float, gauges_x, n_analysed: 
             "window_start": start}
 
 
+def row_result(out: Path, row: int, coefficient: float, table: dict, n_analysed: int) -> dict:
+    """The response of one finished run (``out``, a run folder) to the wave of Table V.5
+    row ``row`` with hinge damping ``coefficient`` (N m s/rad): :func:`response` with the
+    thesis's amplitude (rad), the nominal and measured ka, omega / omega_n and the relative
+    difference from the thesis beside it."""
+    entry = table[row]
+    geometry = wave_geometry(entry["H_m"], entry["T_s"])
+    gauges_x = [g * geometry["wavelength"] for g in GAUGES_PER_LAMBDA]
+    measured = response(out, entry["T_s"], geometry["wavenumber"], gauges_x, n_analysed)
+    thesis = entry["phi_Cd0_rad"] if coefficient == 0.0 else entry["phi_Cd0275_rad"]
+    ka = geometry["wavenumber"] * entry["H_m"] / 2
+    measured.update(row=row, coefficient=coefficient, thesis=thesis, ka=ka,
+                    ka_measured=geometry["wavenumber"] * measured["incident"],
+                    omega_ratio=2 * math.pi / entry["T_s"] / OMEGA_N,
+                    rel_diff=measured["amplitude"] / thesis - 1, height=entry["H_m"])
+    return measured
+
+
+def finished_rows_csv(out_dir: Path, quick: bool = False) -> str:
+    """The finished runs of a (possibly still running) ``roll-rao`` folder as the CSV that
+    ``caisson-rao-potential`` plots (``moorfsi/validation/data/roll_rao_moorfsi_cfd_*.csv``):
+    one line per run whose ``run.json`` says complete, analysed as the validation analyses
+    it.  ``python -m moorfsi.validation.roll_rao OUT_DIR [--quick]`` prints it."""
+    import json
+
+    table = table_v5()
+    n_analysed = 4 if quick else 8
+    lines = ["row,T_s,H_m,omega_over_omega_n,cd,phi_rad,rao_phi_over_ka"]
+    for row in ROWS_QUICK if quick else ROWS:
+        for coefficient in SCENARIOS:
+            out = Path(out_dir) / f"row{row}_cd_{coefficient:g}" / "run"
+            if not (out / "run.json").exists() or not json.loads((out / "run.json").read_text()).get("complete"):
+                continue
+            r = row_result(out, row, coefficient, table, n_analysed)
+            lines.append(f"{row},{table[row]['T_s']:.2f},{table[row]['H_m']:g},{r['omega_ratio']:.3f},"
+                         f"{coefficient:g},{r['amplitude']:.4g},{r['amplitude'] / r['ka']:.4g}")
+    return "\n".join(lines) + "\n"
+
+
 @validation_case("roll-rao", "Thesis V.4.3: roll RAO of the hinged caisson in regular waves (Table V.5) "
                  "by the coupled Navier-Stokes run, C_d = 0 and 0.275, against the thesis's amplitudes")
 def roll_rao(ctx: ValidationContext) -> dict[str, Metric]:
@@ -164,20 +203,8 @@ def roll_rao(ctx: ValidationContext) -> dict[str, Metric]:
     if failed:
         raise RuntimeError(f"runs {failed} stopped with a nonzero status; see {ctx.out_dir}/<run>/run.log")
 
-    results = {}
-    for label, (row, coefficient) in runs.items():
-        entry = table[row]
-        geometry = wave_geometry(entry["H_m"], entry["T_s"])
-        gauges_x = [g * geometry["wavelength"] for g in GAUGES_PER_LAMBDA]
-        measured = response(Path(ctx.out_dir) / label / "run", entry["T_s"], geometry["wavenumber"],
-                            gauges_x, n_analysed)
-        thesis = entry["phi_Cd0_rad"] if coefficient == 0.0 else entry["phi_Cd0275_rad"]
-        ka = geometry["wavenumber"] * entry["H_m"] / 2
-        measured.update(row=row, coefficient=coefficient, thesis=thesis, ka=ka,
-                        ka_measured=geometry["wavenumber"] * measured["incident"],
-                        omega_ratio=2 * math.pi / entry["T_s"] / OMEGA_N,
-                        rel_diff=measured["amplitude"] / thesis - 1, height=entry["H_m"])
-        results[label] = measured
+    results = {label: row_result(Path(ctx.out_dir) / label / "run", row, coefficient, table, n_analysed)
+               for label, (row, coefficient) in runs.items()}
 
     _plot(ctx, table, results, n_analysed)
     lines = ["| row | T (s) | H (m) | omega/omega_n | C_d | phi ours (rad) | phi thesis (rad) | difference | "
@@ -247,3 +274,12 @@ def _plot(ctx: ValidationContext, table: dict, results: dict, n_analysed: int) -
     right.set_ylabel("roll (deg)")
     right.set_title(f"Roll records (dotted: the last {n_analysed} periods analysed)")
     finish_figure(figure, [left, right], ctx.out_dir / "roll_rao.png", legend_size=7)
+
+
+if __name__ == "__main__":
+    import sys
+
+    arguments = [a for a in sys.argv[1:] if a != "--quick"]
+    if len(arguments) != 1:
+        sys.exit("usage: python -m moorfsi.validation.roll_rao OUT_DIR [--quick]  (OUT_DIR: the roll-rao folder)")
+    sys.stdout.write(finished_rows_csv(Path(arguments[0]), quick="--quick" in sys.argv))
