@@ -18,6 +18,9 @@ the rest level z = 0, where the case's water settles) and ``mean_crest_log_decre
 reference stand above the noise floor, 5 % of the release (``analysis_window``: the same
 number of crossings and crests in both series), and ``period_rel_error``, ``decrement_rel_error`` against the Cummins series over
 the same cycles.  The goals are the issue's: period within 2 %, decrement within 10 %.
+The full version also runs the case on a finer mesh (``FINE_MESH``: 2/3 of the band and
+wall sizes, over the analysis window only) on the other core: the same metrics there
+(``*_fine_mesh``) and how far they moved (``*_mesh_change``), the space convergence.
 Beside them, the same analysis over the whole record (``*_whole_record``: after about 2 s
 the motion is at the fluid's own residual level, 0.3-0.5 mm, where linear theory has
 0.1-0.3 mm; docs/fsi.md, V.4.1) and over the first two periods.
@@ -36,7 +39,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from moorfsi.validation._plots import finish_figure  # noqa: E402
-from moorfsi.validation._side_by_side import replace_keys  # noqa: E402
+from moorfsi.validation._side_by_side import replace_keys, run_side_by_side, wall_text  # noqa: E402
 from moorfsi.validation.registry import Metric, ValidationContext, validation_case  # noqa: E402
 
 RADIUS = 0.0762
@@ -46,6 +49,9 @@ GRAVITY = 9.81
 RELEASE = -0.0254
 #: s: the first two periods, the quick run's whole record
 EARLY_WINDOW = 1.25
+#: the finer mesh of the full validation (2/3 of the case's band and wall sizes), run over
+#: the analysis window only (its six crossings end at 1.71 s)
+FINE_MESH = {"duration": "2.0", "fluid.tank.h_surface": "0.008", "h_wall": "0.004"}
 
 
 def decay_measures(t, z, level: float | None = None) -> dict:
@@ -199,11 +205,24 @@ def heave_decay(ctx: ValidationContext) -> dict[str, Metric]:
     run_path.write_text(text)
     case = load_case_text(text, source=str(run_path))
     start = time.perf_counter()
-    status = run_case(case, run_path, Path(ctx.out_dir) / "run")
+    fine = None
+    if ctx.quick:
+        status = run_case(case, run_path, Path(ctx.out_dir) / "run")
+        run_folder = Path(ctx.out_dir) / "run"
+    else:
+        # the case's mesh for the whole record and, beside it on the other core, the finer
+        # mesh over the analysis window (FINE_MESH): the space convergence of the metrics
+        statuses = run_side_by_side({"case_mesh": text, "fine_mesh": replace_keys(text, FINE_MESH)},
+                                    Path(ctx.out_dir), resume=True, skipped=(skipped := []),
+                                    resumed=(resumed := []))
+        ctx.processes = 2
+        status = max(statuses.values())
+        run_folder = Path(ctx.out_dir) / "case_mesh" / "run"
+        fine = np.genfromtxt(Path(ctx.out_dir) / "fine_mesh" / "run" / "motions.csv", delimiter=",", names=True)
     run_wall = time.perf_counter() - start
     if status != 0:
-        raise RuntimeError(f"the coupled run stopped with status {status}; see {ctx.out_dir}/run")
-    data = np.genfromtxt(Path(ctx.out_dir) / "run" / "motions.csv", delimiter=",", names=True)
+        raise RuntimeError(f"the coupled run stopped with status {status}; see {ctx.out_dir}")
+    data = np.genfromtxt(run_folder / "motions.csv", delimiter=",", names=True)
     ours = decay_measures(data["t_s"], data["cylinder_heave_m"])
     linear = linear_reference(ctx.quick, duration)
     theirs = decay_measures(linear["time"], linear["heave"])
@@ -217,6 +236,8 @@ def heave_decay(ctx: ValidationContext) -> dict[str, Metric]:
                                   crossings, crests)
     theirs_window = window_measures(theirs_at_rest, crossings, crests)
     ours_window_settled = window_measures(ours, crossings, crests)
+    fine_window = None if fine is None else window_measures(
+        decay_measures(fine["t_s"], fine["cylinder_heave_m"], level=0.0), crossings, crests)
 
     with open(ctx.out_dir / "linear_coefficients.csv", "w", newline="") as f:
         writer = csv.writer(f)
@@ -225,6 +246,9 @@ def heave_decay(ctx: ValidationContext) -> dict[str, Metric]:
     figure, axis = plt.subplots(figsize=(7, 4))
     scale = math.sqrt(GRAVITY / RADIUS)
     axis.plot(data["t_s"] * scale, data["cylinder_heave_m"] / RELEASE, label="moorfsi (Navier-Stokes, CSS)")
+    if fine is not None:
+        axis.plot(fine["t_s"] * scale, fine["cylinder_heave_m"] / RELEASE, ":",
+                  label=f"moorfsi, finer mesh (h_surface {FINE_MESH['fluid.tank.h_surface']} m)")
     axis.plot(linear["time"] * scale, linear["heave"] / RELEASE, "--", label="linear theory (Cummins)")
     axis.set_xlabel("t sqrt(g / (D/2))")
     axis.set_ylabel("heave / heave(0)")
@@ -252,8 +276,11 @@ def heave_decay(ctx: ValidationContext) -> dict[str, Metric]:
     ours_early, theirs_early = data["t_s"] <= EARLY_WINDOW, linear["time"] <= EARLY_WINDOW
     early_ours = decay_measures(data["t_s"][ours_early], data["cylinder_heave_m"][ours_early])
     early_theirs = decay_measures(linear["time"][theirs_early], linear["heave"][theirs_early])
-    ctx.note(f"Coupled run: {run_wall:.0f} s wall for {duration} s simulated (thesis: 96 cores x "
-             "9.4 h for 4 s).  Cummins root: period "
+    runs_text = (f"Coupled run: {run_wall:.0f} s wall for {duration} s simulated" if ctx.quick else
+                 f"Coupled runs, the case's mesh ({duration} s) and the finer one ({FINE_MESH['duration']} s) "
+                 f"side by side on two cores: "
+                 f"{wall_text(None if skipped or resumed else run_wall, skipped, resumed)}")
+    ctx.note(f"{runs_text} (thesis: 96 cores x 9.4 h for 4 s).  Cummins root: period "
              f"{linear['root']['period']:.4f} s, decrement {linear['root']['decrement']:.4f} (the series: "
              f"{theirs['period']:.4f} s, {theirs['decrement']:.4f}).  Our equilibrium level "
              f"{ours['level'] * 1000:.2f} mm.  The fluid's own damping (item 8): a standing wave "
@@ -266,7 +293,27 @@ def heave_decay(ctx: ValidationContext) -> dict[str, Metric]:
                  ours["crests"], theirs["crests"])) + ".")
     window = (f"the first {crossings} zero crossings and {crests} crests (the reference's crests above "
               f"{100 * FLOOR_FRACTION:.0f} % of the release)")
-    return {
+    metrics = {}
+    if fine_window is not None:
+        fine_period_error = fine_window["period"] / theirs_window["period"] - 1
+        fine_decrement_error = fine_window["decrement"] / theirs_window["decrement"] - 1
+        mesh_keys = ", ".join(f"{key} = {value}" for key, value in FINE_MESH.items())
+        metrics = {
+            "period_rel_error_fine_mesh": Metric(
+                fine_period_error, reference=0.0, goal="|e| <= 2 % (issue 15), on the finer mesh too",
+                met=abs(fine_period_error) <= 0.02, source=f"the same analysis, the case with {mesh_keys}"),
+            "decrement_rel_error_fine_mesh": Metric(
+                fine_decrement_error, reference=0.0, goal="|e| <= 10 % (issue 15), on the finer mesh too",
+                met=abs(fine_decrement_error) <= 0.10, source=f"the same analysis, the case with {mesh_keys}"),
+            "period_mesh_change": Metric(
+                fine_window["period"] / ours_window["period"] - 1,
+                source="finer mesh against the case's (an identity of the two runs, no reference): "
+                       "how far the case's mesh is from converged"),
+            "decrement_mesh_change": Metric(
+                fine_window["decrement"] / ours_window["decrement"] - 1,
+                source="finer mesh against the case's (identity of the two runs, no reference)"),
+        }
+    return metrics | {
         "period_s": Metric(ours_window["period"], reference=theirs_window["period"],
                            source="linear potential theory: Cummins series from FE A(w), B(w); over " + window,
                            unit="s"),
