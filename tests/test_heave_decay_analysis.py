@@ -77,3 +77,21 @@ def test_the_level_given_is_the_one_the_crossings_are_about():
     clean = decay_measures(t, damped(t, 0.6, 1.0))
     np.testing.assert_allclose(about_level["crossings"], clean["crossings"], atol=1e-6)
     assert not np.allclose(decay_measures(t, shifted, level=0.0)["crossings"], clean["crossings"], atol=1e-3)
+
+
+def test_the_fine_mesh_case_is_the_case_with_smaller_cells_over_the_window():
+    """The full validation's finer mesh: the example case with 2/3 of its band and wall
+    sizes and a record that still holds the analysis window of the reference (six zero
+    crossings, the last at 1.71 s), the physics keys unchanged."""
+    from moorfsi.case.loader import load_case_text
+    from moorfsi.validation._side_by_side import replace_keys
+    from moorfsi.validation.heave_decay import FINE_MESH
+    from moorfsi.validation.registry import ValidationContext
+
+    text = ValidationContext.case_path("fluid_heave_decay.toml").read_text()
+    case, fine = load_case_text(text).fluid, load_case_text(replace_keys(text, FINE_MESH)).fluid
+    assert fine.tank.h_surface == pytest.approx(case.tank.h_surface * 2 / 3)
+    assert fine.bodies[0].h_wall == pytest.approx(case.bodies[0].h_wall * 2 / 3)
+    assert 1.71 < fine.duration < case.duration
+    assert fine.initial == case.initial and fine.zones == case.zones and fine.coupling == case.coupling
+    assert fine.bodies[0].mass == case.bodies[0].mass
