@@ -12,7 +12,8 @@ def finish_figure(figure, axes, path: str | Path, dpi: int = 120, legend_size: i
 
     for axis in (axes if isinstance(axes, (list, tuple)) else [axes]):
         axis.grid(True, alpha=0.3)
-        axis.legend(fontsize=legend_size)
+        if axis.get_legend_handles_labels()[0]:        # a legend only where a line is labelled
+            axis.legend(fontsize=legend_size)
     figure.tight_layout()
     figure.savefig(path, dpi=dpi)
     plt.close(figure)
