@@ -36,7 +36,7 @@ def run_side_by_side(case_texts: dict[str, str], out_dir: Path, max_parallel: in
         text = replace_keys(text, {"threads": "1"}) if has_threads else \
             text.replace("[fluid]\n", "[fluid]\nthreads = 1\n", 1)
         case_file = folder / "case.toml"
-        finished = _finished(folder / "run") if resume else None
+        finished = finished_status(folder / "run") if resume else None
         if finished is not None and case_file.exists() and case_file.read_text() == text:
             status[label] = finished
             if skipped is not None:
@@ -94,7 +94,7 @@ def _has_checkpoint(run_folder: Path) -> bool:
     return run_folder.is_dir() and latest_checkpoint(run_folder) is not None
 
 
-def _finished(run_folder: Path) -> int | None:
+def finished_status(run_folder: Path) -> int | None:
     """The exit status of the run in ``run_folder`` if it finished (0: its run.json says
     complete, 1: diverged), None if it did not (or there is none)."""
     try:

@@ -47,7 +47,8 @@ import numpy as np  # noqa: E402
 from moorfsi.analysis.harmonics import first_harmonic  # noqa: E402
 from moorfsi.analysis.reflection import least_squares_reflection  # noqa: E402
 from moorfsi.validation._plots import finish_figure  # noqa: E402
-from moorfsi.validation._side_by_side import replace_in_table, replace_keys, run_side_by_side, wall_text  # noqa: E402
+from moorfsi.validation._side_by_side import (finished_status, replace_in_table, replace_keys,  # noqa: E402
+                                              run_side_by_side, wall_text)
 from moorfsi.validation.registry import Metric, ValidationContext, validation_case  # noqa: E402
 from moorfsi.validation.roll_decay import hinge_damping  # noqa: E402
 
@@ -59,6 +60,8 @@ ROWS = (2, 4, 6, 7, 10, 12, 15, 19)
 ROWS_QUICK = (6, 10)
 GAUGES_PER_LAMBDA = (1.2, 1.3, 1.45)     # gauge x / lambda: between the zone and the caisson
 TOLERANCE = 0.15                         # the issue's goal, relative to the thesis's amplitude
+#: (periods run, the last ones analysed), by quick
+PERIODS = {False: (20, 8), True: (12, 4)}
 
 
 def table_v5() -> dict[int, dict]:
@@ -140,6 +143,11 @@ def response(out: Path, period: float, wavenumber: float, gauges_x, n_analysed: 
             "window_start": start}
 
 
+def run_label(row: int, coefficient: float) -> str:
+    """The folder of one run in the validation's output: ``row6_cd_0.275``."""
+    return f"row{row}_cd_{coefficient:g}"
+
+
 def row_result(out: Path, row: int, coefficient: float, table: dict, n_analysed: int) -> dict:
     """The response of one finished run (``out``, a run folder) to the wave of Table V.5
     row ``row`` with hinge damping ``coefficient`` (N m s/rad): :func:`response` with the
@@ -163,15 +171,13 @@ def finished_rows_csv(out_dir: Path, quick: bool = False) -> str:
     ``caisson-rao-potential`` plots (``moorfsi/validation/data/roll_rao_moorfsi_cfd_*.csv``):
     one line per run whose ``run.json`` says complete, analysed as the validation analyses
     it.  ``python -m moorfsi.validation.roll_rao OUT_DIR [--quick]`` prints it."""
-    import json
-
     table = table_v5()
-    n_analysed = 4 if quick else 8
+    n_analysed = PERIODS[quick][1]
     lines = ["row,T_s,H_m,omega_over_omega_n,cd,phi_rad,rao_phi_over_ka"]
     for row in ROWS_QUICK if quick else ROWS:
         for coefficient in SCENARIOS:
-            out = Path(out_dir) / f"row{row}_cd_{coefficient:g}" / "run"
-            if not (out / "run.json").exists() or not json.loads((out / "run.json").read_text()).get("complete"):
+            out = Path(out_dir) / run_label(row, coefficient) / "run"
+            if finished_status(out) != 0:
                 continue
             r = row_result(out, row, coefficient, table, n_analysed)
             lines.append(f"{row},{table[row]['T_s']:.2f},{table[row]['H_m']:g},{r['omega_ratio']:.3f},"
@@ -183,13 +189,13 @@ def finished_rows_csv(out_dir: Path, quick: bool = False) -> str:
                  "by the coupled Navier-Stokes run, C_d = 0 and 0.275, against the thesis's amplitudes")
 def roll_rao(ctx: ValidationContext) -> dict[str, Metric]:
     rows = ROWS_QUICK if ctx.quick else ROWS
-    n_periods, n_analysed = (12, 4) if ctx.quick else (20, 8)
+    n_periods, n_analysed = PERIODS[ctx.quick]
     table = table_v5()
     text = ctx.case_path("fluid_roll_rao.toml").read_text()
     runs = {}
     for row in rows:
         for coefficient in SCENARIOS:
-            runs[f"row{row}_cd_{coefficient:g}"] = (row, coefficient)
+            runs[run_label(row, coefficient)] = (row, coefficient)
     texts = {label: wave_case_text(text, table[row]["H_m"], table[row]["T_s"], coefficient, n_periods, ctx.quick)
              for label, (row, coefficient) in runs.items()}
     start = time.perf_counter()
