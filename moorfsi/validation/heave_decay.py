@@ -307,11 +307,11 @@ def heave_decay(ctx: ValidationContext) -> dict[str, Metric]:
                 met=abs(fine_decrement_error) <= 0.10, source=f"the same analysis, the case with {mesh_keys}"),
             "period_mesh_change": Metric(
                 fine_window["period"] / ours_window["period"] - 1,
-                source="finer mesh against the case's (an identity of the two runs, no reference): "
+                source="finer mesh against the case's (a self-comparison of two of our runs, no external reference): "
                        "how far the case's mesh is from converged"),
             "decrement_mesh_change": Metric(
                 fine_window["decrement"] / ours_window["decrement"] - 1,
-                source="finer mesh against the case's (identity of the two runs, no reference)"),
+                source="finer mesh against the case's (a self-comparison of two of our runs, no external reference)"),
         }
     return metrics | {
         "period_s": Metric(ours_window["period"], reference=theirs_window["period"],
