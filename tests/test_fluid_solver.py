@@ -282,3 +282,31 @@ def test_rotational_viscosity_damps_vorticity_and_leaves_potential_flow():
     for key in ("rotational_viscosity", "rotational_smagorinsky"):
         with pytest.raises(ValueError, match=key):
             TwoPhaseSolver(plain.mesh, 0.01, **{key: -1.0})
+
+
+def test_the_case_gravity_wave_limit_sets_the_step_of_a_run(tmp_path):
+    """`[fluid] gravity_wave_omega_dt` reaches `moorfsi run`'s step: with dt_max and the
+    CFL limit out of the way (the sloshing tank starts at rest) each step is
+    omega_dt / sqrt(g pi / h_surface); a value out of (0, 2] is refused by name."""
+    from pathlib import Path
+
+    from moorfsi.case.loader import load_case_text
+    from moorfsi.runs import run_case
+
+    text = (Path(__file__).parents[1] / "cases" / "fluid_sloshing.toml").read_text()
+    text = (text.replace("duration = 1.87 ", "duration = 0.02 ").replace("dt_max = 1e-3", "dt_max = 1.0\nthreads = 1\n"
+                                                                   "gravity_wave_omega_dt = 0.3")
+            .replace("h_far = 2e-3", "h_far = 1e-2"))
+    path = tmp_path / "case.toml"
+    path.write_text(text)
+    case = load_case_text(text, source="sloshing")
+    assert case.fluid.gravity_wave_omega_dt == 0.3
+    assert run_case(case, path, tmp_path / "out") == 0
+    lines = (tmp_path / "out" / "gauges.csv").read_text().splitlines()
+    times = np.array([float(line.split(",")[0]) for line in lines[1:]])
+    steps = np.diff(np.concatenate([[0.0], times]) if times[0] > 0 else times)
+    expected = 0.3 / np.sqrt(9.81 * np.pi / 1e-2)        # 5.39 ms (0.11 would be 1.98 ms)
+    assert steps[:-1] == pytest.approx(expected, rel=1e-9)   # the last one lands on t = 0.02 s
+    assert steps[-1] <= expected * (1 + 1e-9)
+    with pytest.raises(Exception, match="gravity_wave_omega_dt"):
+        load_case_text(text.replace("gravity_wave_omega_dt = 0.3", "gravity_wave_omega_dt = 3"), source="sloshing")

@@ -313,6 +313,12 @@ class Fluid(Strict):
     duration: PositiveFloat
     dt_max: PositiveFloat
     cfl_max: Number(0, 1.0, low_open=True) = 0.5
+    #: the gravity-wave step limit, omega_max dt (omega_max = sqrt(g pi / h_surface), the
+    #: fastest gravity wave the surface mesh resolves; moorfsi.fluid.run.stable_time_step).
+    #: 0.11, the default, is what the wave tank needs: a sloshing tank stays sound up to 0.3
+    #: with every predictor, but the relaxation-zone wave tank misses its goals at 0.3
+    #: (docs/fluid.md, "Time-step limit"; benchmarks/gravity_wave_step.py)
+    gravity_wave_omega_dt: Number(0, 2.0, low_open=True) = 0.11
     output_every: Count(0) = 0
     threads: Count(1, 4096) | None = None   # NGSolve threads; default: the free cores
     zones: list[FluidZone] = []

@@ -127,7 +127,7 @@ class FluidRun:
         if self.vtk_path is not None:
             self._open_vtk()
         def limit(s):
-            dt = stable_time_step(s, fluid.dt_max, fluid.cfl_max)
+            dt = stable_time_step(s, fluid.dt_max, fluid.cfl_max, fluid.gravity_wave_omega_dt)
             if dt < DT_MIN and s.time + dt < fluid.duration - 1e-12:
                 raise FluidDivergenceError(
                     f"time step {dt:.3g} s below {DT_MIN:.3g} s at t = {s.time:.6g} s",

@@ -143,14 +143,17 @@ GAUGE = (0.0, -0.025)         # left wall, mid-depth (thesis V.2.1: x3 = 0.5 h_m
 
 
 def sloshing_case(h: float | None = None, dt: float | None = None, duration: float | None = None,
-                  time_scheme: str | None = None, redistance_interval: float = REDISTANCE_INTERVAL):
+                  time_scheme: str | None = None, redistance_interval: float = REDISTANCE_INTERVAL,
+                  convection: str | None = None):
     """sloshing.toml with the ladder's mesh size ``h`` (m), fixed ``dt`` (s; the redistancing
-    every ``redistance_interval`` s, 0: never), ``duration`` (s) and ``time_scheme``
-    ("euler", "bdf2")."""
+    every ``redistance_interval`` s, 0: never), ``duration`` (s), ``time_scheme``
+    ("euler", "bdf2") and the predictor's ``convection`` ("explicit", "skew")."""
     data = case_data("sloshing.toml")
     fluid = data["fluid"]
     if time_scheme is not None:
         fluid["time_scheme"] = time_scheme
+    if convection is not None:
+        fluid["convection"] = convection
     if h is not None:
         fluid["tank"]["h_far"] = h
     if dt is not None:
@@ -198,7 +201,7 @@ def amplitude_loss_per_period(t, signal, reference, period: float, periods: int)
 
 
 def run_sloshing(h, dt, duration, time_scheme: str | None = None,
-                 redistance_interval: float = REDISTANCE_INTERVAL):
+                 redistance_interval: float = REDISTANCE_INTERVAL, convection: str | None = None):
     """Left-wall gauge pressure and wall elevation of a two-phase run from the third-order
     initial state: times (s), pressures (Pa), water volumes, elevations at x = 0 (m; the
     exact P1 zero of the level set on the wall line) and the triangle count."""
@@ -206,7 +209,7 @@ def run_sloshing(h, dt, duration, time_scheme: str | None = None,
 
     from moorfsi.fluid.probes import VerticalLineGauge
     ngsolve.SetNumThreads(1)
-    case = sloshing_case(h, dt, duration, time_scheme, redistance_interval)
+    case = sloshing_case(h, dt, duration, time_scheme, redistance_interval, convection)
     solver = build(case)
     gauge = solver.mesh(*GAUGE)
     wall = VerticalLineGauge(solver.mesh, [GAUGE[0]])
