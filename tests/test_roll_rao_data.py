@@ -41,6 +41,41 @@ def test_finished_rows_csv_skips_unfinished_runs(tmp_path):
     assert np.all([line.count(",") == 6 for line in text.splitlines()])
 
 
+def _synthetic_run(tmp_path, run_json: str, end_periods: float = 20):
+    """Row 2 (T = 0.6 s) for ``end_periods`` periods: pitch 0.5 degrees at the wave period
+    about a 0.1 degree mean, the nominal wave at the gauges."""
+    row, period = 2, 0.6
+    table = roll_rao.table_v5()
+    geometry = roll_rao.wave_geometry(table[row]["H_m"], period)
+    out = tmp_path / "row2_cd_0" / "run"
+    out.mkdir(parents=True)
+    (out / "run.json").write_text(run_json)
+    t = np.arange(0, end_periods * period + 1e-9, 2.5e-3)
+    omega = 2 * math.pi / period
+    np.savetxt(out / "motions.csv", np.column_stack([t, 0.1 + 0.5 * np.sin(omega * t + 0.3)]), delimiter=",",
+               header="t_s,caisson_pitch_deg", comments="")
+    gauges_x = [g * geometry["wavelength"] for g in roll_rao.GAUGES_PER_LAMBDA]
+    elevations = [table[row]["H_m"] / 2 * np.cos(geometry["wavenumber"] * x - omega * t) for x in gauges_x]
+    np.savetxt(out / "gauges.csv", np.column_stack([t] + elevations), delimiter=",",
+               header="t_s,elevation_0_m,elevation_1_m,elevation_2_m", comments="")
+    return out
+
+
+def test_a_run_that_diverged_in_its_last_period_is_analysed_and_an_earlier_one_is_not(tmp_path):
+    """A run whose step collapsed 0.2 periods before the end of its 20 (roll-rao row 6,
+    C_d = 0.275, 2026-12-25: at 15.84 of 16 s, in the air) is analysed over the whole
+    periods before; one that stopped 1.5 periods short is not (DIVERGED_PERIODS_SHORT = 1)."""
+    late = _synthetic_run(tmp_path / "late", '{"complete": false, "diverged": true}', end_periods=19.8)
+    assert roll_rao.analysable(late, 0.6, 20) is True
+    lines = roll_rao.finished_rows_csv(tmp_path / "late").splitlines()
+    assert len(lines) == 2 and float(lines[1].split(",")[5]) == pytest.approx(math.radians(0.5), rel=1e-3)
+    early = _synthetic_run(tmp_path / "early", '{"complete": false, "diverged": true}', end_periods=18.5)
+    assert roll_rao.analysable(early, 0.6, 20) is False
+    assert len(roll_rao.finished_rows_csv(tmp_path / "early").splitlines()) == 1
+    running = _synthetic_run(tmp_path / "running", '{"complete": false}', end_periods=19.8)
+    assert roll_rao.analysable(running, 0.6, 20) is None
+
+
 def test_finished_rows_csv_reads_a_finished_run(tmp_path):
     """A synthetic finished run of row 2 (T = 0.6 s): pitch 0.5 degrees at the wave period
     about a 0.1 degree mean; the written amplitude is the first harmonic, 0.5 degrees."""

@@ -62,6 +62,10 @@ GAUGES_PER_LAMBDA = (1.2, 1.3, 1.45)     # gauge x / lambda: between the zone an
 TOLERANCE = 0.15                         # the issue's goal, relative to the thesis's amplitude
 #: (periods run, the last ones analysed), by quick
 PERIODS = {False: (20, 8), True: (12, 4)}
+#: a run that diverged (its time step collapsed: the air above the surface, as in V.4.2)
+#: is still analysed, over the last whole periods before it stopped, when it stopped at most
+#: this many wave periods short of its record; the report and ``runs_diverged`` say so
+DIVERGED_PERIODS_SHORT = 1.0
 
 
 def table_v5() -> dict[int, dict]:
@@ -143,6 +147,22 @@ def response(out: Path, period: float, wavenumber: float, gauges_x, n_analysed: 
             "window_start": start}
 
 
+def record_end(run_folder: Path) -> float:
+    """The last time (s) in a run folder's ``motions.csv`` (0 when it has no rows)."""
+    lines = (Path(run_folder) / "motions.csv").read_text().strip().splitlines()
+    return float(lines[-1].split(",")[0]) if len(lines) > 1 else 0.0
+
+
+def analysable(run_folder: Path, period: float, n_periods: int) -> bool | None:
+    """Whether a run is analysed: True when it completed, or diverged no more than
+    ``DIVERGED_PERIODS_SHORT`` periods (of ``period`` s) short of its ``n_periods``; False
+    when it stopped earlier; None when it has not finished."""
+    status = finished_status(run_folder)
+    if status is None:
+        return None
+    return status == 0 or record_end(run_folder) >= (n_periods - DIVERGED_PERIODS_SHORT) * period - 1e-9
+
+
 def run_label(row: int, coefficient: float) -> str:
     """The folder of one run in the validation's output: ``row6_cd_0.275``."""
     return f"row{row}_cd_{coefficient:g}"
@@ -169,15 +189,15 @@ def row_result(out: Path, row: int, coefficient: float, table: dict, n_analysed:
 def finished_rows_csv(out_dir: Path, quick: bool = False) -> str:
     """The finished runs of a (possibly still running) ``roll-rao`` folder as the CSV that
     ``caisson-rao-potential`` plots (``moorfsi/validation/data/roll_rao_moorfsi_cfd_*.csv``):
-    one line per run whose ``run.json`` says complete, analysed as the validation analyses
-    it.  ``python -m moorfsi.validation.roll_rao OUT_DIR [--quick]`` prints it."""
+    one line per run whose ``run.json`` says complete, or that diverged in its last period
+    (:func:`analysable`), analysed as the validation analyses it.  ``python -m moorfsi.validation.roll_rao OUT_DIR [--quick]`` prints it."""
     table = table_v5()
-    n_analysed = PERIODS[quick][1]
+    n_periods, n_analysed = PERIODS[quick]
     lines = ["row,T_s,H_m,omega_over_omega_n,cd,phi_rad,rao_phi_over_ka"]
     for row in ROWS_QUICK if quick else ROWS:
         for coefficient in SCENARIOS:
             out = Path(out_dir) / run_label(row, coefficient) / "run"
-            if finished_status(out) != 0:
+            if not analysable(out, table[row]["T_s"], n_periods):
                 continue
             r = row_result(out, row, coefficient, table, n_analysed)
             lines.append(f"{row},{table[row]['T_s']:.2f},{table[row]['H_m']:g},{r['omega_ratio']:.3f},"
@@ -205,9 +225,19 @@ def roll_rao(ctx: ValidationContext) -> dict[str, Metric]:
     # runs finished by an earlier invocation are not rerun: their time is not this one's
     wall = None if skipped or resumed else time.perf_counter() - start
     ctx.processes = 2
-    failed = [label for label, code in status.items() if code != 0]
+    folders = {label: Path(ctx.out_dir) / label / "run" for label in runs}
+    failed = [label for label, code in status.items() if code != 0
+              and not analysable(folders[label], table[runs[label][0]]["T_s"], n_periods)]
     if failed:
-        raise RuntimeError(f"runs {failed} stopped with a nonzero status; see {ctx.out_dir}/<run>/run.log")
+        raise RuntimeError(f"runs {failed} stopped with a nonzero status before their last period; "
+                           f"see {ctx.out_dir}/<run>/run.log")
+    diverged = {label: record_end(folders[label]) for label, code in status.items() if code != 0}
+    if diverged:
+        ctx.note("Diverged in their last period and analysed over the whole periods before: "
+                 + ", ".join(f"{label} at t = {end:.3f} s of {n_periods * table[runs[label][0]]['T_s']:g} s"
+                             for label, end in diverged.items())
+                 + " (the time step collapsed under the CFL limit: the air's velocity, as in V.4.2; "
+                 "the drift column shows whether the roll felt it).")
 
     results = {label: row_result(Path(ctx.out_dir) / label / "run", row, coefficient, table, n_analysed)
                for label, (row, coefficient) in runs.items()}
@@ -250,6 +280,8 @@ def roll_rao(ctx: ValidationContext) -> dict[str, Metric]:
         "rel_diff_cd0275": Metric(per_cd(0.275, "rel_diff"), goal=f"each within {TOLERANCE:.0%}"),
         "incident_height_ratio": Metric([2 * r["incident"] / r["height"] for r in results.values()], reference=1.0,
                                         goal="reported: the wave that reached the caisson over the nominal H"),
+        "runs_diverged": Metric(sorted(diverged), goal="reported: runs analysed up to a divergence in "
+                                "their last period (DIVERGED_PERIODS_SHORT)"),
         "amplitude_drift_max": Metric(max(abs(r["drift"]) for r in results.values()),
                                       goal="reported: how steady the response was over the analysed window"),
         "run_wall_time_s": Metric(wall, unit="s", source=f"{len(runs)} runs two at a time on two cores "
