@@ -176,8 +176,10 @@ def fluid_own_damping(fluid, heave_period: float, periods: int) -> dict:
     signs = np.array([(-1) ** j for j in range(1, STANDING_MODE)])
     gauge = ElevationGauge(solver.mesh, antinodes, -4 * STANDING_AMPLITUDE, 4 * STANDING_AMPLITUDE, samples=401)
     times, amplitude = [0.0], [STANDING_AMPLITUDE]
-    for _ in solver.steps(lambda s: stable_time_step(s, standing.dt_max, standing.cfl_max,
-                                                               standing.gravity_wave_omega_dt), standing.duration):
+    def step_limit(s):
+        return stable_time_step(s, standing.dt_max, standing.cfl_max, standing.gravity_wave_omega_dt)
+
+    for _ in solver.steps(step_limit, standing.duration):
         times.append(solver.time)
         amplitude.append(float(np.mean(signs * gauge(solver.phi))))
     times, amplitude = np.array(times), np.array(amplitude)

@@ -148,8 +148,9 @@ def response(out: Path, period: float, wavenumber: float, gauges_x, n_analysed: 
 
 
 def record_end(run_folder: Path) -> float:
-    """The last time (s) in a run folder's ``motions.csv`` (0 when it has no rows)."""
-    lines = (Path(run_folder) / "motions.csv").read_text().strip().splitlines()
+    """The last time (s) in a run folder's ``motions.csv`` (0 when it has no rows or none)."""
+    path = Path(run_folder) / "motions.csv"
+    lines = path.read_text().strip().splitlines() if path.exists() else []
     return float(lines[-1].split(",")[0]) if len(lines) > 1 else 0.0
 
 
