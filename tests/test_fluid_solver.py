@@ -304,7 +304,7 @@ def test_the_case_gravity_wave_limit_sets_the_step_of_a_run(tmp_path):
     assert run_case(case, path, tmp_path / "out") == 0
     lines = (tmp_path / "out" / "gauges.csv").read_text().splitlines()
     times = np.array([float(line.split(",")[0]) for line in lines[1:]])
-    steps = np.diff(np.concatenate([[0.0], times]) if times[0] > 0 else times)
+    steps = np.diff(np.concatenate([[0.0], times]))        # the rows start after the first step
     expected = 0.3 / np.sqrt(9.81 * np.pi / 1e-2)        # 5.39 ms (0.11 would be 1.98 ms)
     assert steps[:-1] == pytest.approx(expected, rel=1e-9)   # the last one lands on t = 0.02 s
     assert steps[-1] <= expected * (1 + 1e-9)
