@@ -85,6 +85,32 @@ def test_response_recovers_a_known_roll_and_incident_wave(tmp_path):
     assert result["reflected"] == pytest.approx(reflected, rel=1e-3)
 
 
+def test_per_period_follows_a_growing_incident_wave(tmp_path):
+    """One-period windows see what the analysed window's average hides: an incident wave
+    growing linearly from 0.016 to 0.020 m over 20 periods under a steady reflected wave and
+    roll (the build-up of docs/fsi.md, V.4.3), each period's values within 1e-3 relative of
+    the signal's at the window's middle (a linear growth moves a one-period first harmonic
+    by its mean)."""
+    period, wavenumber = 0.93, 2 * math.pi / 1.3554
+    omega = 2 * math.pi / period
+    t = np.arange(1, 20 * 372 + 1) * (period / 372)
+    incident = 0.016 + 0.004 * t / (20 * period)
+    gauges_x = [1.6265, 1.762, 1.9653]
+    _write(tmp_path / "motions.csv", {"t_s": t, "caisson_pitch_deg": np.degrees(0.2 * np.cos(omega * t - 0.7))})
+    _write(tmp_path / "gauges.csv", {"t_s": t, **{
+        f"elevation_{j}_m": incident * np.cos(wavenumber * x - omega * t) + 0.004 * np.cos(-wavenumber * x - omega * t)
+        for j, x in enumerate(gauges_x)}})
+    result = roll_rao.response(tmp_path, period, wavenumber, gauges_x, n_analysed=8)
+    periods = result["per_period"]
+    np.testing.assert_array_equal(periods["period_index"], np.arange(1, 20))
+    middle = (periods["period_index"] + 0.5) / 20
+    np.testing.assert_allclose(periods["incident"], 0.016 + 0.004 * middle, rtol=1e-3)
+    np.testing.assert_allclose(periods["reflected"], 0.004, rtol=2e-2)
+    np.testing.assert_allclose(periods["roll_amplitude"], 0.2, rtol=1e-4)
+    # the analysed window (periods 12-19) averages between its first and last period
+    assert periods["incident"][11] < result["incident"] < periods["incident"][-1]      # k = 12 and 19
+
+
 def test_response_drift_sees_a_growing_roll(tmp_path):
     period = 0.93
     omega = 2 * math.pi / period

@@ -139,12 +139,39 @@ def response(out: Path, period: float, wavenumber: float, gauges_x, n_analysed: 
     first_half = first_harmonic(t, phi, period, start, half).amplitude
     second_half = first_harmonic(t, phi, period, start + half * period, half).amplitude
     gauges = np.genfromtxt(out / "gauges.csv", delimiter=",", names=True)
-    amplitudes = [first_harmonic(gauges["t_s"], gauges[f"elevation_{j}_m"], period, start, n_analysed)
+    incident, reflected = _wave_split(gauges, period, start, n_analysed, wavenumber, gauges_x)
+    return {"t": t, "phi": phi, "amplitude": roll.amplitude, "mean": roll.mean,
+            "drift": second_half / first_half - 1, "incident": incident, "reflected": reflected,
+            "window_start": start, "per_period": per_period(motions, gauges, period, wavenumber, gauges_x)}
+
+
+def _wave_split(gauges, period: float, start: float, n_periods: int, wavenumber: float, gauges_x):
+    """The incident and reflected wave amplitudes (m) at the wave period from the gauges'
+    first harmonics over [start, start + n_periods period] (least squares, Mansard & Funke)."""
+    amplitudes = [first_harmonic(gauges["t_s"], gauges[f"elevation_{j}_m"], period, start, n_periods)
                   .complex_amplitude for j in range(len(gauges_x))]
     incident, reflected = least_squares_reflection(amplitudes, wavenumber, gauges_x)
-    return {"t": t, "phi": phi, "amplitude": roll.amplitude, "mean": roll.mean,
-            "drift": second_half / first_half - 1, "incident": abs(incident), "reflected": abs(reflected),
-            "window_start": start}
+    return abs(incident), abs(reflected)
+
+
+def per_period(motions, gauges, period: float, wavenumber: float, gauges_x) -> dict:
+    """Period by period, over the windows [k T, (k + 1) T] for k = 1, 2, ... as far as both
+    records go (a run folder's ``motions.csv`` and ``gauges.csv`` as structured arrays, the
+    wave period T in s, its wavenumber in rad/m, the gauges' x in m): ``period_index`` (k),
+    the roll's first harmonic ``roll_amplitude`` (rad) and the ``incident`` and
+    ``reflected`` wave amplitudes (m).
+    What the analysed window's averages hide: the roll settling, and the incident wave
+    building up between the caisson and the generation zone (docs/fsi.md, V.4.3)."""
+    t, phi = motions["t_s"], np.radians(motions["caisson_pitch_deg"])
+    last = int(np.floor(min(t[-1], gauges["t_s"][-1]) / period + 1e-9)) - 1
+    rows = {"period_index": [], "roll_amplitude": [], "incident": [], "reflected": []}
+    for k in range(1, last + 1):
+        incident, reflected = _wave_split(gauges, period, k * period, 1, wavenumber, gauges_x)
+        rows["period_index"].append(k)
+        rows["roll_amplitude"].append(first_harmonic(t, phi, period, k * period, 1).amplitude)
+        rows["incident"].append(incident)
+        rows["reflected"].append(reflected)
+    return {key: np.array(values) for key, values in rows.items()}
 
 
 def record_end(run_folder: Path) -> float:
@@ -204,6 +231,35 @@ def finished_rows_csv(out_dir: Path, quick: bool = False) -> str:
             lines.append(f"{row},{table[row]['T_s']:.2f},{table[row]['H_m']:g},{r['omega_ratio']:.3f},"
                          f"{coefficient:g},{r['amplitude']:.4g},{r['amplitude'] / r['ka']:.4g}")
     return "\n".join(lines) + "\n"
+
+
+def per_period_text(out_dir: Path, quick: bool = False) -> str:
+    """:func:`per_period` of every run of a (possibly still running) ``roll-rao`` folder that
+    has two whole periods, finished or not, as text: per period k the incident wave height
+    over the nominal, the reflected over the incident amplitude and the roll's first
+    harmonic (rad) beside the thesis's.  ``python -m moorfsi.validation.roll_rao OUT_DIR
+    --per-period`` prints it."""
+    table = table_v5()
+    blocks = []
+    for row in ROWS_QUICK if quick else ROWS:
+        entry = table[row]
+        geometry = wave_geometry(entry["H_m"], entry["T_s"])
+        gauges_x = [g * geometry["wavelength"] for g in GAUGES_PER_LAMBDA]
+        for coefficient in SCENARIOS:
+            out = Path(out_dir) / run_label(row, coefficient) / "run"
+            if not (out / "gauges.csv").exists() or record_end(out) < 2 * entry["T_s"]:
+                continue
+            motions = np.genfromtxt(out / "motions.csv", delimiter=",", names=True)
+            gauges = np.genfromtxt(out / "gauges.csv", delimiter=",", names=True)
+            p = per_period(motions, gauges, entry["T_s"], geometry["wavenumber"], gauges_x)
+            thesis = entry["phi_Cd0_rad"] if coefficient == 0.0 else entry["phi_Cd0275_rad"]
+            lines = [f"{run_label(row, coefficient)} (T = {entry['T_s']:g} s, H = {entry['H_m']:g} m; "
+                     f"thesis's roll {thesis:g} rad)",
+                     "k,incident_H_over_nominal,reflected_over_incident,roll_rad"]
+            lines += [f"{k},{2 * i / entry['H_m']:.4f},{r / i:.4f},{a:.5g}" for k, i, r, a in
+                      zip(p["period_index"], p["incident"], p["reflected"], p["roll_amplitude"])]
+            blocks.append("\n".join(lines))
+    return "\n\n".join(blocks) + "\n"
 
 
 @validation_case("roll-rao", "Thesis V.4.3: roll RAO of the hinged caisson in regular waves (Table V.5) "
@@ -291,7 +347,7 @@ def roll_rao(ctx: ValidationContext) -> dict[str, Metric]:
 
 
 def _plot(ctx: ValidationContext, table: dict, results: dict, n_analysed: int) -> None:
-    figure, (left, right) = plt.subplots(1, 2, figsize=(12, 4.5))
+    figure, (left, right, periods) = plt.subplots(1, 3, figsize=(17, 4.5))
     ratio = [2 * math.pi / table[row]["T_s"] / OMEGA_N for row in table]
     for coefficient, key, marker in ((0.0, "phi_Cd0_rad", "o"), (0.275, "phi_Cd0275_rad", "s")):
         left.plot(ratio, [table[row][key] / table[row]["ka"] for row in table], marker, mfc="none", color="gray",
@@ -312,13 +368,25 @@ def _plot(ctx: ValidationContext, table: dict, results: dict, n_analysed: int) -
     right.set_xlabel("t / T")
     right.set_ylabel("roll (deg)")
     right.set_title(f"Roll records (dotted: the last {n_analysed} periods analysed)")
-    finish_figure(figure, [left, right], ctx.out_dir / "roll_rao.png", legend_size=7)
+    for n, r in enumerate(results.values()):
+        line, = periods.plot(r["per_period"]["period_index"], 2 * r["per_period"]["incident"] / r["height"],
+                             label=f"row {r['row']}, C_d = {r['coefficient']}", lw=0.9)
+        periods.plot(r["per_period"]["period_index"], r["per_period"]["roll_amplitude"] / r["thesis"], "--",
+                     color=line.get_color(), lw=0.9, label=None if n else "dashed: roll / thesis's roll")
+    periods.axhline(1.0, color="k", lw=0.6)
+    periods.set_xlabel("wave period k (window [kT, (k+1)T])")
+    periods.set_ylabel("ratio")
+    periods.set_title("Per period: incident H / nominal (solid), roll / thesis (dashed)")
+    finish_figure(figure, [left, right, periods], ctx.out_dir / "roll_rao.png", legend_size=7)
 
 
 if __name__ == "__main__":
     import sys
 
-    arguments = [a for a in sys.argv[1:] if a != "--quick"]
+    arguments = [a for a in sys.argv[1:] if a not in ("--quick", "--per-period")]
     if len(arguments) != 1:
-        sys.exit("usage: python -m moorfsi.validation.roll_rao OUT_DIR [--quick]  (OUT_DIR: the roll-rao folder)")
-    sys.stdout.write(finished_rows_csv(Path(arguments[0]), quick="--quick" in sys.argv))
+        sys.exit("usage: python -m moorfsi.validation.roll_rao OUT_DIR [--quick] [--per-period]  "
+                 "(OUT_DIR: the roll-rao folder; --per-period: the incident wave and the roll "
+                 "period by period, of unfinished runs too)")
+    write = per_period_text if "--per-period" in sys.argv else finished_rows_csv
+    sys.stdout.write(write(Path(arguments[0]), quick="--quick" in sys.argv))
