@@ -102,3 +102,18 @@ def test_finished_rows_csv_reads_a_finished_run(tmp_path):
     assert float(fields[5]) == pytest.approx(math.radians(0.5), rel=1e-3)
     ka = geometry["wavenumber"] * amplitude
     assert float(fields[6]) == pytest.approx(math.radians(0.5) / ka, rel=1e-3)
+
+
+def test_per_period_text_reads_a_running_run(tmp_path):
+    """``--per-period`` reads a run still going (run.json not complete, 12.5 of its 20
+    periods of row 2): one line per whole period 1-11, the nominal wave (incident height
+    over the nominal 1, nothing reflected) and the 0.5 degree roll in each."""
+    _synthetic_run(tmp_path, '{"complete": false}', end_periods=12.5)
+    block = roll_rao.per_period_text(tmp_path).strip().splitlines()
+    assert block[0].startswith("row2_cd_0 (T = 0.6 s") and block[1] == \
+        "k,incident_H_over_nominal,reflected_over_incident,roll_rad"
+    rows = np.array([[float(v) for v in line.split(",")] for line in block[2:]])
+    np.testing.assert_array_equal(rows[:, 0], np.arange(1, 12))
+    np.testing.assert_allclose(rows[:, 1], 1.0, atol=1e-3)
+    assert np.all(rows[:, 2] < 1e-3)
+    np.testing.assert_allclose(rows[:, 3], math.radians(0.5), rtol=1e-3)
